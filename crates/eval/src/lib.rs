@@ -1,0 +1,2 @@
+//! eval: motion quality metrics (SPEC §5).
+#![deny(missing_docs)]

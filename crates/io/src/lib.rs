@@ -1,0 +1,2 @@
+//! BVH and glTF I/O.
+#![deny(missing_docs)]

@@ -1,0 +1,485 @@
+//! The artifact container: a fixed header, then the payload.
+//!
+//! Every artifact file (primitive library, motion graph, plan) is laid out as follows,
+//! all integers little-endian:
+//!
+//! | bytes    | field                                                        |
+//! | -------- | ------------------------------------------------------------ |
+//! | 0..8     | magic `\x89MPS\r\n\x1a\n` (PNG-style: catches text-mode damage) |
+//! | 8..12    | kind tag: `LIB\0`, `GRPH` or `PLAN`                           |
+//! | 12..16   | format version of that kind (u32)                            |
+//! | 16..48   | producer, e.g. `mps 0.1.0`, UTF-8, NUL-padded                 |
+//! | 48..80   | fingerprint of the inputs and parameters (blake3)            |
+//! | 80..88   | payload length in bytes (u64)                                |
+//! | 88..120  | blake3 of the payload                                        |
+//! | 120..128 | first 8 bytes of blake3 of bytes 0..120 (header checksum)    |
+//! | 128..    | payload (see [`crate::codec`])                               |
+//!
+//! A reader checks, in this order and each with its own message: the magic, the header
+//! checksum, the kind, the version, the length, the payload checksum; only then does it
+//! decode. Writes go to a temporary file in the target's folder, are flushed to disk and
+//! renamed over the target, so a crash never leaves a partial artifact under its name.
+
+use crate::fingerprint::Fingerprint;
+use std::fmt;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The magic bytes that open every artifact.
+pub const MAGIC: [u8; 8] = *b"\x89MPS\r\n\x1a\n";
+/// Size of the fixed header.
+pub const HEADER_LEN: usize = 128;
+/// The producer string written by this build.
+pub const PRODUCER: &str = concat!("mps ", env!("CARGO_PKG_VERSION"));
+
+/// The kinds of artifact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ArtifactKind {
+    /// A primitive library (`.mpslib`), written by `mps extract`.
+    Library,
+    /// A motion graph (`.mpsgraph`), written by `mps graph`.
+    Graph,
+    /// A plan (`.mpsplan`), written by `mps plan`.
+    Plan,
+}
+
+impl ArtifactKind {
+    /// All kinds.
+    pub const ALL: [ArtifactKind; 3] = [
+        ArtifactKind::Library,
+        ArtifactKind::Graph,
+        ArtifactKind::Plan,
+    ];
+
+    /// The 4-byte tag in the header.
+    pub fn tag(self) -> [u8; 4] {
+        match self {
+            ArtifactKind::Library => *b"LIB\0",
+            ArtifactKind::Graph => *b"GRPH",
+            ArtifactKind::Plan => *b"PLAN",
+        }
+    }
+
+    /// The kind with this tag.
+    pub fn from_tag(tag: [u8; 4]) -> Option<ArtifactKind> {
+        ArtifactKind::ALL.into_iter().find(|k| k.tag() == tag)
+    }
+
+    /// A plain name: `library`, `graph`, `plan`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ArtifactKind::Library => "library",
+            ArtifactKind::Graph => "graph",
+            ArtifactKind::Plan => "plan",
+        }
+    }
+
+    /// The usual file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ArtifactKind::Library => "mpslib",
+            ArtifactKind::Graph => "mpsgraph",
+            ArtifactKind::Plan => "mpsplan",
+        }
+    }
+
+    /// The command that makes this kind.
+    pub fn command(self) -> &'static str {
+        match self {
+            ArtifactKind::Library => "mps extract",
+            ArtifactKind::Graph => "mps graph",
+            ArtifactKind::Plan => "mps plan",
+        }
+    }
+}
+
+impl fmt::Display for ArtifactKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The decoded fixed header.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Header {
+    /// What the artifact holds.
+    pub kind: ArtifactKind,
+    /// Format version of that kind.
+    pub format_version: u32,
+    /// The program that wrote it.
+    pub producer: String,
+    /// Fingerprint of its inputs and parameters.
+    pub fingerprint: Fingerprint,
+    /// Payload length in bytes.
+    pub payload_len: u64,
+    /// blake3 of the payload.
+    pub payload_checksum: [u8; 32],
+}
+
+/// Why an artifact could not be read. Every variant names the file and says what to do.
+#[derive(Debug, thiserror::Error)]
+pub enum ArtifactError {
+    /// The file could not be opened or read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Does not start with the magic bytes.
+    #[error("{}: not an mps artifact (no mps header); give a file written by `mps extract`, `mps graph` or `mps plan`", path.display())]
+    NotAnArtifact {
+        /// The file.
+        path: PathBuf,
+    },
+    /// Shorter than the header.
+    #[error("{}: truncated: {len} bytes is shorter than the {HEADER_LEN}-byte header; rebuild it", path.display())]
+    TruncatedHeader {
+        /// The file.
+        path: PathBuf,
+        /// Its length.
+        len: usize,
+    },
+    /// Header bytes that don't match their checksum.
+    #[error("{}: the header is damaged (checksum mismatch); rebuild the file", path.display())]
+    HeaderDamaged {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A kind tag no build knows.
+    #[error("{}: unknown artifact kind {tag:?}; it was written by a newer or foreign program", path.display())]
+    UnknownKind {
+        /// The file.
+        path: PathBuf,
+        /// The tag as text.
+        tag: String,
+    },
+    /// Another kind than expected.
+    #[error("{}: is a {found} artifact, but a {expected} is needed here; make one with `{}`", path.display(), expected.command())]
+    WrongKind {
+        /// The file.
+        path: PathBuf,
+        /// What was found.
+        found: ArtifactKind,
+        /// What was expected.
+        expected: ArtifactKind,
+    },
+    /// Another format version than this build reads.
+    #[error("{}: is {kind} format v{found}, this build reads v{expected}: rebuild it with `{}`", path.display(), kind.command())]
+    Version {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+        /// Its version.
+        found: u32,
+        /// The version this build reads.
+        expected: u32,
+    },
+    /// Payload shorter than the header says.
+    #[error("{}: truncated: the header promises {expected} payload bytes, the file holds {found}; rebuild it with `{}`", path.display(), kind.command())]
+    TruncatedPayload {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+        /// Bytes promised.
+        expected: u64,
+        /// Bytes found.
+        found: u64,
+    },
+    /// Bytes after the payload.
+    #[error("{}: {extra} unexpected bytes after the payload; the file is damaged, rebuild it with `{}`", path.display(), kind.command())]
+    TrailingBytes {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+        /// How many.
+        extra: u64,
+    },
+    /// Payload that doesn't match its checksum.
+    #[error("{}: the payload is damaged (checksum mismatch); rebuild it with `{}`", path.display(), kind.command())]
+    PayloadDamaged {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+    },
+    /// A payload with a good checksum that still doesn't decode: a bug or a forged file.
+    #[error("{}: the {kind} payload does not decode ({reason}); rebuild it with `{}`", path.display(), kind.command())]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+        /// The decoder's words.
+        reason: String,
+    },
+    /// Decoded, but violates an invariant of its kind.
+    #[error("{}: the {kind} is inconsistent ({reason}); rebuild it with `{}`", path.display(), kind.command())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+        /// The broken rule.
+        reason: String,
+    },
+}
+
+fn header_checksum(bytes: &[u8]) -> [u8; 8] {
+    let h = blake3::hash(bytes);
+    let mut out = [0u8; 8];
+    out.copy_from_slice(&h.as_bytes()[..8]);
+    out
+}
+
+/// Lays out the full artifact bytes (header and payload).
+pub fn encode_artifact(
+    kind: ArtifactKind,
+    version: u32,
+    fingerprint: &Fingerprint,
+    payload: &[u8],
+) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
+    out.extend_from_slice(&MAGIC);
+    out.extend_from_slice(&kind.tag());
+    out.extend_from_slice(&version.to_le_bytes());
+    let mut producer = [0u8; 32];
+    let p = PRODUCER.as_bytes();
+    let n = p.len().min(32);
+    producer[..n].copy_from_slice(&p[..n]);
+    out.extend_from_slice(&producer);
+    out.extend_from_slice(&fingerprint.0);
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(blake3::hash(payload).as_bytes());
+    let sum = header_checksum(&out[..120]);
+    out.extend_from_slice(&sum);
+    out.extend_from_slice(payload);
+    out
+}
+
+/// Decodes and checks the header at the start of `bytes` (magic, header checksum, kind),
+/// whatever the kind and version.
+pub fn decode_header(path: &Path, bytes: &[u8]) -> Result<Header, ArtifactError> {
+    let path_buf = || path.to_path_buf();
+    let magic_len = bytes.len().min(MAGIC.len());
+    if bytes[..magic_len] != MAGIC[..magic_len] || bytes.is_empty() {
+        return Err(ArtifactError::NotAnArtifact { path: path_buf() });
+    }
+    if bytes.len() < HEADER_LEN {
+        return Err(ArtifactError::TruncatedHeader {
+            path: path_buf(),
+            len: bytes.len(),
+        });
+    }
+    let h = &bytes[..HEADER_LEN];
+    if header_checksum(&h[..120]) != h[120..128] {
+        return Err(ArtifactError::HeaderDamaged { path: path_buf() });
+    }
+    let arr = |r: std::ops::Range<usize>| -> Vec<u8> { h[r].to_vec() };
+    let mut tag = [0u8; 4];
+    tag.copy_from_slice(&h[8..12]);
+    let kind = ArtifactKind::from_tag(tag).ok_or_else(|| ArtifactError::UnknownKind {
+        path: path_buf(),
+        tag: String::from_utf8_lossy(&tag).into_owned(),
+    })?;
+    let u32_at = |o: usize| u32::from_le_bytes([h[o], h[o + 1], h[o + 2], h[o + 3]]);
+    let mut len8 = [0u8; 8];
+    len8.copy_from_slice(&h[80..88]);
+    let producer_bytes = arr(16..48);
+    let end = producer_bytes.iter().position(|&b| b == 0).unwrap_or(32);
+    let mut fp = [0u8; 32];
+    fp.copy_from_slice(&h[48..80]);
+    let mut sum = [0u8; 32];
+    sum.copy_from_slice(&h[88..120]);
+    Ok(Header {
+        kind,
+        format_version: u32_at(12),
+        producer: String::from_utf8_lossy(&producer_bytes[..end]).into_owned(),
+        fingerprint: Fingerprint(fp),
+        payload_len: u64::from_le_bytes(len8),
+        payload_checksum: sum,
+    })
+}
+
+/// Checks a whole artifact in memory (header, then kind, version, length, checksum) and
+/// returns its header and payload bytes.
+pub fn check_artifact<'a>(
+    path: &Path,
+    bytes: &'a [u8],
+    kind: ArtifactKind,
+    version: u32,
+) -> Result<(Header, &'a [u8]), ArtifactError> {
+    let header = decode_header(path, bytes)?;
+    let path_buf = || path.to_path_buf();
+    if header.kind != kind {
+        return Err(ArtifactError::WrongKind {
+            path: path_buf(),
+            found: header.kind,
+            expected: kind,
+        });
+    }
+    if header.format_version != version {
+        return Err(ArtifactError::Version {
+            path: path_buf(),
+            kind,
+            found: header.format_version,
+            expected: version,
+        });
+    }
+    let found = (bytes.len() - HEADER_LEN) as u64;
+    if found < header.payload_len {
+        return Err(ArtifactError::TruncatedPayload {
+            path: path_buf(),
+            kind,
+            expected: header.payload_len,
+            found,
+        });
+    }
+    if found > header.payload_len {
+        return Err(ArtifactError::TrailingBytes {
+            path: path_buf(),
+            kind,
+            extra: found - header.payload_len,
+        });
+    }
+    let payload = &bytes[HEADER_LEN..];
+    if blake3::hash(payload).as_bytes() != &header.payload_checksum {
+        return Err(ArtifactError::PayloadDamaged {
+            path: path_buf(),
+            kind,
+        });
+    }
+    Ok((header, payload))
+}
+
+/// Reads a file whole, mapping failures to [`ArtifactError::Io`].
+pub fn read_file(path: &Path) -> Result<Vec<u8>, ArtifactError> {
+    std::fs::read(path).map_err(|source| ArtifactError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Reads and checks an artifact file, then decodes its payload as `T`.
+pub fn load<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    kind: ArtifactKind,
+    version: u32,
+) -> Result<(Header, T), ArtifactError> {
+    let bytes = read_file(path)?;
+    let (header, payload) = check_artifact(path, &bytes, kind, version)?;
+    let value = crate::codec::decode(payload).map_err(|e| ArtifactError::Decode {
+        path: path.to_path_buf(),
+        kind,
+        reason: e.to_string(),
+    })?;
+    Ok((header, value))
+}
+
+/// Encodes `value` and writes it atomically as an artifact.
+pub fn save<T: serde::Serialize>(
+    path: &Path,
+    kind: ArtifactKind,
+    version: u32,
+    fingerprint: &Fingerprint,
+    value: &T,
+) -> std::io::Result<()> {
+    let payload = crate::codec::encode(value);
+    write_atomic(path, &encode_artifact(kind, version, fingerprint, &payload))
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to
+/// disk, then renamed over `path`. On any failure the temporary file is removed and
+/// `path` is untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".mps-tmp-")
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Vec<u8> {
+        encode_artifact(
+            ArtifactKind::Graph,
+            3,
+            &Fingerprint([7; 32]),
+            b"payload bytes here",
+        )
+    }
+
+    fn check(bytes: &[u8]) -> Result<(Header, &[u8]), ArtifactError> {
+        check_artifact(Path::new("g.mpsgraph"), bytes, ArtifactKind::Graph, 3)
+    }
+
+    #[test]
+    fn good_file_reads() {
+        let b = sample();
+        let (h, p) = check(&b).unwrap();
+        assert_eq!(p, b"payload bytes here");
+        assert_eq!(h.producer, PRODUCER);
+        assert_eq!(h.fingerprint, Fingerprint([7; 32]));
+    }
+
+    #[test]
+    fn every_truncation_and_bit_flip_is_caught() {
+        let b = sample();
+        for cut in 0..b.len() {
+            assert!(check(&b[..cut]).is_err(), "truncation at {cut} passed");
+        }
+        for byte in 0..b.len() {
+            for bit in 0..8 {
+                let mut d = b.clone();
+                d[byte] ^= 1 << bit;
+                assert!(check(&d).is_err(), "flip at {byte}.{bit} passed");
+            }
+        }
+    }
+
+    #[test]
+    fn messages_are_distinct_and_advise() {
+        let b = sample();
+        let msg = |r: Result<(Header, &[u8]), ArtifactError>| {
+            r.err().map(|e| e.to_string()).unwrap_or_default()
+        };
+        assert!(msg(check(b"hello")).contains("not an mps artifact"));
+        assert!(msg(check(&b[..60])).contains("shorter than the 128-byte header"));
+        assert!(msg(check(&b[..b.len() - 2])).contains("truncated"));
+        let mut flip = b.clone();
+        flip[HEADER_LEN + 1] ^= 4;
+        assert!(msg(check(&flip)).contains("payload is damaged"));
+        let mut flip = b.clone();
+        flip[50] ^= 4;
+        assert!(msg(check(&flip)).contains("header is damaged"));
+        let plan = encode_artifact(ArtifactKind::Plan, 3, &Fingerprint::default(), b"x");
+        assert!(msg(check(&plan))
+            .contains("is a plan artifact, but a graph is needed here; make one with `mps graph`"));
+        let old = encode_artifact(ArtifactKind::Graph, 1, &Fingerprint::default(), b"x");
+        assert!(msg(check(&old))
+            .contains("is graph format v1, this build reads v3: rebuild it with `mps graph`"));
+    }
+
+    #[test]
+    fn atomic_write_replaces() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.bin");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}

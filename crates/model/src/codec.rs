@@ -1,0 +1,67 @@
+//! The one module that knows bincode.
+//!
+//! Artifact payloads are bincode 2 (serde mode, standard configuration: little-endian,
+//! variable-length integers) over plain file-format types. bincode is no longer
+//! maintained; keeping it behind these two functions makes a later switch (postcard, say)
+//! a change of this file alone. Decoding is bounded: a length field claiming more than the
+//! payload holds fails at the end of the input instead of allocating (serde pre-allocates
+//! at most about a megabyte per collection, whatever the claimed length).
+
+use serde::{de::DeserializeOwned, Serialize};
+
+/// A payload that does not decode as the expected type.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct CodecError(String);
+
+/// Encodes a value.
+pub fn encode<T: Serialize>(value: &T) -> Vec<u8> {
+    // Encoding plain data into a Vec cannot fail for the types we use (no maps with
+    // non-serializable keys, no custom errors); an error here is a bug in a format type.
+    bincode::serde::encode_to_vec(value, bincode::config::standard())
+        .unwrap_or_else(|e| panic!("encoding an artifact payload failed: {e}"))
+}
+
+/// Decodes a value from exactly these bytes (trailing bytes are an error).
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
+    let config = bincode::config::standard().with_limit::<{ 1 << 40 }>();
+    let (value, used) =
+        bincode::serde::decode_from_slice(bytes, config).map_err(|e| CodecError(e.to_string()))?;
+    if used != bytes.len() {
+        return Err(CodecError(format!(
+            "{} bytes left over after the payload",
+            bytes.len() - used
+        )));
+    }
+    Ok(value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
+    struct Sample {
+        a: u32,
+        b: Vec<f64>,
+        c: String,
+    }
+
+    #[test]
+    fn round_trip_and_damage() {
+        let s = Sample {
+            a: 7,
+            b: vec![1.5, -2.0],
+            c: "x".into(),
+        };
+        let bytes = encode(&s);
+        assert_eq!(decode::<Sample>(&bytes).unwrap(), s);
+        assert!(decode::<Sample>(&bytes[..bytes.len() - 1]).is_err());
+        let mut longer = bytes.clone();
+        longer.push(0);
+        assert!(decode::<Sample>(&longer).is_err());
+        // A vector claiming 2^60 elements must fail, not allocate.
+        let huge = [7u8, 0xff, 0, 0, 0, 0, 0, 0, 0, 0x10];
+        assert!(decode::<Sample>(&huge).is_err());
+    }
+}

@@ -1,0 +1,39 @@
+//! The shared motion model of mps.
+//!
+//! Every stage of the pipeline (extract → graph-build → plan → assemble) and every
+//! reader and writer speaks in the types of this crate:
+//!
+//! - [`rotation`]: Euler angles in any order, quaternions, rotation vectors (kept
+//!   continuous over time) and matrices, with conversions between them.
+//! - [`skeleton`]: the joint hierarchy with offsets and per-joint channel layouts.
+//! - [`clip`]: a motion: per-frame local translations and rotations, and forward
+//!   kinematics.
+//! - [`units`]: unit detection from a skeleton's standing height.
+//! - [`artifact`] and [`codec`]: the versioned, checksummed on-disk container and the one
+//!   place that knows bincode.
+//! - [`progress`]: how library code reports progress without printing.
+//!
+//! This crate knows nothing about files of any motion format, command lines or
+//! progress bars.
+//!
+//! ```
+//! use mps_model::rotation::{EulerOrder, euler_to_quat, quat_to_euler};
+//! let order = EulerOrder::parse("ZXY").unwrap();
+//! let q = euler_to_quat(order, [0.3, -0.2, 1.1]);
+//! let back = quat_to_euler(order, q);
+//! assert!((back[2] - 1.1).abs() < 1e-12);
+//! ```
+#![deny(missing_docs)]
+
+pub mod artifact;
+pub mod clip;
+pub mod codec;
+pub mod fingerprint;
+pub mod progress;
+pub mod rotation;
+pub mod skeleton;
+pub mod units;
+
+pub use clip::Clip;
+pub use glam::{DMat3, DQuat, DVec3};
+pub use skeleton::{Channel, Joint, Skeleton};

@@ -1,0 +1,2 @@
+//! plan: the primitive sequence along a route (paper §4.1). Built in issue 6.
+#![deny(missing_docs)]
