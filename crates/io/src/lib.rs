@@ -1,2 +1,123 @@
-//! BVH and glTF I/O.
+//! Reading and writing motion files: BVH ([`bvh`]) and glTF 2.0 / GLB ([`gltf`]).
+//!
+//! Readers return a [`mps_model::Clip`] in the file's own units and axes; bringing clips
+//! to the canonical form (metres, y up, one frame rate) is the extract stage's job.
+//! Errors carry the file and, for text formats, the line ([`Error`]).
 #![deny(missing_docs)]
+
+pub mod bvh;
+pub mod gltf;
+
+use mps_model::Clip;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A reading or writing failure, with the file and (for text) the 1-based line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Error {
+    /// The file.
+    pub path: PathBuf,
+    /// The line, for text formats.
+    pub line: Option<usize>,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl Error {
+    /// An error about a whole file.
+    pub fn file(path: &Path, message: impl Into<String>) -> Error {
+        Error { path: path.to_path_buf(), line: None, message: message.into() }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.path.display(), l, self.message),
+            None => write!(f, "{}: {}", self.path.display(), self.message),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// The motion formats, told apart by file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Biovision hierarchy text.
+    Bvh,
+    /// glTF 2.0 JSON (with external or embedded buffers).
+    Gltf,
+    /// glTF 2.0 binary container.
+    Glb,
+}
+
+impl Format {
+    /// The format of a path, by its extension (case-insensitive).
+    pub fn of_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "bvh" => Some(Format::Bvh),
+            "gltf" => Some(Format::Gltf),
+            "glb" => Some(Format::Glb),
+            _ => None,
+        }
+    }
+}
+
+/// Reads a BVH, glTF or GLB file, chosen by extension.
+pub fn read_clip(path: &Path) -> Result<Clip, Error> {
+    match Format::of_path(path) {
+        Some(Format::Bvh) => bvh::read_bvh(path),
+        Some(Format::Gltf) | Some(Format::Glb) => gltf::read_gltf(path),
+        None => Err(Error::file(path, "unknown motion format: expected a .bvh, .gltf or .glb file")),
+    }
+}
+
+/// Reads a file whole, with an error that names it (and says so for a directory).
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, Error> {
+    if path.is_dir() {
+        return Err(Error::file(path, "is a directory, not a file"));
+    }
+    std::fs::read(path).map_err(|e| Error::file(path, format!("cannot read: {e}")))
+}
+
+/// Where the shared real motion capture lives, for tests and benchmarks:
+/// `$MPS_MOCAP_DIR` if set, else `../shared/mocap` beside the repository root.
+///
+/// Returns `None` (after printing a notice) when the folder is absent, unless
+/// `MPS_REQUIRE_DATA=1` is set (as CI does), in which case a missing folder panics so the
+/// data-dependent tests cannot silently pass.
+pub fn mocap_dir() -> Option<PathBuf> {
+    let dir = match std::env::var_os("MPS_MOCAP_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/mocap"),
+    };
+    if dir.join("MANIFEST.tsv").is_file() {
+        return Some(dir);
+    }
+    if std::env::var("MPS_REQUIRE_DATA").is_ok_and(|v| v == "1") {
+        panic!("MPS_REQUIRE_DATA=1 but no mocap folder at {}", dir.display());
+    }
+    eprintln!("note: no mocap folder at {}; skipping the real-data checks", dir.display());
+    None
+}
+
+/// Every `.bvh` file below `dir`, sorted by path.
+pub fn bvh_files_in(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else { continue };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if Format::of_path(&p) == Some(Format::Bvh) {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}

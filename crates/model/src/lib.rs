@@ -12,6 +12,8 @@
 //! - [`artifact`] and [`codec`]: the versioned, checksummed on-disk container and the one
 //!   place that knows bincode.
 //! - [`progress`]: how library code reports progress without printing.
+//! - [`route`]: routes on the ground (line, circle, sine, polyline, JSON), arc-length
+//!   parametrised.
 //!
 //! This crate knows nothing about files of any motion format, command lines or
 //! progress bars.
@@ -31,6 +33,7 @@ pub mod codec;
 pub mod fingerprint;
 pub mod progress;
 pub mod rotation;
+pub mod route;
 pub mod skeleton;
 pub mod units;
 

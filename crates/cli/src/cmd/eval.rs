@@ -1,0 +1,33 @@
+//! `mps eval`: the quality metrics of SPEC §5 for one motion, source clip or synthesized.
+
+use crate::args::{EvalArgs, Scale};
+use crate::cmd::Output;
+use crate::failure::{bad, Result};
+use mps_model::route::Route;
+
+/// Runs `mps eval`.
+pub fn run(a: &EvalArgs, out: &Output) -> Result<()> {
+    let route = a.route.as_deref().map(Route::parse).transpose().map_err(|e| bad(format!("--route: {e}")))?;
+    let feet = match &a.feet {
+        None => None,
+        Some(s) => match s.split_once(',') {
+            Some((l, r)) if !l.trim().is_empty() && !r.trim().is_empty() => {
+                Some((l.trim().to_string(), r.trim().to_string()))
+            }
+            _ => return Err(bad(format!("--feet: expected LEFT,RIGHT joint names, got {s:?}"))),
+        },
+    };
+    let clip = mps_io::read_clip(&a.motion).map_err(bad)?;
+    let cfg = mps_eval::EvalConfig {
+        scale: match a.scale {
+            Scale::Auto => mps_eval::Scale::Auto,
+            Scale::MetresPerUnit(s) => mps_eval::Scale::MetresPerUnit(s),
+        },
+        feet,
+        ..Default::default()
+    };
+    let report = mps_eval::evaluate(&clip, route.as_ref(), &cfg)
+        .map_err(|e| bad(format!("{}: {e}", a.motion.display())))?;
+    let json = serde_json::to_value(&report).map_err(bad)?;
+    out.emit(&json, &report.to_table())
+}

@@ -1,0 +1,73 @@
+//! `mps inspect`: what a file is. For an artifact, its header (kind, format version,
+//! producer, fingerprint, payload size) and a summary of its payload; for a clip, its
+//! size, rate, skeleton and detected unit.
+
+use crate::args::InspectArgs;
+use crate::cmd::Output;
+use crate::failure::{bad, Result};
+use mps_model::artifact::{self, MAGIC};
+use mps_model::units;
+use serde_json::{json, Value};
+
+/// Runs `mps inspect`.
+pub fn run(a: &InspectArgs, out: &Output) -> Result<()> {
+    if a.file.is_dir() {
+        return Err(bad(format!("{}: is a directory, not a file", a.file.display())));
+    }
+    let bytes = artifact::read_file(&a.file).map_err(bad)?;
+    let value = if bytes.starts_with(&MAGIC[..4]) || mps_io::Format::of_path(&a.file).is_none() {
+        inspect_artifact(&a.file, &bytes)?
+    } else {
+        inspect_clip(&a.file)?
+    };
+    out.emit(&value, &human(&value))
+}
+
+fn inspect_artifact(path: &std::path::Path, bytes: &[u8]) -> Result<Value> {
+    let h = artifact::decode_header(path, bytes).map_err(bad)?;
+    Ok(json!({
+        "kind": h.kind.name(),
+        "format_version": h.format_version,
+        "producer": h.producer,
+        "fingerprint": h.fingerprint.to_hex(),
+        "payload_bytes": h.payload_len,
+    }))
+}
+
+fn inspect_clip(path: &std::path::Path) -> Result<Value> {
+    let clip = mps_io::read_clip(path).map_err(bad)?;
+    let height = units::standing_height(&clip);
+    let (scale, unit) = units::detect_unit(height);
+    Ok(json!({
+        "kind": "clip",
+        "name": clip.name,
+        "frames": clip.frames(),
+        "fps": clip.fps(),
+        "duration_s": clip.duration_s(),
+        "joints": clip.skeleton.len(),
+        "channels": clip.skeleton.channel_count(),
+        "root": clip.skeleton.joints()[0].name,
+        "unit": unit,
+        "scale": scale,
+        "height_m": height * scale,
+    }))
+}
+
+/// `key  value` lines, keys aligned.
+pub fn human(value: &Value) -> String {
+    let Some(obj) = value.as_object() else { return value.to_string() };
+    let width = obj.keys().map(|k| k.len()).max().unwrap_or(0);
+    let mut s = String::new();
+    for (k, v) in obj {
+        let v = match v {
+            Value::String(t) => t.clone(),
+            Value::Number(n) => match n.as_f64() {
+                Some(x) if n.is_f64() => format!("{x:.4}"),
+                _ => n.to_string(),
+            },
+            other => other.to_string(),
+        };
+        s.push_str(&format!("{k:<width$}  {v}\n"));
+    }
+    s
+}

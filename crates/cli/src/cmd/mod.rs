@@ -1,0 +1,51 @@
+//! One module per subcommand; [`run`] dispatches.
+
+mod convert;
+mod eval;
+mod inspect;
+
+use crate::args::{Cli, Command};
+use crate::failure::Result;
+use std::io::Write;
+
+/// Runs the chosen subcommand.
+pub fn run(cli: Cli) -> Result<()> {
+    let out = Output { quiet: cli.quiet, json: cli.json };
+    match cli.command {
+        Command::Convert(a) => convert::run(&a, &out),
+        Command::Eval(a) => eval::run(&a, &out),
+        Command::Inspect(a) => inspect::run(&a, &out),
+    }
+}
+
+/// How a command should print.
+pub struct Output {
+    /// Only errors.
+    pub quiet: bool,
+    /// One JSON object on stdout.
+    pub json: bool,
+}
+
+impl Output {
+    /// Prints a human summary line unless quiet or JSON.
+    pub fn say(&self, text: &str) -> Result<()> {
+        if !self.quiet && !self.json {
+            writeln!(std::io::stdout().lock(), "{text}")?;
+        }
+        Ok(())
+    }
+
+    /// Prints the JSON object (when `--json`), else the human text (unless quiet).
+    pub fn emit(&self, json: &serde_json::Value, human: &str) -> Result<()> {
+        let mut out = std::io::stdout().lock();
+        if self.json {
+            writeln!(out, "{json}")?;
+        } else if !self.quiet {
+            write!(out, "{human}")?;
+            if !human.ends_with('\n') {
+                writeln!(out)?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,1 @@
+//! Routes on the ground plane (being written).
