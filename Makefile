@@ -43,6 +43,8 @@ demo: build
 	$(MPS) convert $(FIXTURE_LIB)/walk_normal.bvh -o $(OUT)/walk_normal.glb
 	$(MPS) convert $(OUT)/walk_normal.glb -o $(OUT)/walk_normal_from_glb.bvh
 	$(MPS) eval $(OUT)/walk_normal_from_glb.bvh
+	$(MPS) extract $(FIXTURE_LIB) -o $(OUT)/demo.mpslib
+	$(MPS) inspect $(OUT)/demo.mpslib
 	@echo "demo outputs in $(OUT)/"
 
 # Runs the Khronos glTF validator on the GLB of a real clip and a fixture clip.

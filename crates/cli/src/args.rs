@@ -22,6 +22,8 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Cut clips into motion primitives (paper §3.1) and write a primitive library.
+    Extract(ExtractArgs),
     /// Re-export one clip in another format (BVH ↔ GLB), same skeleton and frames.
     Convert(ConvertArgs),
     /// Measure a motion's quality: speed, route fit, foot skating, jumps (SPEC §5).
@@ -84,4 +86,55 @@ pub struct EvalArgs {
 pub struct InspectArgs {
     /// An artifact (.mpslib, .mpsgraph, .mpsplan) or a clip (.bvh, .gltf, .glb).
     pub file: PathBuf,
+}
+
+/// `mps extract`.
+#[derive(Args, Debug)]
+pub struct ExtractArgs {
+    /// Clips (.bvh, .gltf, .glb) or folders searched recursively for them.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The library to write (.mpslib).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Metres per input unit, or `auto` (from the standing height).
+    #[arg(long, value_parser = parse_scale, default_value = "auto")]
+    pub scale: Scale,
+    /// Up axis of the inputs: auto, y or z.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "y", "z"])]
+    pub up: String,
+    /// Frame rate of the library; clips are resampled (slerp) to it.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
+    /// Drop this many leading frames of every clip (default: detect a synthetic T-pose frame).
+    #[arg(long)]
+    pub skip_frames: Option<usize>,
+    /// Principal components to keep (paper's q); overrides --variance.
+    #[arg(long)]
+    pub components: Option<usize>,
+    /// Keep the fewest components explaining this fraction of the pose variance.
+    #[arg(long, default_value_t = 0.9)]
+    pub variance: f64,
+    /// Shortest primitive in frames at the library's rate (paper's T_min).
+    #[arg(long, default_value_t = 6)]
+    pub tmin: usize,
+    /// Fitting-error threshold, relative to each clip's RMS pose-component norm.
+    #[arg(long, default_value_t = 0.1)]
+    pub threshold: f64,
+    /// SVD backend: nalgebra (pure Rust) or lapack (needs a build with --features lapack).
+    #[arg(long, default_value = "nalgebra", value_parser = ["nalgebra", "lapack"])]
+    pub svd: String,
+    /// The left and right foot joints, `LEFT,RIGHT` (default: found by name).
+    #[arg(long)]
+    pub feet: Option<String>,
+}
+
+/// Splits `LEFT,RIGHT` foot names.
+pub fn parse_feet(s: &str) -> Result<(String, String), String> {
+    match s.split_once(',') {
+        Some((l, r)) if !l.trim().is_empty() && !r.trim().is_empty() => {
+            Ok((l.trim().to_string(), r.trim().to_string()))
+        }
+        _ => Err(format!("--feet: expected LEFT,RIGHT joint names, got {s:?}")),
+    }
 }

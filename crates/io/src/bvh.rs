@@ -208,7 +208,9 @@ fn parse_hierarchy(cur: &mut Cursor) -> Result<Hierarchy, Error> {
             }
             b"MOTION" => {
                 if !stack.is_empty() {
-                    return Err(cur.err(format!("MOTION before the hierarchy is closed ({} `}}` missing)", stack.len())));
+                    return Err(
+                        cur.err(format!("MOTION before the hierarchy is closed ({} `}}` missing)", stack.len()))
+                    );
                 }
                 if joints.is_empty() {
                     return Err(cur.err("the hierarchy has no ROOT"));
@@ -346,7 +348,11 @@ fn parse_frames(cur: &mut Cursor, channels: usize, frames: u64) -> Result<Vec<f6
                 }
                 None => {
                     cur.pos = pos;
-                    return Err(cur.err(format!("frame {}: expected a number, found {:?}", frames_read + 1, show(tok))));
+                    return Err(cur.err(format!(
+                        "frame {}: expected a number, found {:?}",
+                        frames_read + 1,
+                        show(tok)
+                    )));
                 }
             }
         }
@@ -369,9 +375,7 @@ fn parse_frames(cur: &mut Cursor, channels: usize, frames: u64) -> Result<Vec<f6
     }
     cur.pos = pos;
     if frames_read < frames {
-        return Err(cur.err(format!(
-            "truncated: the header says {frames} frames, the file has {frames_read}"
-        )));
+        return Err(cur.err(format!("truncated: the header says {frames} frames, the file has {frames_read}")));
     }
     if channels == 0 && frames > 0 {
         return Err(cur.err("the hierarchy declares no channels, so the frames cannot be read"));
@@ -387,8 +391,8 @@ pub fn parse_f64(tok: &[u8]) -> Option<f64> {
 
 /// Exact powers of ten representable in an f64.
 const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
-    1e20, 1e21, 1e22,
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
+    1e21, 1e22,
 ];
 
 /// `[sign] digits [. digits] [e [sign] digits]` with a mantissa below 2⁵³ and a decimal
@@ -479,7 +483,7 @@ fn fast_f64(tok: &[u8]) -> Option<f64> {
 fn build_clip(path: &Path, h: Hierarchy, frame_time_s: f64, values: &[f64]) -> Result<Clip, Error> {
     let skeleton = Skeleton::new(h.joints).map_err(|e| Error::file(path, e.to_string()))?;
     let nj = skeleton.len();
-    let frames = if h.channel_count == 0 { 0 } else { values.len() / h.channel_count };
+    let frames = values.len().checked_div(h.channel_count).unwrap_or(0);
     let mut translations = Vec::with_capacity(frames * nj);
     let mut rotations = Vec::with_capacity(frames * nj);
     // The Euler order of each joint, computed once.

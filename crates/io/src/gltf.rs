@@ -12,9 +12,10 @@
 //!   the joint's BVH channel layout (so that GLB → BVH restores it exactly), and
 //!   `{"mps_end_site": true}` on end-site nodes.
 //! - **Scene.** One scene whose only root node is the skeleton's root (node 0).
-//! - **Skin.** One skin over the joint nodes (not the end sites), `skeleton` = node 0, with
-//!   inverse bind matrices of the rest pose, so that tools that build an armature from a
-//!   skin (Blender) do so. No mesh uses it.
+//! - **Skin.** One skin over all the nodes (end sites too, so that tools that make bones
+//!   of skin joints, as Blender does, give every bone a tail), `skeleton` = node 0, with
+//!   the inverse bind matrices of the rest pose. No mesh uses it (the validator notes
+//!   that as information, not as a warning).
 //! - **Animation.** One animation named after the clip. Every sampler shares one input
 //!   accessor, the frame times `k · frame_time_s` (with `min`/`max`, as glTF requires),
 //!   and interpolates `LINEAR`. Channels: the root's translation, every joint's rotation
@@ -30,13 +31,30 @@
 //! # What [`parse_gltf`] reads
 //!
 //! A `.glb` or a `.gltf` whose buffers are the GLB `BIN` chunk, base64 `data:` URIs or
-//! files beside it. The first animation is the motion; the skeleton is the first skin
-//! that it animates (its joints, the top-most being the root), or without a skin the node
-//! tree under the animated nodes' common ancestor. Frames are sampled on one uniform time
-//! grid (see [`sample`]). The clip comes back in the file's units, metres for glTF.
-//! Transforms of the nodes above the skeleton's root (an "Armature" node) are folded into
-//! the root, including a uniform scale; a joint node's own `scale` is ignored (the clip
-//! has no scale).
+//! files beside it (relative URIs, percent-decoded). The clip comes back in the file's
+//! units, metres for glTF.
+//!
+//! - **Animation.** The first one in the file is the motion; its translation and
+//!   rotation channels are read, scale and morph weights ignored.
+//! - **Skeleton.** The skin that the animation drives (the one with most animated
+//!   joints): its joints, the top-most being the root. Without a skin, the node tree
+//!   under the animated nodes' lowest common ancestor, less unanimated mesh and camera
+//!   nodes. Joints are listed depth first, children in the file's order, so parents come
+//!   before children. Transforms of nodes above the root (an "Armature" node) are folded
+//!   into the root's motion, a uniform scale included; a joint node's own `scale` is
+//!   ignored (the clip has no scale).
+//! - **Joints.** Offsets are the nodes' rest translations, names the node names (made
+//!   unique), channel layouts the `mps_channels` extras or, for other files,
+//!   `Xposition Yposition Zposition Zrotation Xrotation Yrotation` on the root and
+//!   `Zrotation Xrotation Yrotation` elsewhere, with position channels added wherever
+//!   the translation is animated. Nodes marked `mps_end_site` become end sites.
+//! - **Frames.** One uniform time grid from the earliest key to the latest, at the finest
+//!   step any sampler uses (the lower median of its key intervals); files whose samplers
+//!   share regular keys, as mps writes them, come back with exactly those frames. At each
+//!   frame a joint's translation is its sampled one if a channel targets it, else the
+//!   node's rest `translation`; the same for rotation. `LINEAR` lerps translations and
+//!   slerps rotations (the short way round), `STEP` holds the earlier key, `CUBICSPLINE`
+//!   keeps the keyframe values and ignores the tangents.
 //!
 //! Every failure is an [`Error`] naming the file; bad input never panics: counts that a
 //! file claims are checked against the bytes it holds before anything is allocated.
@@ -51,7 +69,7 @@
 
 mod buffers;
 mod read;
-pub mod sample;
+mod sample;
 mod skeleton;
 mod write;
 
@@ -85,11 +103,7 @@ pub struct GltfMeta {
 /// module docs for the layout). A `metres_per_unit` that is not a positive finite number
 /// is taken as 1.
 pub fn write_glb(clip: &Clip, metres_per_unit: f64) -> Vec<u8> {
-    let m = if metres_per_unit.is_finite() && metres_per_unit > 0.0 {
-        metres_per_unit
-    } else {
-        1.0
-    };
+    let m = if metres_per_unit.is_finite() && metres_per_unit > 0.0 { metres_per_unit } else { 1.0 };
     write::glb(clip, m)
 }
 

@@ -45,11 +45,7 @@ pub enum ArtifactKind {
 
 impl ArtifactKind {
     /// All kinds.
-    pub const ALL: [ArtifactKind; 3] = [
-        ArtifactKind::Library,
-        ArtifactKind::Graph,
-        ArtifactKind::Plan,
-    ];
+    pub const ALL: [ArtifactKind; 3] = [ArtifactKind::Library, ArtifactKind::Graph, ArtifactKind::Plan];
 
     /// The 4-byte tag in the header.
     pub fn tag(self) -> [u8; 4] {
@@ -237,12 +233,7 @@ fn header_checksum(bytes: &[u8]) -> [u8; 8] {
 }
 
 /// Lays out the full artifact bytes (header and payload).
-pub fn encode_artifact(
-    kind: ArtifactKind,
-    version: u32,
-    fingerprint: &Fingerprint,
-    payload: &[u8],
-) -> Vec<u8> {
+pub fn encode_artifact(kind: ArtifactKind, version: u32, fingerprint: &Fingerprint, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&kind.tag());
@@ -270,10 +261,7 @@ pub fn decode_header(path: &Path, bytes: &[u8]) -> Result<Header, ArtifactError>
         return Err(ArtifactError::NotAnArtifact { path: path_buf() });
     }
     if bytes.len() < HEADER_LEN {
-        return Err(ArtifactError::TruncatedHeader {
-            path: path_buf(),
-            len: bytes.len(),
-        });
+        return Err(ArtifactError::TruncatedHeader { path: path_buf(), len: bytes.len() });
     }
     let h = &bytes[..HEADER_LEN];
     if header_checksum(&h[..120]) != h[120..128] {
@@ -316,52 +304,28 @@ pub fn check_artifact<'a>(
     let header = decode_header(path, bytes)?;
     let path_buf = || path.to_path_buf();
     if header.kind != kind {
-        return Err(ArtifactError::WrongKind {
-            path: path_buf(),
-            found: header.kind,
-            expected: kind,
-        });
+        return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
     }
     if header.format_version != version {
-        return Err(ArtifactError::Version {
-            path: path_buf(),
-            kind,
-            found: header.format_version,
-            expected: version,
-        });
+        return Err(ArtifactError::Version { path: path_buf(), kind, found: header.format_version, expected: version });
     }
     let found = (bytes.len() - HEADER_LEN) as u64;
     if found < header.payload_len {
-        return Err(ArtifactError::TruncatedPayload {
-            path: path_buf(),
-            kind,
-            expected: header.payload_len,
-            found,
-        });
+        return Err(ArtifactError::TruncatedPayload { path: path_buf(), kind, expected: header.payload_len, found });
     }
     if found > header.payload_len {
-        return Err(ArtifactError::TrailingBytes {
-            path: path_buf(),
-            kind,
-            extra: found - header.payload_len,
-        });
+        return Err(ArtifactError::TrailingBytes { path: path_buf(), kind, extra: found - header.payload_len });
     }
     let payload = &bytes[HEADER_LEN..];
     if blake3::hash(payload).as_bytes() != &header.payload_checksum {
-        return Err(ArtifactError::PayloadDamaged {
-            path: path_buf(),
-            kind,
-        });
+        return Err(ArtifactError::PayloadDamaged { path: path_buf(), kind });
     }
     Ok((header, payload))
 }
 
 /// Reads a file whole, mapping failures to [`ArtifactError::Io`].
 pub fn read_file(path: &Path) -> Result<Vec<u8>, ArtifactError> {
-    std::fs::read(path).map_err(|source| ArtifactError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::read(path).map_err(|source| ArtifactError::Io { path: path.to_path_buf(), source })
 }
 
 /// Reads and checks an artifact file, then decodes its payload as `T`.
@@ -400,10 +364,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".mps-tmp-")
-        .tempfile_in(dir)?;
+    let mut tmp = tempfile::Builder::new().prefix(".mps-tmp-").tempfile_in(dir)?;
     tmp.write_all(bytes)?;
+    // Temporary files are private (0600); a finished output is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
@@ -414,12 +382,7 @@ mod tests {
     use super::*;
 
     fn sample() -> Vec<u8> {
-        encode_artifact(
-            ArtifactKind::Graph,
-            3,
-            &Fingerprint([7; 32]),
-            b"payload bytes here",
-        )
+        encode_artifact(ArtifactKind::Graph, 3, &Fingerprint([7; 32]), b"payload bytes here")
     }
 
     fn check(bytes: &[u8]) -> Result<(Header, &[u8]), ArtifactError> {
@@ -453,9 +416,7 @@ mod tests {
     #[test]
     fn messages_are_distinct_and_advise() {
         let b = sample();
-        let msg = |r: Result<(Header, &[u8]), ArtifactError>| {
-            r.err().map(|e| e.to_string()).unwrap_or_default()
-        };
+        let msg = |r: Result<(Header, &[u8]), ArtifactError>| r.err().map(|e| e.to_string()).unwrap_or_default();
         assert!(msg(check(b"hello")).contains("not an mps artifact"));
         assert!(msg(check(&b[..60])).contains("shorter than the 128-byte header"));
         assert!(msg(check(&b[..b.len() - 2])).contains("truncated"));
@@ -466,11 +427,9 @@ mod tests {
         flip[50] ^= 4;
         assert!(msg(check(&flip)).contains("header is damaged"));
         let plan = encode_artifact(ArtifactKind::Plan, 3, &Fingerprint::default(), b"x");
-        assert!(msg(check(&plan))
-            .contains("is a plan artifact, but a graph is needed here; make one with `mps graph`"));
+        assert!(msg(check(&plan)).contains("is a plan artifact, but a graph is needed here; make one with `mps graph`"));
         let old = encode_artifact(ArtifactKind::Graph, 1, &Fingerprint::default(), b"x");
-        assert!(msg(check(&old))
-            .contains("is graph format v1, this build reads v3: rebuild it with `mps graph`"));
+        assert!(msg(check(&old)).contains("is graph format v1, this build reads v3: rebuild it with `mps graph`"));
     }
 
     #[test]

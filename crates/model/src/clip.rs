@@ -61,11 +61,7 @@ impl Clip {
         let joints = skeleton.len();
         let frames = translations.len() / joints;
         if translations.len() != frames * joints || rotations.len() != translations.len() {
-            return Err(ClipError::Shape {
-                got: translations.len().max(rotations.len()),
-                frames,
-                joints,
-            });
+            return Err(ClipError::Shape { got: translations.len().max(rotations.len()), frames, joints });
         }
         if !(frame_time_s.is_finite() && frame_time_s > 0.0) {
             return Err(ClipError::FrameTime(frame_time_s));
@@ -78,14 +74,7 @@ impl Clip {
                 });
             }
         }
-        Ok(Clip {
-            name: name.into(),
-            skeleton,
-            frame_time_s,
-            frames,
-            translations,
-            rotations,
-        })
+        Ok(Clip { name: name.into(), skeleton, frame_time_s, frames, translations, rotations })
     }
 
     /// Number of frames.
@@ -133,10 +122,7 @@ impl Clip {
     /// Mutable access to frame `f`'s translations and rotations.
     pub fn frame_mut(&mut self, f: usize) -> (&mut [DVec3], &mut [DQuat]) {
         let j = self.skeleton.len();
-        (
-            &mut self.translations[f * j..(f + 1) * j],
-            &mut self.rotations[f * j..(f + 1) * j],
-        )
+        (&mut self.translations[f * j..(f + 1) * j], &mut self.rotations[f * j..(f + 1) * j])
     }
 
     /// The root's local translation (root motion) at frame `f`.
@@ -147,12 +133,7 @@ impl Clip {
     /// World rotation and position of every joint at frame `f` (forward kinematics).
     pub fn world_transforms(&self, f: usize) -> Vec<(DQuat, DVec3)> {
         let mut out = Vec::with_capacity(self.joints());
-        forward_kinematics(
-            &self.skeleton,
-            self.translations(f),
-            self.rotations(f),
-            &mut out,
-        );
+        forward_kinematics(&self.skeleton, self.translations(f), self.rotations(f), &mut out);
         out
     }
 
@@ -183,10 +164,7 @@ impl Clip {
     /// Frames `start..end` of this clip as a new clip.
     pub fn sub_clip(&self, start: usize, end: usize) -> Clip {
         let j = self.joints();
-        let (start, end) = (
-            start.min(self.frames),
-            end.min(self.frames).max(start.min(self.frames)),
-        );
+        let (start, end) = (start.min(self.frames), end.min(self.frames).max(start.min(self.frames)));
         Clip {
             name: self.name.clone(),
             skeleton: self.skeleton.clone(),
@@ -239,10 +217,7 @@ mod tests {
         Skeleton::new(vec![
             j("root", None, DVec3::ZERO),
             j("upper", Some(0), DVec3::new(1.0, 0.0, 0.0)),
-            Joint {
-                end_site: Some(DVec3::new(1.0, 0.0, 0.0)),
-                ..j("lower", Some(1), DVec3::new(1.0, 0.0, 0.0))
-            },
+            Joint { end_site: Some(DVec3::new(1.0, 0.0, 0.0)), ..j("lower", Some(1), DVec3::new(1.0, 0.0, 0.0)) },
         ])
         .unwrap()
     }
@@ -251,11 +226,7 @@ mod tests {
     fn fk_rotates_children() {
         let s = two_bone();
         let t: Vec<DVec3> = s.joints().iter().map(|j| j.offset).collect();
-        let r = vec![
-            DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2),
-            DQuat::IDENTITY,
-            DQuat::IDENTITY,
-        ];
+        let r = vec![DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2), DQuat::IDENTITY, DQuat::IDENTITY];
         let clip = Clip::new("c", s, 1.0 / 30.0, t, r).unwrap();
         let p = clip.world_points(0);
         assert!((p[1] - DVec3::new(0.0, 1.0, 0.0)).length() < 1e-12);
@@ -268,21 +239,12 @@ mod tests {
         let s = two_bone();
         let t = vec![DVec3::ZERO; 4];
         let r = vec![DQuat::IDENTITY; 4];
-        assert!(matches!(
-            Clip::new("c", s.clone(), 0.1, t, r),
-            Err(ClipError::Shape { .. })
-        ));
+        assert!(matches!(Clip::new("c", s.clone(), 0.1, t, r), Err(ClipError::Shape { .. })));
         let t = vec![DVec3::ZERO; 3];
         let r = vec![DQuat::IDENTITY; 3];
-        assert!(matches!(
-            Clip::new("c", s.clone(), 0.0, t.clone(), r.clone()),
-            Err(ClipError::FrameTime(_))
-        ));
+        assert!(matches!(Clip::new("c", s.clone(), 0.0, t.clone(), r.clone()), Err(ClipError::FrameTime(_))));
         let mut bad = t.clone();
         bad[2].x = f64::NAN;
-        assert!(matches!(
-            Clip::new("c", s, 0.1, bad, r),
-            Err(ClipError::NonFinite { frame: 0, .. })
-        ));
+        assert!(matches!(Clip::new("c", s, 0.1, bad, r), Err(ClipError::NonFinite { frame: 0, .. })));
     }
 }

@@ -25,13 +25,9 @@ pub fn encode<T: Serialize>(value: &T) -> Vec<u8> {
 /// Decodes a value from exactly these bytes (trailing bytes are an error).
 pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
     let config = bincode::config::standard().with_limit::<{ 1 << 40 }>();
-    let (value, used) =
-        bincode::serde::decode_from_slice(bytes, config).map_err(|e| CodecError(e.to_string()))?;
+    let (value, used) = bincode::serde::decode_from_slice(bytes, config).map_err(|e| CodecError(e.to_string()))?;
     if used != bytes.len() {
-        return Err(CodecError(format!(
-            "{} bytes left over after the payload",
-            bytes.len() - used
-        )));
+        return Err(CodecError(format!("{} bytes left over after the payload", bytes.len() - used)));
     }
     Ok(value)
 }
@@ -49,11 +45,7 @@ mod tests {
 
     #[test]
     fn round_trip_and_damage() {
-        let s = Sample {
-            a: 7,
-            b: vec![1.5, -2.0],
-            c: "x".into(),
-        };
+        let s = Sample { a: 7, b: vec![1.5, -2.0], c: "x".into() };
         let bytes = encode(&s);
         assert_eq!(decode::<Sample>(&bytes).unwrap(), s);
         assert!(decode::<Sample>(&bytes[..bytes.len() - 1]).is_err());

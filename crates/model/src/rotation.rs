@@ -78,15 +78,9 @@ pub struct EulerOrder {
 
 impl EulerOrder {
     /// The most common BVH order.
-    pub const ZXY: EulerOrder = EulerOrder {
-        axes: [Axis::Z, Axis::X, Axis::Y],
-        len: 3,
-    };
+    pub const ZXY: EulerOrder = EulerOrder { axes: [Axis::Z, Axis::X, Axis::Y], len: 3 };
     /// Also common (CMU's cgspeed conversion).
-    pub const ZYX: EulerOrder = EulerOrder {
-        axes: [Axis::Z, Axis::Y, Axis::X],
-        len: 3,
-    };
+    pub const ZYX: EulerOrder = EulerOrder { axes: [Axis::Z, Axis::Y, Axis::X], len: 3 };
 
     /// An order from a list of distinct axes (0 to 3 of them); `None` if an axis repeats.
     pub fn new(axes: &[Axis]) -> Option<EulerOrder> {
@@ -100,10 +94,7 @@ impl EulerOrder {
         }
         let mut full = [Axis::X; 3];
         full[..axes.len()].copy_from_slice(axes);
-        Some(EulerOrder {
-            axes: full,
-            len: axes.len() as u8,
-        })
+        Some(EulerOrder { axes: full, len: axes.len() as u8 })
     }
 
     /// Parses letters such as `"ZXY"` (case-insensitive).
@@ -300,10 +291,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn all_orders() -> Vec<EulerOrder> {
-        ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
-            .iter()
-            .map(|s| EulerOrder::parse(s).unwrap())
-            .collect()
+        ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"].iter().map(|s| EulerOrder::parse(s).unwrap()).collect()
     }
 
     fn same_rotation(a: DQuat, b: DQuat) -> bool {
@@ -313,8 +301,7 @@ mod tests {
     #[test]
     fn zxy_is_rz_rx_ry() {
         let q = euler_to_quat(EulerOrder::ZXY, [0.1, 0.2, 0.3]);
-        let m =
-            DMat3::from_rotation_z(0.1) * DMat3::from_rotation_x(0.2) * DMat3::from_rotation_y(0.3);
+        let m = DMat3::from_rotation_z(0.1) * DMat3::from_rotation_x(0.2) * DMat3::from_rotation_y(0.3);
         assert!(same_rotation(q, DQuat::from_mat3(&m)));
     }
 
@@ -331,11 +318,7 @@ mod tests {
             for b in [PI / 2.0, -PI / 2.0] {
                 let q = euler_to_quat(order, [0.7, b, -0.4]);
                 let e = quat_to_euler(order, q);
-                assert!(
-                    same_rotation(q, euler_to_quat(order, e)),
-                    "{}",
-                    order.letters()
-                );
+                assert!(same_rotation(q, euler_to_quat(order, e)), "{}", order.letters());
             }
         }
     }
@@ -348,10 +331,7 @@ mod tests {
         assert!((e[0] - 1.3).abs() < 1e-12 && e[1].abs() < 1e-12 && e[2] == 0.0);
         let order = EulerOrder::parse("XZ").unwrap();
         let q = euler_to_quat(order, [0.4, -2.0, 0.0]);
-        assert!(same_rotation(
-            q,
-            euler_to_quat(order, quat_to_euler(order, q))
-        ));
+        assert!(same_rotation(q, euler_to_quat(order, quat_to_euler(order, q))));
     }
 
     #[test]

@@ -78,9 +78,7 @@ impl Joint {
 
     /// True if the joint has any position channel.
     pub fn has_position_channels(&self) -> bool {
-        self.channels
-            .iter()
-            .any(|c| matches!(c, Channel::Position(_)))
+        self.channels.iter().any(|c| matches!(c, Channel::Position(_)))
     }
 }
 
@@ -186,11 +184,38 @@ impl Skeleton {
 
     /// The children of joint `i`.
     pub fn children(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        self.joints
-            .iter()
-            .enumerate()
-            .filter(move |(_, j)| j.parent == Some(i))
-            .map(|(k, _)| k)
+        self.joints.iter().enumerate().filter(move |(_, j)| j.parent == Some(i)).map(|(k, _)| k)
+    }
+
+    /// The hips (pelvis): the walk from the root through single children to the first
+    /// joint with two or more children. For CMU skeletons this is the root itself; for
+    /// Bandai Namco's it is `Hips` below the static `joint_Root`. Joints above it carry no
+    /// body and may not move with it. A skeleton that never branches (a single chain) has
+    /// the root as its hips.
+    pub fn hips(&self) -> usize {
+        let mut j = 0;
+        loop {
+            let mut kids = self.children(j);
+            match (kids.next(), kids.next()) {
+                (Some(k), None) => j = k,
+                (Some(_), Some(_)) => return j,
+                (None, _) => return 0,
+            }
+        }
+    }
+
+    /// True if joint `j` is `ancestor` or lies below it.
+    pub fn is_in_subtree(&self, j: usize, ancestor: usize) -> bool {
+        let mut k = j;
+        loop {
+            if k == ancestor {
+                return true;
+            }
+            match self.joints[k].parent {
+                Some(p) => k = p,
+                None => return false,
+            }
+        }
     }
 
     /// The same skeleton with every offset multiplied by `s` (a change of units).
@@ -198,11 +223,7 @@ impl Skeleton {
         let joints = self
             .joints
             .iter()
-            .map(|j| Joint {
-                offset: j.offset * s,
-                end_site: j.end_site.map(|e| e * s),
-                ..j.clone()
-            })
+            .map(|j| Joint { offset: j.offset * s, end_site: j.end_site.map(|e| e * s), ..j.clone() })
             .collect();
         Skeleton { joints }
     }
@@ -215,12 +236,8 @@ impl Skeleton {
             let p = j.parent.map_or(DVec3::ZERO, |p| world[p]) + j.offset;
             world.push(p);
         }
-        let ends: Vec<DVec3> = self
-            .joints
-            .iter()
-            .enumerate()
-            .filter_map(|(i, j)| j.end_site.map(|e| world[i] + e))
-            .collect();
+        let ends: Vec<DVec3> =
+            self.joints.iter().enumerate().filter_map(|(i, j)| j.end_site.map(|e| world[i] + e)).collect();
         world.extend(ends);
         world
     }
@@ -243,15 +260,10 @@ impl Skeleton {
     pub fn hierarchy_difference(&self, other: &Skeleton) -> Option<String> {
         for (i, (a, b)) in self.joints.iter().zip(&other.joints).enumerate() {
             if a.name != b.name {
-                return Some(format!(
-                    "joint {i} is {:?} in one and {:?} in the other",
-                    a.name, b.name
-                ));
+                return Some(format!("joint {i} is {:?} in one and {:?} in the other", a.name, b.name));
             }
             if a.parent != b.parent {
-                let pn = |s: &Skeleton, p: Option<usize>| {
-                    p.map_or("(none)".to_string(), |p| s.joints[p].name.clone())
-                };
+                let pn = |s: &Skeleton, p: Option<usize>| p.map_or("(none)".to_string(), |p| s.joints[p].name.clone());
                 return Some(format!(
                     "joint {:?} has parent {:?} in one and {:?} in the other",
                     a.name,
@@ -261,11 +273,7 @@ impl Skeleton {
             }
         }
         if self.len() != other.len() {
-            return Some(format!(
-                "one has {} joints, the other {}",
-                self.len(),
-                other.len()
-            ));
+            return Some(format!("one has {} joints, the other {}", self.len(), other.len()));
         }
         None
     }
@@ -289,43 +297,25 @@ mod tests {
     fn validates() {
         assert_eq!(Skeleton::new(vec![]), Err(SkeletonError::Empty));
         let bad_parent = vec![joint("a", None, 0.0), joint("b", Some(1), 1.0)];
-        assert!(matches!(
-            Skeleton::new(bad_parent),
-            Err(SkeletonError::ParentOrder(_))
-        ));
+        assert!(matches!(Skeleton::new(bad_parent), Err(SkeletonError::ParentOrder(_))));
         let dup = vec![joint("a", None, 0.0), joint("a", Some(0), 1.0)];
-        assert!(matches!(
-            Skeleton::new(dup),
-            Err(SkeletonError::DuplicateName(_))
-        ));
+        assert!(matches!(Skeleton::new(dup), Err(SkeletonError::DuplicateName(_))));
         let mut rep = joint("a", None, 0.0);
         rep.channels = vec![Channel::Rotation(Axis::Z), Channel::Rotation(Axis::Z)];
-        assert!(matches!(
-            Skeleton::new(vec![rep]),
-            Err(SkeletonError::RepeatedChannel(_))
-        ));
+        assert!(matches!(Skeleton::new(vec![rep]), Err(SkeletonError::RepeatedChannel(_))));
     }
 
     #[test]
     fn height_and_difference() {
         let mut leg = joint("foot", Some(0), -0.9);
         leg.end_site = Some(DVec3::new(0.0, -0.1, 0.0));
-        let s = Skeleton::new(vec![
-            joint("hips", None, 1.0),
-            leg,
-            joint("head", Some(0), 0.7),
-        ])
-        .unwrap();
+        let s = Skeleton::new(vec![joint("hips", None, 1.0), leg, joint("head", Some(0), 0.7)]).unwrap();
         assert!((s.rest_height() - 1.7).abs() < 1e-12);
         assert!((s.scaled(2.0).rest_height() - 3.4).abs() < 1e-12);
-        let t =
-            Skeleton::new(vec![joint("hips", None, 1.0), joint("knee", Some(0), -0.9)]).unwrap();
+        let t = Skeleton::new(vec![joint("hips", None, 1.0), joint("knee", Some(0), -0.9)]).unwrap();
         assert!(s.hierarchy_difference(&t).unwrap().contains("knee"));
         assert!(s.hierarchy_difference(&s.clone()).is_none());
-        assert_eq!(
-            Channel::parse("zRotation"),
-            Some(Channel::Rotation(Axis::Z))
-        );
+        assert_eq!(Channel::parse("zRotation"), Some(Channel::Rotation(Axis::Z)));
         assert_eq!(Channel::parse("Wrotation"), None);
     }
 }

@@ -4,51 +4,67 @@
 //! "0.45 inch" unit (≈ 5.6444 cm). The standing height of a human figure, measured in the
 //! clip's own units, tells which one: we take the candidate unit that brings the height
 //! nearest (in ratio) to a typical adult's 1.7 m. The height itself is the median, over up
-//! to 64 evenly spaced frames, of the longest side of the bounding box of all joint and
-//! end-site positions: for a standing or walking body that is its height, whatever the
-//! rest pose or the up axis.
+//! to 64 evenly spaced frames, of the longest side of the bounding box of the body's joint
+//! and end-site positions (the hips and everything below them: a static `joint_Root` left
+//! at the origin while the body walks away is not part of the body): for a standing or
+//! walking body that is its height, whatever the rest pose or the up axis.
 
 use crate::clip::Clip;
+use glam::DVec3;
 
 /// Candidate units, as (metres per unit, name).
-pub const UNITS: &[(f64, &str)] = &[
-    (1.0, "m"),
-    (0.01, "cm"),
-    (0.001, "mm"),
-    (0.0254, "in"),
-    (0.3048, "ft"),
-    (0.056444, "cmu"),
-];
+pub const UNITS: &[(f64, &str)] =
+    &[(1.0, "m"), (0.01, "cm"), (0.001, "mm"), (0.0254, "in"), (0.3048, "ft"), (0.056444, "cmu")];
 
 /// The height taken as typical when choosing a unit, in metres.
 pub const TYPICAL_HEIGHT_M: f64 = 1.7;
 
 /// The figure's standing height in the clip's own units (see the module docs).
 pub fn standing_height(clip: &Clip) -> f64 {
+    body_extent(clip).max_element()
+}
+
+/// The extent of the body along x, y and z in the clip's own units: per axis, the median
+/// over up to 64 evenly spaced frames of the bounding box of the hips and every joint and
+/// end site below them.
+pub fn body_extent(clip: &Clip) -> DVec3 {
     let n = clip.frames();
     if n == 0 {
-        return clip.skeleton.rest_height();
+        return DVec3::splat(clip.skeleton.rest_height());
     }
+    let sk = &clip.skeleton;
+    let hips = sk.hips();
+    // world_points lists the joints, then the end sites in joint order.
+    let body: Vec<bool> = (0..sk.len())
+        .map(|j| sk.is_in_subtree(j, hips))
+        .chain(
+            sk.joints()
+                .iter()
+                .enumerate()
+                .filter(|(_, j)| j.end_site.is_some())
+                .map(|(i, _)| sk.is_in_subtree(i, hips)),
+        )
+        .collect();
     let samples = n.min(64);
-    let mut heights: Vec<f64> = (0..samples)
+    let extents: Vec<DVec3> = (0..samples)
         .map(|k| {
-            let f = if samples > 1 {
-                k * (n - 1) / (samples - 1)
-            } else {
-                0
-            };
+            let f = if samples > 1 { k * (n - 1) / (samples - 1) } else { 0 };
             let pts = clip.world_points(f);
-            let mut lo = pts[0];
-            let mut hi = pts[0];
-            for p in &pts {
+            let mut lo = DVec3::splat(f64::INFINITY);
+            let mut hi = DVec3::splat(f64::NEG_INFINITY);
+            for (p, _) in pts.iter().zip(&body).filter(|(_, b)| **b) {
                 lo = lo.min(*p);
                 hi = hi.max(*p);
             }
-            (hi - lo).max_element()
+            hi - lo
         })
         .collect();
-    heights.sort_by(f64::total_cmp);
-    heights[heights.len() / 2]
+    let median = |axis: usize| {
+        let mut v: Vec<f64> = extents.iter().map(|e| e[axis]).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    DVec3::new(median(0), median(1), median(2))
 }
 
 /// The unit (metres per unit, name) that makes `height` nearest to [`TYPICAL_HEIGHT_M`].

@@ -8,15 +8,7 @@ use mps_model::route::Route;
 /// Runs `mps eval`.
 pub fn run(a: &EvalArgs, out: &Output) -> Result<()> {
     let route = a.route.as_deref().map(Route::parse).transpose().map_err(|e| bad(format!("--route: {e}")))?;
-    let feet = match &a.feet {
-        None => None,
-        Some(s) => match s.split_once(',') {
-            Some((l, r)) if !l.trim().is_empty() && !r.trim().is_empty() => {
-                Some((l.trim().to_string(), r.trim().to_string()))
-            }
-            _ => return Err(bad(format!("--feet: expected LEFT,RIGHT joint names, got {s:?}"))),
-        },
-    };
+    let feet = a.feet.as_deref().map(crate::args::parse_feet).transpose().map_err(bad)?;
     let clip = mps_io::read_clip(&a.motion).map_err(bad)?;
     let cfg = mps_eval::EvalConfig {
         scale: match a.scale {
@@ -26,8 +18,8 @@ pub fn run(a: &EvalArgs, out: &Output) -> Result<()> {
         feet,
         ..Default::default()
     };
-    let report = mps_eval::evaluate(&clip, route.as_ref(), &cfg)
-        .map_err(|e| bad(format!("{}: {e}", a.motion.display())))?;
+    let report =
+        mps_eval::evaluate(&clip, route.as_ref(), &cfg).map_err(|e| bad(format!("{}: {e}", a.motion.display())))?;
     let json = serde_json::to_value(&report).map_err(bad)?;
     out.emit(&json, &report.to_table())
 }

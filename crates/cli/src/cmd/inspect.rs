@@ -5,7 +5,8 @@
 use crate::args::InspectArgs;
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
-use mps_model::artifact::{self, MAGIC};
+use mps_model::artifact::{self, ArtifactKind, MAGIC};
+use mps_model::formats::library::LibraryFile;
 use mps_model::units;
 use serde_json::{json, Value};
 
@@ -25,12 +26,49 @@ pub fn run(a: &InspectArgs, out: &Output) -> Result<()> {
 
 fn inspect_artifact(path: &std::path::Path, bytes: &[u8]) -> Result<Value> {
     let h = artifact::decode_header(path, bytes).map_err(bad)?;
-    Ok(json!({
+    let mut v = json!({
         "kind": h.kind.name(),
         "format_version": h.format_version,
         "producer": h.producer,
         "fingerprint": h.fingerprint.to_hex(),
         "payload_bytes": h.payload_len,
+    });
+    let summary = match h.kind {
+        ArtifactKind::Library => library_summary(path)?,
+        _ => json!({}),
+    };
+    if let (Some(obj), Value::Object(more)) = (v.as_object_mut(), summary) {
+        obj.extend(more);
+    }
+    Ok(v)
+}
+
+fn library_summary(path: &std::path::Path) -> Result<Value> {
+    let (_, lib) = LibraryFile::load(path).map_err(bad)?;
+    let per_clip: Vec<Value> = lib
+        .clips
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let prims = lib.primitives.iter().filter(|p| p.clip as usize == i).count();
+            json!({"name": c.name, "frames": c.frames, "primitives": prims, "skipped_frames": c.skipped_frames})
+        })
+        .collect();
+    let frames: u64 = lib.clips.iter().map(|c| c.frames as u64).sum();
+    let n = lib.primitives.len().max(1) as f64;
+    let mean = lib.primitives.iter().map(|p| (p.end - p.start) as f64).sum::<f64>() / n;
+    let sk = lib.reference_skeleton().map_err(bad)?;
+    Ok(json!({
+        "clips": lib.clips.len(),
+        "frames": frames,
+        "fps": lib.fps,
+        "primitives": lib.primitives.len(),
+        "mean_primitive_frames": mean,
+        "joints": sk.len(),
+        "hips": sk.joints()[lib.hips as usize].name,
+        "feet": lib.feet.map(|f| [sk.joints()[f[0] as usize].name.clone(), sk.joints()[f[1] as usize].name.clone()]),
+        "params": lib.params.iter().map(|(k, v)| (k.clone(), Value::String(v.clone()))).collect::<serde_json::Map<_, _>>(),
+        "clip_summaries": per_clip,
     }))
 }
 

@@ -2,6 +2,7 @@
 
 mod convert;
 mod eval;
+mod extract;
 mod inspect;
 
 use crate::args::{Cli, Command};
@@ -13,6 +14,7 @@ pub fn run(cli: Cli) -> Result<()> {
     let out = Output { quiet: cli.quiet, json: cli.json };
     match cli.command {
         Command::Convert(a) => convert::run(&a, &out),
+        Command::Extract(a) => extract::run(&a, &out),
         Command::Eval(a) => eval::run(&a, &out),
         Command::Inspect(a) => inspect::run(&a, &out),
     }

@@ -10,8 +10,10 @@ use json::accessor::{ComponentType, Type};
 use json::validation::Checked;
 use std::path::Path;
 
-/// The most values (elements × components) one accessor may hold, about 1 GB of f64.
-pub(super) const MAX_ACCESSOR_VALUES: u64 = 1 << 27;
+/// The most values (elements × components) one accessor may hold: 16 M, 128 MB as f64
+/// (an hour of 120 fps rotations is 1.7 M). Accessors in a buffer also need the bytes to
+/// be there; this bounds the ones without a buffer view, which are all zeros.
+const MAX_ACCESSOR_VALUES: u64 = 1 << 24;
 
 /// Checks the GLB header before the `gltf` crate reads it: the crate trusts the header's
 /// length field, so a file shorter than its header claims, or a length under 12, must be
@@ -20,12 +22,7 @@ pub(super) fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
     if !bytes.starts_with(b"glTF") {
         return Ok(());
     }
-    let word = |i: usize| {
-        bytes
-            .get(i..i + 4)
-            .and_then(|b| b.try_into().ok())
-            .map(u32::from_le_bytes)
-    };
+    let word = |i: usize| bytes.get(i..i + 4).and_then(|b| b.try_into().ok()).map(u32::from_le_bytes);
     let (Some(version), Some(length)) = (word(4), word(8)) else {
         return Err("truncated GLB: the 12-byte header is cut short".into());
     };
@@ -33,10 +30,7 @@ pub(super) fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
         return Err(format!("GLB version {version}: only glTF 2.0 is read"));
     }
     if (length as usize) < 20 || length as usize > bytes.len() {
-        return Err(format!(
-            "truncated or corrupt GLB: the header says {length} bytes, the file has {}",
-            bytes.len()
-        ));
+        return Err(format!("truncated or corrupt GLB: the header says {length} bytes, the file has {}", bytes.len()));
     }
     Ok(())
 }
@@ -70,17 +64,15 @@ impl<'a> Buffers<'a> {
 
     /// Reads buffer `index` from wherever it lives and checks its length.
     fn load(&mut self, index: usize) -> Result<Vec<u8>, String> {
-        let buffer = self
-            .root
-            .buffers
-            .get(index)
-            .ok_or_else(|| format!("buffer {index} does not exist"))?;
+        let buffer = self.root.buffers.get(index).ok_or_else(|| format!("buffer {index} does not exist"))?;
         let data = match buffer.uri.as_deref() {
-            None => self.blob.take().ok_or_else(|| {
-                format!("buffer {index} is missing: it has no uri and the file has no GLB BIN chunk")
-            })?,
-            Some(uri) if uri.starts_with("data:") => decode_data_uri(uri)
-                .ok_or_else(|| format!("buffer {index} has a data URI that is not base64"))?,
+            None => self
+                .blob
+                .take()
+                .ok_or_else(|| format!("buffer {index} is missing: it has no uri and the file has no GLB BIN chunk"))?,
+            Some(uri) if uri.starts_with("data:") => {
+                decode_data_uri(uri).ok_or_else(|| format!("buffer {index} has a data URI that is not base64"))?
+            }
             Some(uri) => self.load_file(index, uri)?,
         };
         let claimed = buffer.byte_length.0;
@@ -96,34 +88,18 @@ impl<'a> Buffers<'a> {
     /// A buffer in a file named by a relative URI, beside the document.
     fn load_file(&self, index: usize, uri: &str) -> Result<Vec<u8>, String> {
         if uri.contains("://") || uri.starts_with('/') {
-            return Err(format!(
-                "buffer {index} refers to {uri:?}: only relative paths and data URIs are read"
-            ));
+            return Err(format!("buffer {index} refers to {uri:?}: only relative paths and data URIs are read"));
         }
-        let file = self
-            .path
-            .parent()
-            .unwrap_or(Path::new(""))
-            .join(percent_decode(uri));
-        std::fs::read(&file).map_err(|e| {
-            format!("buffer {index} is missing: cannot read {}: {e}", file.display())
-        })
+        let file = self.path.parent().unwrap_or(Path::new("")).join(percent_decode(uri));
+        std::fs::read(&file).map_err(|e| format!("buffer {index} is missing: cannot read {}: {e}", file.display()))
     }
 
     /// The values of accessor `index` as f64, `components` per element, checking that it
     /// has glTF type `kind`. Components are f32, or with `normalized_ints` also the
     /// normalised integer types glTF allows for rotations.
-    pub(super) fn read(
-        &mut self,
-        index: usize,
-        kind: Type,
-        normalized_ints: bool,
-    ) -> Result<Vec<f64>, String> {
+    pub(super) fn read(&mut self, index: usize, kind: Type, normalized_ints: bool) -> Result<Vec<f64>, String> {
         let root = self.root;
-        let acc = root
-            .accessors
-            .get(index)
-            .ok_or_else(|| format!("accessor {index} does not exist"))?;
+        let acc = root.accessors.get(index).ok_or_else(|| format!("accessor {index} does not exist"))?;
         let layout = Layout::of(index, acc, kind, normalized_ints)?;
         let values = match acc.buffer_view {
             // An accessor without a buffer view is all zeros (glTF 2.0 §3.6.2.1).
@@ -147,10 +123,7 @@ impl<'a> Buffers<'a> {
         let (start, stride) = layout.span_in_view(index, view_json)?;
         let buffer = view_json.buffer.value();
         let data = self.get(buffer)?;
-        let view_end = view_json
-            .byte_offset
-            .map_or(0, |o| o.0)
-            .saturating_add(view_json.byte_length.0);
+        let view_end = view_json.byte_offset.map_or(0, |o| o.0).saturating_add(view_json.byte_length.0);
         if view_end > data.len() as u64 {
             return Err(format!(
                 "buffer view {view} is out of range: it ends at byte {view_end} of buffer {buffer}, which holds {}",
@@ -187,17 +160,12 @@ impl Layout {
         if found != kind {
             return Err(format!("accessor {index} is {found:?}, expected {kind:?}"));
         }
-        let component = valid(&acc.component_type)
-            .ok_or_else(|| format!("accessor {index} has an invalid component type"))?
-            .0;
-        let small_int = matches!(
-            component,
-            ComponentType::I8 | ComponentType::U8 | ComponentType::I16 | ComponentType::U16
-        );
+        let component =
+            valid(&acc.component_type).ok_or_else(|| format!("accessor {index} has an invalid component type"))?.0;
+        let small_int =
+            matches!(component, ComponentType::I8 | ComponentType::U8 | ComponentType::I16 | ComponentType::U16);
         if component != ComponentType::F32 && !(ints && acc.normalized && small_int) {
-            return Err(format!(
-                "accessor {index} has {component:?} components, expected 32-bit floats"
-            ));
+            return Err(format!("accessor {index} has {component:?} components, expected 32-bit floats"));
         }
         Ok(Layout {
             count: acc.count.0,
@@ -227,9 +195,7 @@ impl Layout {
         self.values()?;
         let stride = view.byte_stride.map_or(self.element_bytes(), |s| s.0 as u64);
         if stride < self.element_bytes() {
-            return Err(format!(
-                "accessor {index} has a byte stride of {stride}, smaller than its elements"
-            ));
+            return Err(format!("accessor {index} has a byte stride of {stride}, smaller than its elements"));
         }
         let end = match self.count {
             0 => Some(self.byte_offset),
@@ -259,9 +225,7 @@ impl Layout {
         for e in 0..self.count {
             for c in 0..self.components as usize {
                 let at = (start + e * stride) as usize + c * size;
-                let bytes = data
-                    .get(at..at + size)
-                    .ok_or("an accessor runs past the end of its buffer")?;
+                let bytes = data.get(at..at + size).ok_or("an accessor runs past the end of its buffer")?;
                 out.push(self.component_value(bytes));
             }
         }

@@ -32,9 +32,7 @@ pub(super) fn parents(root: &json::Root) -> Result<Vec<Option<usize>>, String> {
             let c = child.value();
             match parent.get(c) {
                 None => return Err(format!("node {i} has a child {c} that does not exist")),
-                Some(Some(p)) => {
-                    return Err(format!("node {c} is a child of both node {p} and node {i}"))
-                }
+                Some(Some(p)) => return Err(format!("node {c} is a child of both node {p} and node {i}")),
                 Some(None) => parent[c] = Some(i),
             }
         }
@@ -76,7 +74,7 @@ fn common_ancestor(parent: &[Option<usize>], nodes: &[usize]) -> Option<usize> {
     common.last().copied()
 }
 
-/// True if node `n` is marked as a BVH end site in its extras.
+/// True if `node` is marked as a BVH end site in its extras.
 pub(super) fn is_end_site(node: &json::Node) -> bool {
     super::read::extras_value(&node.extras)
         .and_then(|v| v.get(EXTRAS_END_SITE).and_then(|b| b.as_bool()))
@@ -84,14 +82,10 @@ pub(super) fn is_end_site(node: &json::Node) -> bool {
 }
 
 /// The skeleton driven by the animated nodes `animated` (see the module docs).
-pub(super) fn find(
-    root: &json::Root,
-    parent: &[Option<usize>],
-    animated: &HashSet<usize>,
-) -> Result<Rig, String> {
+pub(super) fn find(root: &json::Root, parent: &[Option<usize>], animated: &HashSet<usize>) -> Result<Rig, String> {
     let skin = best_skin(root, animated);
     let (top, members) = match skin {
-        Some(joints) => skin_members(parent, &joints)?,
+        Some(joints) => skin_members(root, parent, &joints)?,
         None => tree_members(root, parent, animated)?,
     };
     let (nodes, parents) = depth_first(root, top, &members);
@@ -99,9 +93,7 @@ pub(super) fn find(
         .iter()
         .map(|&n| {
             let children = root.nodes[n].children.iter().flatten();
-            children
-                .map(|c| c.value())
-                .find(|&c| !members.contains(&c) && root.nodes.get(c).is_some_and(is_end_site))
+            children.map(|c| c.value()).find(|&c| !members.contains(&c) && root.nodes.get(c).is_some_and(is_end_site))
         })
         .collect();
     let mut ancestors = chain(parent, top);
@@ -115,7 +107,7 @@ pub(super) fn find(
 fn best_skin(root: &json::Root, animated: &HashSet<usize>) -> Option<Vec<usize>> {
     let mut best: Option<(usize, Vec<usize>)> = None;
     for skin in &root.skins {
-        let joints: Vec<usize> = skin.joints.iter().map(|j| j.value()).collect();
+        let joints: Vec<usize> = skin.joints.iter().map(|j| j.value()).filter(|&j| j < root.nodes.len()).collect();
         let hits = joints.iter().filter(|j| animated.contains(j)).count();
         if hits > 0 && best.as_ref().is_none_or(|(h, _)| hits > *h) {
             best = Some((hits, joints));
@@ -125,12 +117,17 @@ fn best_skin(root: &json::Root, animated: &HashSet<usize>) -> Option<Vec<usize>>
 }
 
 /// A skin's root and joint set: the joints' lowest common ancestor (the top-most joint
-/// when there is one) and every node on the way from it down to a joint.
-fn skin_members(parent: &[Option<usize>], joints: &[usize]) -> Result<(usize, HashSet<usize>), String> {
-    let top = common_ancestor(parent, joints)
-        .ok_or("the skin's joints are not in one node tree")?;
+/// when there is one) and every node on the way from it down to a joint. Joints marked
+/// as end sites (mps makes them skin joints too) stay end sites.
+fn skin_members(
+    root: &json::Root,
+    parent: &[Option<usize>],
+    joints: &[usize],
+) -> Result<(usize, HashSet<usize>), String> {
+    let joints: Vec<usize> = joints.iter().copied().filter(|&j| !root.nodes.get(j).is_some_and(is_end_site)).collect();
+    let top = common_ancestor(parent, &joints).ok_or("the skin's joints are not in one node tree")?;
     let mut members = HashSet::new();
-    for &j in joints {
+    for &j in &joints {
         for n in chain(parent, j) {
             members.insert(n);
             if n == top {

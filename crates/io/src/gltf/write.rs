@@ -85,9 +85,7 @@ pub(super) fn glb(clip: &Clip, m: f64) -> Vec<u8> {
 /// The `asset` object: glTF version, generator, and the source unit in `extras`.
 fn asset(m: f64) -> Value {
     let mut extras = json!({ EXTRAS_METRES_PER_UNIT: m });
-    let known = mps_model::units::UNITS
-        .iter()
-        .find(|(s, _)| ((s - m) / s).abs() < 1e-9);
+    let known = mps_model::units::UNITS.iter().find(|(s, _)| ((s - m) / s).abs() < 1e-9);
     if let Some((_, name)) = known {
         extras[EXTRAS_UNIT] = json!(name);
     }
@@ -128,20 +126,22 @@ fn nodes(skeleton: &Skeleton, m: f64) -> Vec<Value> {
     nodes
 }
 
-/// The skin over the joint nodes. Rest rotations are the identity, so a joint's rest
-/// world transform is a translation by its rest position `p`, and its inverse bind
-/// matrix is the translation by `−p` (column-major, the translation in the last column).
+/// The skin over every node, joints and end sites (so that tools which make bones of
+/// skin joints give each bone a tail to point at). Rest rotations are the identity, so a
+/// node's rest world transform is a translation by its rest position `p`, and its inverse
+/// bind matrix is the translation by `−p` (column-major, the translation in the last
+/// column). Node order is that of [`Skeleton::rest_points`]: joints, then end sites.
 fn skin(skeleton: &Skeleton, m: f64, bin: &mut Bin) -> Value {
     let rest = skeleton.rest_points();
-    let mut matrices = Vec::with_capacity(skeleton.len() * 16);
-    for p in rest.iter().take(skeleton.len()) {
+    let mut matrices = Vec::with_capacity(rest.len() * 16);
+    for p in &rest {
         let t = -*p * m;
         matrices.extend_from_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
         matrices.extend_from_slice(&[t.x as f32, t.y as f32, t.z as f32, 1.0]);
     }
     let ibm = bin.push(&matrices, 16, "MAT4", false);
     json!({
-        "joints": (0..skeleton.len()).collect::<Vec<_>>(),
+        "joints": (0..rest.len()).collect::<Vec<_>>(),
         "skeleton": 0,
         "inverseBindMatrices": ibm,
     })
@@ -149,9 +149,7 @@ fn skin(skeleton: &Skeleton, m: f64, bin: &mut Bin) -> Value {
 
 /// The animation: shared frame times, then one sampler and channel per animated property.
 fn animation(clip: &Clip, m: f64, bin: &mut Bin) -> Value {
-    let times: Vec<f32> = (0..clip.frames())
-        .map(|k| (k as f64 * clip.frame_time_s) as f32)
-        .collect();
+    let times: Vec<f32> = (0..clip.frames()).map(|k| (k as f64 * clip.frame_time_s) as f32).collect();
     let input = bin.push(&times, 1, "SCALAR", true);
     let mut samplers = Vec::new();
     let mut channels = Vec::new();
@@ -182,7 +180,7 @@ fn translations(clip: &Clip, j: usize, m: f64) -> Vec<f32> {
 
 /// Joint `j`'s local rotation in every frame as f32 `x, y, z, w`, normalised, each in
 /// the hemisphere of the one before.
-fn rotations(clip: &Clip, j: usize) -> Vec<f32> {
+pub(super) fn rotations(clip: &Clip, j: usize) -> Vec<f32> {
     let mut out = Vec::with_capacity(clip.frames() * 4);
     let mut prev = DQuat::IDENTITY;
     for f in 0..clip.frames() {

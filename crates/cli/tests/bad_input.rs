@@ -1,0 +1,75 @@
+//! Every malformed fixture gives exit 2, one `error:` line naming the file, and no output.
+
+mod common;
+use common::*;
+
+#[test]
+fn every_malformed_bvh_is_refused_cleanly() {
+    let bad = repo().join("fixtures/bad");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&bad).unwrap().flatten() {
+        let path = entry.path();
+        if path.extension().and_then(|e| e.to_str()) != Some("bvh") {
+            continue;
+        }
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        for out in ["out.bvh", "out.glb"] {
+            let tmp = tempfile::tempdir().unwrap();
+            let o = mps(tmp.path(), &["convert", path.to_str().unwrap(), "-o", out]);
+            assert_bad_input(&o, &name);
+            assert!(files_in(tmp.path()).is_empty(), "{name}: left {:?}", files_in(tmp.path()));
+        }
+        let tmp = tempfile::tempdir().unwrap();
+        assert_bad_input(&mps(tmp.path(), &["eval", path.to_str().unwrap()]), &name);
+        count += 1;
+    }
+    assert!(count >= 25, "only {count} malformed files");
+}
+
+#[test]
+fn text_errors_name_the_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = repo().join("fixtures/bad/too_few_numbers.bvh");
+    let o = mps(tmp.path(), &["convert", f.to_str().unwrap(), "-o", "x.bvh"]);
+    assert_bad_input(&o, "too_few_numbers.bvh:20: frame 2 has 8 numbers, but the hierarchy declares 9 channels");
+}
+
+#[test]
+fn missing_files_and_unknown_formats() {
+    let tmp = tempfile::tempdir().unwrap();
+    assert_bad_input(&mps(tmp.path(), &["convert", "nope.bvh", "-o", "x.bvh"]), "nope.bvh: cannot read");
+    std::fs::write(tmp.path().join("clip.txt"), "x").unwrap();
+    assert_bad_input(&mps(tmp.path(), &["convert", "clip.txt", "-o", "x.bvh"]), "clip.txt: unknown motion format");
+    let good = repo().join("fixtures/bad/../bad/too_few_numbers.bvh");
+    assert_bad_input(
+        &mps(tmp.path(), &["convert", good.to_str().unwrap(), "-o", "x.fbx"]),
+        "x.fbx: unknown output format",
+    );
+    assert_bad_input(&mps(tmp.path(), &["inspect", "nope.mpslib"]), "nope.mpslib: cannot read");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = mps(tmp.path(), &["convert"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = mps(tmp.path(), &["frobnicate"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = mps(tmp.path(), &["--help"]);
+    assert_eq!(o.status.code(), Some(0));
+}
+
+#[test]
+fn damaged_artifacts_are_refused_with_advice() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("x.mpsgraph"), b"definitely not an artifact").unwrap();
+    assert_bad_input(&mps(tmp.path(), &["inspect", "x.mpsgraph"]), "x.mpsgraph: not an mps artifact");
+    let art = mps_model::artifact::encode_artifact(
+        mps_model::artifact::ArtifactKind::Plan,
+        1,
+        &mps_model::fingerprint::Fingerprint::default(),
+        b"payload",
+    );
+    std::fs::write(tmp.path().join("p.mpsplan"), &art[..100]).unwrap();
+    assert_bad_input(&mps(tmp.path(), &["inspect", "p.mpsplan"]), "p.mpsplan: truncated");
+}

@@ -1,0 +1,70 @@
+//! Feet, hips and foot contacts of the library's skeleton.
+
+use mps_model::{Clip, Skeleton};
+
+/// The left and right foot contact points (toe joints, else foot joints): the names given,
+/// or found by name.
+pub fn find_feet(sk: &Skeleton, names: Option<&(String, String)>) -> Result<Option<[usize; 2]>, String> {
+    match names {
+        Some((l, r)) => {
+            let find = |n: &str| sk.find(n).ok_or_else(|| format!("no joint named {n:?} (given with --feet)"));
+            Ok(Some([find(l)?, find(r)?]))
+        }
+        None => {
+            let found = mps_eval::feet::find_feet(sk);
+            Ok(found.left.zip(found.right).map(|(l, r)| [l, r]))
+        }
+    }
+}
+
+/// On the chain from `hips` down to each foot, the first joint at least 2 % of the
+/// skeleton's size away from the hips in the rest pose: the hip joint centres, whose
+/// lateral vector gives the pelvis' facing. `None` if the chains are degenerate.
+pub fn hip_joints(sk: &Skeleton, hips: usize, feet: [usize; 2]) -> Option<[usize; 2]> {
+    let rest = sk.rest_points();
+    let min_dist = 0.02 * sk.rest_height();
+    let pick = |foot: usize| -> Option<usize> {
+        // The chain foot → hips, reversed to run from the hips down.
+        let mut chain = vec![foot];
+        let mut k = foot;
+        while let Some(p) = sk.joints()[k].parent {
+            if p == hips {
+                break;
+            }
+            chain.push(p);
+            k = p;
+        }
+        if sk.joints()[k].parent != Some(hips) {
+            return None;
+        }
+        chain.into_iter().rev().find(|&j| (rest[j] - rest[hips]).length() >= min_dist)
+    };
+    let (l, r) = (pick(feet[0])?, pick(feet[1])?);
+    (l != r).then_some([l, r])
+}
+
+/// Contact height above a foot's ground level, metres (SPEC §5).
+pub const CONTACT_HEIGHT_M: f64 = 0.02;
+
+/// Per frame, whether a foot point is planted, by SPEC §5's rule: its ground level is the
+/// 5th percentile of its height over the clip, and it is in contact while it is less than
+/// [`CONTACT_HEIGHT_M`] above that level in two consecutive frames; a frame is flagged if
+/// it belongs to such a pair.
+pub fn planted(heights_m: &[f64]) -> Vec<bool> {
+    let level = mps_eval::metrics::percentile(heights_m, 5.0) + CONTACT_HEIGHT_M;
+    let low: Vec<bool> = heights_m.iter().map(|h| *h < level).collect();
+    (0..low.len()).map(|f| low[f] && ((f > 0 && low[f - 1]) || low.get(f + 1).copied().unwrap_or(false))).collect()
+}
+
+/// Per frame, the contact bits of both feet of a canonical (metres, y up) clip.
+pub fn contact_flags(clip: &Clip, feet: [usize; 2]) -> Vec<u8> {
+    use mps_model::formats::library::{CONTACT_LEFT, CONTACT_RIGHT};
+    let heights: Vec<[f64; 2]> = (0..clip.frames())
+        .map(|f| {
+            let xf = clip.world_transforms(f);
+            [xf[feet[0]].1.y, xf[feet[1]].1.y]
+        })
+        .collect();
+    let [l, r] = [0, 1].map(|s| planted(&heights.iter().map(|h| h[s]).collect::<Vec<_>>()));
+    l.iter().zip(&r).map(|(a, b)| (u8::from(*a) * CONTACT_LEFT) | (u8::from(*b) * CONTACT_RIGHT)).collect()
+}

@@ -1,0 +1,236 @@
+//! Sampling the route shapes into the dense arc-length parametrised polyline.
+
+use super::{DVec2, Route, RouteError, FILLET_RADIUS_M, FILLET_SHARE, MAX_VERTICES, SAGITTA_M};
+use crate::rotation::wrap_angle;
+use std::f64::consts::{PI, TAU};
+
+/// Largest heading change across one stored piece of an arc, whatever its radius.
+const MAX_STEP_RAD: f64 = PI / 32.0;
+/// Points closer than this are the same point.
+pub(super) const SAME_POINT_M: f64 = 1e-9;
+/// A corner turning by more than π minus this is a reversal and is left sharp.
+const REVERSAL_RAD: f64 = 1e-6;
+
+/// A route shape with its numbers checked by the parser.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Shape {
+    /// From (0, 0) to (0, length).
+    Line { length_m: f64 },
+    /// p(θ) = (R − R cos θ, R sin θ), mirrored in x when clockwise.
+    Circle { radius_m: f64, turns: f64, ccw: bool },
+    /// p(u) = (A sin(2πu/W), u) for u in [0, L].
+    Sine { amplitude_m: f64, wavelength_m: f64, length_m: f64 },
+    /// Distinct consecutive points, at least two.
+    Polyline { points: Vec<DVec2> },
+}
+
+impl Shape {
+    /// The canonical spec text (see [`Route::spec`]).
+    pub(super) fn canonical(&self) -> String {
+        match self {
+            Shape::Line { length_m } => format!("line:length={}", num(*length_m)),
+            Shape::Circle { radius_m, turns, ccw } => format!(
+                "circle:radius={},turns={},direction={}",
+                num(*radius_m),
+                num(*turns),
+                if *ccw { "ccw" } else { "cw" }
+            ),
+            Shape::Sine { amplitude_m, wavelength_m, length_m } => format!(
+                "sine:amplitude={},wavelength={},length={}",
+                num(*amplitude_m),
+                num(*wavelength_m),
+                num(*length_m)
+            ),
+            Shape::Polyline { points } => {
+                let pts: Vec<String> = points.iter().map(|p| format!("{},{}", num(p.x), num(p.y))).collect();
+                format!("polyline:{}", pts.join(";"))
+            }
+        }
+    }
+
+    /// Samples the shape into a route.
+    pub(super) fn build(&self) -> Result<Route, RouteError> {
+        let mut path = PathBuilder::new();
+        match self {
+            Shape::Line { length_m } => {
+                path.start(DVec2::ZERO, 0.0);
+                path.line_to(DVec2::new(0.0, *length_m));
+            }
+            Shape::Circle { radius_m, turns, ccw } => {
+                let sweep = TAU * turns * if *ccw { 1.0 } else { -1.0 };
+                check_vertices("circle", arc_steps(sweep, *radius_m))?;
+                path.start(DVec2::ZERO, 0.0);
+                path.arc(sweep, *radius_m);
+            }
+            Shape::Sine { amplitude_m, wavelength_m, length_m } => {
+                sample_sine(&mut path, *amplitude_m, *wavelength_m, *length_m)?
+            }
+            Shape::Polyline { points } => fillet_polyline(&mut path, points)?,
+        }
+        if path.arc_m.len() < 2 || path.length_m() <= 0.0 {
+            return Err(RouteError::Invalid("a route needs a length > 0".into()));
+        }
+        Ok(Route::from_vertices(self.canonical(), path.points, path.arc_m, path.heading_rad))
+    }
+}
+
+/// A number as the canonical text writes it: Rust's shortest round-trip decimal, with
+/// −0 written as 0.
+fn num(x: f64) -> String {
+    format!("{}", if x == 0.0 { 0.0 } else { x })
+}
+
+fn check_vertices(shape: &str, n: f64) -> Result<(), RouteError> {
+    if n > MAX_VERTICES as f64 {
+        return Err(RouteError::Invalid(format!(
+            "{shape} route is too long or too finely curved: it needs {n:.0} samples to \
+             stay within 0.1 mm of the curve, the limit is {MAX_VERTICES}"
+        )));
+    }
+    Ok(())
+}
+
+/// The angular step for an arc of radius `r`: the largest whose chord stays within
+/// [`SAGITTA_M`] of the arc (sagitta r·(1 − cos(δ/2))), at most [`MAX_STEP_RAD`], and
+/// dividing a whole turn evenly, so that the laps of a multi-turn circle share vertices.
+fn arc_step_rad(radius_m: f64) -> f64 {
+    let by_sagitta = 2.0 * (1.0 - SAGITTA_M / radius_m).max(-1.0).acos();
+    let step = by_sagitta.min(MAX_STEP_RAD);
+    TAU / (TAU / step).ceil()
+}
+
+fn arc_steps(sweep_rad: f64, radius_m: f64) -> f64 {
+    (sweep_rad.abs() / arc_step_rad(radius_m)).ceil()
+}
+
+/// Vertices under construction: position, arc length and unwrapped heading.
+struct PathBuilder {
+    points: Vec<DVec2>,
+    arc_m: Vec<f64>,
+    heading_rad: Vec<f64>,
+}
+
+impl PathBuilder {
+    fn new() -> PathBuilder {
+        PathBuilder { points: Vec::new(), arc_m: Vec::new(), heading_rad: Vec::new() }
+    }
+
+    fn start(&mut self, p: DVec2, heading_rad: f64) {
+        self.push(p, 0.0, heading_rad);
+    }
+
+    fn push(&mut self, p: DVec2, arc_m: f64, heading_rad: f64) {
+        self.points.push(p);
+        self.arc_m.push(arc_m);
+        self.heading_rad.push(heading_rad);
+    }
+
+    fn last(&self) -> (DVec2, f64, f64) {
+        let i = self.points.len() - 1;
+        (self.points[i], self.arc_m[i], self.heading_rad[i])
+    }
+
+    fn length_m(&self) -> f64 {
+        self.arc_m.last().copied().unwrap_or(0.0)
+    }
+
+    /// A straight piece to `p`. Its heading is unwrapped next to the current one; if it
+    /// differs (a sharp corner: only at reversals), the current vertex is repeated with
+    /// the new heading, making a zero-length piece the lookups step over.
+    fn line_to(&mut self, p: DVec2) {
+        let (q, s, h) = self.last();
+        let d = p - q;
+        let len = d.length();
+        if len <= SAME_POINT_M {
+            return;
+        }
+        let h_line = h + wrap_angle(d.x.atan2(d.y) - h);
+        if (h_line - h).abs() > 1e-9 {
+            self.push(q, s, h_line);
+        }
+        self.push(p, s + len, h_line);
+    }
+
+    /// A circular arc from the current point and heading, turning by `sweep_rad`
+    /// (positive: left) on radius `radius_m`.
+    ///
+    /// With curvature κ = ±1/r and the left normal N(h) = (cos h, −sin h) (the tangent
+    /// (sin h, cos h) turned a quarter towards +x), the centre is c = a + N(h₀)/κ and the
+    /// point at heading h is c − N(h)/κ; the arc length grows by r·|Δh|.
+    fn arc(&mut self, sweep_rad: f64, radius_m: f64) {
+        let (a, s0, h0) = self.last();
+        let sign = sweep_rad.signum();
+        let inv_k = sign * radius_m;
+        let normal = |h: f64| DVec2::new(h.cos(), -h.sin());
+        let centre = a + normal(h0) * inv_k;
+        let step = arc_step_rad(radius_m);
+        // The 1e-9 keeps a last piece of rounding-error length from being made.
+        let n = (sweep_rad.abs() / step - 1e-9).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            let turned = if k == n { sweep_rad.abs() } else { k as f64 * step };
+            let h = h0 + sign * turned;
+            self.push(centre - normal(h) * inv_k, s0 + radius_m * turned, h);
+        }
+    }
+}
+
+/// Samples p(u) = (A sin(ku), u), k = 2π/W, at even steps of u.
+///
+/// Curvature is at most κ = |A|k², so a chord of length c strays κc²/8 from the curve:
+/// c ≤ √(8·SAGITTA/κ), also at most W/16 so every wave keeps its shape. Since
+/// ds/du = √(1 + (Ak cos ku)²) ≤ √(1 + (Ak)²), the u-step is c over that bound. Each
+/// piece's arc length is ∫√(1 + x'(u)²) du by Simpson's rule on four sub-intervals;
+/// the heading is atan2(x'(u), 1).
+fn sample_sine(path: &mut PathBuilder, amplitude_m: f64, wavelength_m: f64, length_m: f64) -> Result<(), RouteError> {
+    let k = TAU / wavelength_m;
+    let slope = |u: f64| amplitude_m * k * (k * u).cos();
+    let speed = |u: f64| (1.0 + slope(u).powi(2)).sqrt();
+    let kappa_max = amplitude_m.abs() * k * k;
+    let chord =
+        if kappa_max > 0.0 { (8.0 * SAGITTA_M / kappa_max).sqrt() } else { f64::INFINITY }.min(wavelength_m / 16.0);
+    let du_max = chord / (1.0 + (amplitude_m * k).powi(2)).sqrt();
+    let n_f = (length_m / du_max).ceil().max(1.0);
+    check_vertices("sine", n_f)?;
+    let n = n_f as usize;
+    let du = length_m / n as f64;
+    let point = |u: f64| DVec2::new(amplitude_m * (k * u).sin(), u);
+    path.start(point(0.0), slope(0.0).atan());
+    let mut s = 0.0;
+    for i in 1..=n {
+        let (u0, u1) = ((i - 1) as f64 * du, if i == n { length_m } else { i as f64 * du });
+        let h = (u1 - u0) / 4.0;
+        let f = |j: f64| speed(u0 + j * h);
+        s += h / 3.0 * (f(0.0) + 4.0 * f(1.0) + 2.0 * f(2.0) + 4.0 * f(3.0) + f(4.0));
+        path.push(point(u1), s, slope(u1).atan());
+    }
+    Ok(())
+}
+
+/// Straight segments through `points`, each interior corner rounded by a fillet.
+///
+/// At a corner turning by φ (|φ| < π), a fillet of radius r touches both segments at
+/// the tangent length t = r·tan(|φ|/2) from the corner. r is [`FILLET_RADIUS_M`] unless
+/// t would exceed [`FILLET_SHARE`] of the shorter adjacent segment, in which case r is
+/// reduced to make t exactly that share. Reversals (|φ| ≈ π) and straight-through
+/// vertices get no fillet.
+fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), RouteError> {
+    check_vertices("polyline", points.len() as f64 * (PI / MAX_STEP_RAD + 3.0))?;
+    let dir = |i: usize| (points[i + 1] - points[i]).normalize();
+    let yaw = |d: DVec2| d.x.atan2(d.y);
+    path.start(points[0], yaw(dir(0)));
+    for i in 1..points.len() - 1 {
+        let (d_in, d_out) = (dir(i - 1), dir(i));
+        let turn = wrap_angle(yaw(d_out) - yaw(d_in));
+        let shorter = points[i].distance(points[i - 1]).min(points[i].distance(points[i + 1]));
+        let tan_half = (turn.abs() / 2.0).tan();
+        let tangent_m = (FILLET_RADIUS_M * tan_half).min(FILLET_SHARE * shorter);
+        if turn.abs() > PI - REVERSAL_RAD || tangent_m <= SAME_POINT_M {
+            path.line_to(points[i]);
+            continue;
+        }
+        path.line_to(points[i] - d_in * tangent_m);
+        path.arc(turn, tangent_m / tan_half);
+    }
+    path.line_to(points[points.len() - 1]);
+    Ok(())
+}
