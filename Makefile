@@ -10,7 +10,7 @@ WALKGEN := target/release/walkgen
 OUT     ?= out
 FIXTURE_LIB := fixtures/walks
 
-.PHONY: all build test check fmt clippy demo validate-gltf clean
+.PHONY: all build test test-lapack check fmt clippy demo validate-gltf fixtures clean
 
 all: build
 
@@ -30,6 +30,11 @@ check:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 	$(CARGO) test --workspace
+
+# The LAPACK SVD backend (needs the system OpenBLAS: apt-get install libopenblas-dev).
+test-lapack:
+	$(CARGO) clippy -p mps-extract --features lapack --all-targets -- -D warnings
+	OPENBLAS_NUM_THREADS=1 $(CARGO) test -p mps-extract --features lapack
 
 $(MPS) $(WALKGEN): build
 

@@ -24,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Cut clips into motion primitives (paper §3.1) and write a primitive library.
     Extract(ExtractArgs),
+    /// Build the motion graph over a library's primitives (paper §3.2).
+    Graph(crate::cmd::graph::GraphArgs),
     /// Re-export one clip in another format (BVH ↔ GLB), same skeleton and frames.
     Convert(ConvertArgs),
     /// Measure a motion's quality: speed, route fit, foot skating, jumps (SPEC §5).
@@ -104,7 +106,7 @@ pub struct ExtractArgs {
     #[arg(long, default_value = "auto", value_parser = ["auto", "y", "z"])]
     pub up: String,
     /// Frame rate of the library; clips are resampled (slerp) to it.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = mps_extract::Config::default().canon.fps)]
     pub fps: f64,
     /// Drop this many leading frames of every clip (default: detect a synthetic T-pose frame).
     #[arg(long)]
@@ -116,10 +118,10 @@ pub struct ExtractArgs {
     #[arg(long, default_value_t = 0.9)]
     pub variance: f64,
     /// Shortest primitive in frames at the library's rate (paper's T_min).
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = mps_extract::Config::default().t_min)]
     pub tmin: usize,
     /// Fitting-error threshold, relative to each clip's RMS pose-component norm.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = mps_extract::Config::default().threshold)]
     pub threshold: f64,
     /// SVD backend: nalgebra (pure Rust) or lapack (needs a build with --features lapack).
     #[arg(long, default_value = "nalgebra", value_parser = ["nalgebra", "lapack"])]

@@ -54,7 +54,7 @@ impl Default for Config {
             canon: CanonConfig::default(),
             components: Components::Variance(0.9),
             t_min: 6,
-            threshold: 0.1,
+            threshold: 0.15,
             backend: Backend::Nalgebra,
             feet: None,
         }

@@ -3,6 +3,7 @@
 mod convert;
 mod eval;
 mod extract;
+pub mod graph;
 mod inspect;
 
 use crate::args::{Cli, Command};
@@ -15,6 +16,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Convert(a) => convert::run(&a, &out),
         Command::Extract(a) => extract::run(&a, &out),
+        Command::Graph(a) => graph::run(&a, &out),
         Command::Eval(a) => eval::run(&a, &out),
         Command::Inspect(a) => inspect::run(&a, &out),
     }

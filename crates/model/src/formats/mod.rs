@@ -6,5 +6,6 @@
 //! cannot honour (`skip_serializing_if`, `flatten`, `untagged`, internal tagging) appears
 //! here.
 
+pub mod graph;
 pub mod library;
 pub mod skeleton;

@@ -1,0 +1,156 @@
+//! The motion graph (`.mpsgraph`), written by `mps graph`, read by `mps plan` and
+//! `mps assemble`.
+//!
+//! Self-contained (SPEC §2): besides the vertices (primitives) and weighted edges it
+//! carries every canonical clip's frames and per-frame data, the skeleton and the feet, so
+//! planning and assembling never need the library. Edges are stored as compressed sparse
+//! rows: the successors of vertex `i` are `targets[offsets[i]..offsets[i + 1]]`, sorted by
+//! target index, with the matching `weights` (the paper's P(MP_j | MP_i), each row summing
+//! to 1).
+
+use super::library::ClipFile;
+use super::skeleton::SkeletonFile;
+use crate::artifact::{self, ArtifactError, ArtifactKind, Header};
+use crate::fingerprint::Fingerprint;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The graph format version this build reads and writes.
+pub const VERSION: u32 = 1;
+
+/// "No natural successor" in [`GraphFile::natural`].
+pub const NO_VERTEX: u32 = u32::MAX;
+
+/// The whole graph.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GraphFile {
+    /// Fingerprint of the library it was built from.
+    pub library_fingerprint: [u8; 32],
+    /// The reference skeleton (metres).
+    pub skeleton: SkeletonFile,
+    /// Frames per second of every clip.
+    pub fps: f64,
+    /// The hips joint.
+    pub hips: u32,
+    /// Left and right hip joints defining the facing, if known.
+    pub hip_joints: Option<[u32; 2]>,
+    /// Left and right foot contact points, if known.
+    pub feet: Option<[u32; 2]>,
+    /// The graph-build parameters, as (name, value) text.
+    pub params: Vec<(String, String)>,
+    /// The canonical clips (the library's, unchanged), for frames and per-frame data.
+    pub clips: Vec<ClipFile>,
+    /// The vertices: primitives that survived pruning.
+    pub vertices: Vec<VertexFile>,
+    /// Row starts into `targets`/`weights`; `vertices.len() + 1` entries.
+    pub offsets: Vec<u32>,
+    /// Successor vertex of each edge.
+    pub targets: Vec<u32>,
+    /// P(target | source) of each edge; each row sums to 1.
+    pub weights: Vec<f32>,
+    /// Each vertex's natural successor (the next primitive of its clip), or [`NO_VERTEX`].
+    pub natural: Vec<u32>,
+    /// What pruning removed.
+    pub pruning: PruningFile,
+}
+
+/// One vertex: a primitive, frames `start..end` of clip `clip`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VertexFile {
+    /// Index into [`GraphFile::clips`].
+    pub clip: u32,
+    /// First frame.
+    pub start: u32,
+    /// One past the last frame.
+    pub end: u32,
+    /// Index of the primitive in the library.
+    pub primitive: u32,
+}
+
+/// What pruning removed.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PruningFile {
+    /// Primitives in the library.
+    pub primitives_before: u32,
+    /// Per clip (name), the number of its primitives dropped, for clips that lost any.
+    pub dropped_by_clip: Vec<(String, u32)>,
+}
+
+impl GraphFile {
+    /// Reads and checks a graph file.
+    pub fn load(path: &Path) -> Result<(Header, GraphFile), ArtifactError> {
+        let (h, g): (Header, GraphFile) = artifact::load(path, ArtifactKind::Graph, VERSION)?;
+        g.validate().map_err(|reason| ArtifactError::Invalid {
+            path: path.to_path_buf(),
+            kind: ArtifactKind::Graph,
+            reason,
+        })?;
+        Ok((h, g))
+    }
+
+    /// Writes the graph atomically.
+    pub fn save(&self, path: &Path, fingerprint: &Fingerprint) -> std::io::Result<()> {
+        artifact::save(path, ArtifactKind::Graph, VERSION, fingerprint, self)
+    }
+
+    /// The successors of vertex `i` and their weights.
+    pub fn successors(&self, i: usize) -> (&[u32], &[f32]) {
+        let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+        (&self.targets[a..b], &self.weights[a..b])
+    }
+
+    /// Checks every index and length, so consumers may index without checks.
+    pub fn validate(&self) -> Result<(), String> {
+        let sk = self.skeleton.to_skeleton().map_err(|e| e.to_string())?;
+        let nj = sk.len();
+        if !(self.fps.is_finite() && self.fps > 0.0) {
+            return Err(format!("frame rate {} is not positive", self.fps));
+        }
+        if self.hips as usize >= nj {
+            return Err("hips joint out of range".into());
+        }
+        for (what, pair) in [("foot", self.feet), ("hip", self.hip_joints)] {
+            if pair.is_some_and(|f| f.iter().any(|&j| j as usize >= nj)) {
+                return Err(format!("{what} joint out of range"));
+            }
+        }
+        for (i, c) in self.clips.iter().enumerate() {
+            let n = c.frames as usize;
+            let ok = c.translations.len() == n * nj
+                && c.rotations.len() == n * nj
+                && c.ground.len() == n
+                && c.contacts.len() == n;
+            if !ok {
+                return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
+            }
+        }
+        let nv = self.vertices.len();
+        for (i, v) in self.vertices.iter().enumerate() {
+            let Some(c) = self.clips.get(v.clip as usize) else {
+                return Err(format!("vertex {i} refers to a missing clip"));
+            };
+            if v.start >= v.end || v.end > c.frames {
+                return Err(format!("vertex {i} has frames {}..{} outside its clip", v.start, v.end));
+            }
+        }
+        if self.offsets.len() != nv + 1 || self.offsets.first() != Some(&0) {
+            return Err("edge offsets do not match the vertices".into());
+        }
+        if self.offsets.windows(2).any(|w| w[0] > w[1]) || self.offsets[nv] as usize != self.targets.len() {
+            return Err("edge offsets are not increasing or do not end at the edge count".into());
+        }
+        if self.weights.len() != self.targets.len() || self.natural.len() != nv {
+            return Err("edge arrays have different lengths".into());
+        }
+        if self.targets.iter().any(|&t| t as usize >= nv) {
+            return Err("an edge points to a missing vertex".into());
+        }
+        if self.natural.iter().any(|&t| t != NO_VERTEX && t as usize >= nv) {
+            return Err("a natural successor is a missing vertex".into());
+        }
+        if self.weights.iter().any(|w| !(w.is_finite() && *w > 0.0 && *w <= 1.0 + 1e-5)) {
+            return Err("an edge weight is not a probability in (0, 1]".into());
+        }
+        Ok(())
+    }
+}
