@@ -26,6 +26,10 @@ pub enum Command {
     Extract(ExtractArgs),
     /// Build the motion graph over a library's primitives (paper §3.2).
     Graph(crate::cmd::graph::GraphArgs),
+    /// Find the primitive sequence that walks a route (paper §4.1) and write a plan.
+    Plan(crate::cmd::plan::PlanArgs),
+    /// Join a plan's primitives onto its route (paper §4.2) and write BVH, GLB or SVG.
+    Assemble(crate::cmd::assemble::AssembleArgs),
     /// Re-export one clip in another format (BVH ↔ GLB), same skeleton and frames.
     Convert(ConvertArgs),
     /// Measure a motion's quality: speed, route fit, foot skating, jumps (SPEC §5).
@@ -99,6 +103,13 @@ pub struct ExtractArgs {
     /// The library to write (.mpslib).
     #[arg(short, long)]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub knobs: ExtractKnobs,
+}
+
+/// The extract flags (shared with `mps run`).
+#[derive(Args, Debug, Clone)]
+pub struct ExtractKnobs {
     /// Metres per input unit, or `auto` (from the standing height).
     #[arg(long, value_parser = parse_scale, default_value = "auto")]
     pub scale: Scale,

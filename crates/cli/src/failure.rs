@@ -8,7 +8,6 @@ pub enum Failure {
     /// Bad input or usage: exit 2.
     BadInput(String),
     /// Ran correctly, found no result (e.g. no plan reaches the route's end): exit 1.
-    #[allow(dead_code)] // the planner is the first command to find no result
     NoResult(String),
     /// stdout was closed by the reader (`mps inspect x | head`): not a failure.
     BrokenPipe,

@@ -1,2 +1,296 @@
-//! graph-build: the motion graph over primitives (paper §3.2). Built in issue 5.
+//! graph-build: the motion graph over a library's primitives (paper §3.2).
+//!
+//! Each primitive is a vertex. The edge i → j carries the paper's transition probability
+//! P(MP_j | MP_i): the similarity of the last L frames of MP_i (its *out-window*) to the
+//! L frames that precede MP_j in its own clip (its *in-window*),
+//!
+//! ```text
+//! sim = β·sim_t + (1 − β)·sim_p
+//! sim_t = exp(−d_t / σ_t²)   d_t = min over R_y, T of (1/L) Σ_t α|R p_it + T − p_kt|² + (1 − α) Δheading²
+//! sim_p = exp(−d_p / σ_p²)   d_p = (1/L) Σ_t Σ_j ω_j θ_j(t)²
+//! ```
+//!
+//! with the root trajectory aligned in closed form (the optimal rotation about the
+//! vertical axis and ground translation, [`similarity`]) and θ_j the geodesic angle
+//! between the two rotations of joint j. A primitive that starts its clip has no
+//! precedent and gets the paper's 0.5. The natural successor (the next primitive of the
+//! same clip) has an in-window equal to the out-window, hence similarity 1.
+//!
+//! Beyond the paper (SPEC §4), the graph is sparse and has no dead ends:
+//!
+//! 1. [`motion`]: the windows and the frames they read.
+//! 2. [`search`]: for each vertex, candidates from a kd-tree over compact window
+//!    descriptors ([`descriptor`]: root motion in the window's own frame and the pose,
+//!    PCA-reduced to 8 dimensions), ranked by the exact similarity; the best `top_k` are
+//!    kept, plus the natural successor. `Search::Exact` compares all pairs instead (for
+//!    small libraries and for checking the search). Nothing quadratic is ever stored.
+//! 3. [`prune`]: the largest strongly connected component is kept, vertices are
+//!    renumbered, rows are normalised to sum 1.
+//!
+//! The result is a self-contained [`GraphFile`]: it carries the library's clips, its
+//! skeleton and feet, and records the library's fingerprint. Its own fingerprint covers
+//! the library's fingerprint, every parameter and the format version ([`fingerprint`]).
+//! The build is deterministic: rows are computed in parallel but collected in order, and
+//! every sort breaks ties by index.
+//!
+//! # Definitions
+//!
+//! - **Windows** ([`motion::Window`]): the out-window of vertex i is frames
+//!   `max(0, end − L)..end` of its clip (reaching back before the primitive's start when
+//!   it is shorter than L); the in-window of vertex j is frames `max(0, start − L)..start`
+//!   (as many as exist; none when j starts its clip, and then P = 0.5 as in the paper).
+//!   Two windows of different lengths are compared on their last `min` frames.
+//! - **Root trajectory**: the hips' ground position (x, z), continuous heading and
+//!   height from the library's per-frame `GroundFrame`; the optimal rotation about y and
+//!   ground translation are found in closed form (2-D Procrustes with the heading vectors
+//!   as extra weighted points), see [`similarity`].
+//! - **Pose**: the hips' tilt (world rotation with the heading removed) and the local
+//!   rotation of every joint below the hips, compared by geodesic angle, weighted by
+//!   [`JointWeights`] (default: the bone length each joint moves), normalised to sum 1.
+//! - **Rows**: the `top_k` best successors by similarity (ties to the lower index), plus
+//!   the natural successor; self-loops are kept when they rank (cyclic gaits); after
+//!   pruning each row is normalised to sum 1. Similarities below 10⁻¹² are no edge.
+//!
+//! # Defaults, and how they were chosen
+//!
+//! Measured with `examples/distances.rs` over every (out-window, in-window) pair of the
+//! 35 Bandai Namco walks and runs (633 primitives, 598 with an in-window, 30 fps, L = 10,
+//! α = 0.5, natural successors left out):
+//!
+//! | quantile over all pairs | 1 % | 10 % | 25 % | 50 % | 75 % | 90 % | 99 % |
+//! | --- | --- | --- | --- | --- | --- | --- | --- |
+//! | √d_t | 0.018 | 0.033 | 0.046 | 0.064 | 0.086 | 0.114 | 0.222 |
+//! | √d_p (rad) | 0.141 | 0.255 | 0.307 | 0.366 | 0.434 | 0.497 | 0.657 |
+//! | sim_t (σ_t = 0.1) | 0.007 | 0.27 | 0.48 | 0.67 | 0.81 | 0.89 | 0.97 |
+//! | sim_p (σ_p = 0.25) | 0.001 | 0.02 | 0.05 | 0.12 | 0.22 | 0.35 | 0.73 |
+//! | sim (β = 0.5) | 0.011 | 0.18 | 0.29 | 0.40 | 0.49 | 0.58 | 0.81 |
+//! | a row's best (natural left out) | 0.40 | 0.75 | 0.89 | 0.94 | 0.97 | 0.98 | 0.99 |
+//! | a row's 5th best | 0.25 | 0.57 | 0.71 | 0.81 | 0.89 | 0.95 | 0.99 |
+//! | a row's 20th best | 0.13 | 0.47 | 0.58 | 0.67 | 0.73 | 0.79 | 0.82 |
+//!
+//! On the 13 CMU clips (142 primitives, more varied motion) the same defaults give sim
+//! quantiles 0.02 / 0.06 / 0.14 / 0.28 / 0.45 / 0.62 / 0.84 and a 20th best of 0.52 at
+//! the median.
+//!
+//! - σ_p = 0.25 rad: a weighted RMS joint difference of 8° (the closest 1 % of pairs,
+//!   e.g. the same gait phase in another style) scores 0.73, 15° (a poor match) 0.35, and
+//!   21° (the median pair, typically the other foot forward) 0.12, so the pose term
+//!   separates good, poor and wrong transitions instead of saturating at either end
+//!   (σ_p = 0.2 put the median at 0.035 and the best 10 % below 0.2).
+//! - σ_t = 0.1: d_t mixes m² and rad² (α = 0.5 weighs them alike: 10 cm of aligned
+//!   position error counts as 0.1 rad, 6°, of heading). A straight window against one
+//!   turning at 90°/s differs by √d_t ≈ 0.1 and scores e⁻¹ = 0.37; a 30 % change of
+//!   walking speed (√d_t ≈ 0.03) scores 0.9. Most walking windows are compatible in
+//!   trajectory, so sim_t's median sits at 0.67 and its tail marks turns, runs and
+//!   starts.
+//! - β = 0.5: trajectory and pose count alike, as the paper writes the sum.
+//! - L = ⅓ s (10 frames at 30 fps, about one primitive's length): with L = 5 the
+//!   trajectory term hardly discriminates (sim_t median 0.87), with L = 20 the window
+//!   reaches two primitives back and the median sim falls to 0.25.
+//! - `top_k` = 20: the kept edges then span about 0.6–0.95 before normalisation,
+//!   well above the median pair, and a 20th best rarely falls below the paper's 0.5 for
+//!   clip starts. With 4 × 20 nearest-neighbour candidates the search keeps 99.6 % of the
+//!   exact top-20 edges on the Bandai library.
+//!
+//! //! # Example
+//!
+//! ```no_run
+//! use mps_graph_build::{build, Config};
+//! use mps_model::formats::library::LibraryFile;
+//! let (header, library) = LibraryFile::load(std::path::Path::new("walks.mpslib")).unwrap();
+//! let built = build(library, &header.fingerprint, &Config::default(), &mps_model::progress::Silent).unwrap();
+//! println!("{} vertices, {} edges", built.graph.vertices.len(), built.graph.targets.len());
+//! built.graph.save(std::path::Path::new("walks.mpsgraph"), &built.fingerprint).unwrap();
+//! ```
 #![deny(missing_docs)]
+
+pub mod config;
+pub mod descriptor;
+pub mod motion;
+pub mod prune;
+pub mod search;
+pub mod similarity;
+pub mod stats;
+pub mod weights;
+
+pub use config::{Config, JointWeights, Prune, Search};
+pub use stats::GraphStats;
+
+use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
+use mps_model::formats::graph::{self, GraphFile, PruningFile, VertexFile, NO_VERTEX};
+use mps_model::formats::library::LibraryFile;
+use mps_model::progress::Progress;
+
+/// Why a graph could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GraphError {
+    /// A bad parameter (the message names the flag).
+    #[error("{0}")]
+    Config(String),
+    /// A library without primitives.
+    #[error("the library has no primitives: re-extract it from clips long enough to cut (at least T_min frames)")]
+    Empty,
+    /// The library does not suit the parameters (e.g. an unknown joint name).
+    #[error("{0}")]
+    Library(String),
+    /// Pruning left nothing.
+    #[error("no vertex survives pruning: none of the {primitives} primitives lies on a cycle of the graph; raise --top-k or use --prune none")]
+    NothingSurvives {
+        /// Primitives in the library.
+        primitives: usize,
+    },
+}
+
+/// A built graph and its artifact fingerprint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Built {
+    /// The graph.
+    pub graph: GraphFile,
+    /// Its fingerprint.
+    pub fingerprint: Fingerprint,
+}
+
+/// The graph parameters as (name, value) text, as resolved for this library: they go
+/// into the graph file and its fingerprint.
+pub fn params(cfg: &Config, fps: f64) -> Vec<(String, String)> {
+    let kv = |k: &str, v: String| (k.to_string(), v);
+    let search = match cfg.search {
+        Search::Nearest { per_k } => {
+            format!("nearest, {per_k} candidates per successor, descriptor pca{}", descriptor::DIMS)
+        }
+        Search::Exact => "exact".into(),
+    };
+    vec![
+        kv("window", cfg.window_frames(fps).to_string()),
+        kv("alpha", cfg.alpha.to_string()),
+        kv("beta", cfg.beta.to_string()),
+        kv("joint_weights", cfg.joint_weights.text()),
+        kv("sigma_t", cfg.sigma_t.to_string()),
+        kv("sigma_p", cfg.sigma_p.to_string()),
+        kv("top_k", cfg.top_k.to_string()),
+        kv("search", search),
+        kv("prune", format!("{:?}", cfg.prune).to_lowercase()),
+        kv("no_precedent", cfg.no_precedent.to_string()),
+    ]
+}
+
+/// The graph's fingerprint: blake3 over the format version, the library's fingerprint
+/// and every parameter (never paths or times).
+pub fn fingerprint(library: &Fingerprint, params: &[(String, String)]) -> Fingerprint {
+    let mut fp = FingerprintBuilder::new();
+    fp.str("artifact", "mps graph").u64("version", graph::VERSION as u64);
+    fp.fingerprint("library", library);
+    for (k, v) in params {
+        fp.str(k, v);
+    }
+    fp.finish()
+}
+
+/// Builds the graph of a library (as read by [`LibraryFile::load`], with the fingerprint
+/// of its header).
+pub fn build(
+    library: LibraryFile,
+    library_fingerprint: &Fingerprint,
+    cfg: &Config,
+    progress: &dyn Progress,
+) -> Result<Built, GraphError> {
+    cfg.validate()?;
+    if library.primitives.is_empty() {
+        return Err(GraphError::Empty);
+    }
+    let skeleton = library.reference_skeleton().map_err(GraphError::Library)?;
+    let weights = weights::PoseWeights::new(&skeleton, library.hips as usize, &cfg.joint_weights)?;
+    let l = cfg.window_frames(library.fps);
+    let (rows, natural) = {
+        let motion = motion::Motion::new(&library, weights);
+        let rows = search::Rows {
+            motion: &motion,
+            primitives: &library.primitives,
+            window: l,
+            params: similarity::SimParams {
+                alpha: cfg.alpha,
+                beta: cfg.beta,
+                sigma_t: cfg.sigma_t,
+                sigma_p: cfg.sigma_p,
+            },
+            top_k: cfg.top_k,
+            no_precedent: cfg.no_precedent,
+        };
+        (rows.all(cfg.search, progress)?, rows.natural())
+    };
+    let pruned = prune::prune(&rows, cfg.prune)?;
+    let params = params(cfg, library.fps);
+    let fingerprint = fingerprint(library_fingerprint, &params);
+    let graph = assemble(library, library_fingerprint, params, &pruned, &natural);
+    graph.validate().map_err(|e| GraphError::Library(format!("internal error, the graph is inconsistent: {e}")))?;
+    Ok(Built { graph, fingerprint })
+}
+
+/// The graph file from the pruned rows; the library's clips move into it.
+fn assemble(
+    library: LibraryFile,
+    library_fingerprint: &Fingerprint,
+    params: Vec<(String, String)>,
+    pruned: &prune::Pruned,
+    natural: &[Option<u32>],
+) -> GraphFile {
+    let vertices: Vec<VertexFile> = pruned
+        .kept
+        .iter()
+        .map(|&old| {
+            let p = library.primitives[old as usize];
+            VertexFile { clip: p.clip, start: p.start, end: p.end, primitive: old }
+        })
+        .collect();
+    let mut offsets = Vec::with_capacity(vertices.len() + 1);
+    let (mut targets, mut weights) = (Vec::new(), Vec::new());
+    offsets.push(0u32);
+    for row in &pruned.rows {
+        for &(t, w) in row {
+            targets.push(t);
+            weights.push(w);
+        }
+        offsets.push(targets.len() as u32);
+    }
+    let natural = pruned
+        .kept
+        .iter()
+        .map(|&old| natural[old as usize].and_then(|n| pruned.new_index[n as usize]).unwrap_or(NO_VERTEX))
+        .collect();
+    let pruning = pruning_file(&library, pruned);
+    GraphFile {
+        library_fingerprint: library_fingerprint.0,
+        skeleton: library.skeleton,
+        fps: library.fps,
+        hips: library.hips,
+        hip_joints: library.hip_joints,
+        feet: library.feet,
+        params,
+        clips: library.clips,
+        vertices,
+        offsets,
+        targets,
+        weights,
+        natural,
+        pruning,
+    }
+}
+
+/// Per clip, how many of its primitives pruning dropped.
+fn pruning_file(library: &LibraryFile, pruned: &prune::Pruned) -> PruningFile {
+    let mut dropped = vec![0u32; library.clips.len()];
+    for (old, p) in library.primitives.iter().enumerate() {
+        if pruned.new_index[old].is_none() {
+            dropped[p.clip as usize] += 1;
+        }
+    }
+    PruningFile {
+        primitives_before: library.primitives.len() as u32,
+        dropped_by_clip: dropped
+            .iter()
+            .enumerate()
+            .filter(|(_, &d)| d > 0)
+            .map(|(c, &d)| (library.clips[c].name.clone(), d))
+            .collect(),
+    }
+}

@@ -11,6 +11,7 @@
 //! - [`units`]: unit detection from a skeleton's standing height.
 //! - [`artifact`] and [`codec`]: the versioned, checksummed on-disk container and the one
 //!   place that knows bincode.
+//! - [`locomotion`]: per-frame forward progress, turning and sway along a clip.
 //! - [`formats`]: the artifact payload types (library, graph, plan).
 //! - [`progress`]: how library code reports progress without printing.
 //! - [`route`]: routes on the ground (line, circle, sine, polyline, JSON), arc-length
@@ -33,6 +34,7 @@ pub mod clip;
 pub mod codec;
 pub mod fingerprint;
 pub mod formats;
+pub mod locomotion;
 pub mod progress;
 pub mod rotation;
 pub mod route;

@@ -1,2 +1,233 @@
-//! plan: the primitive sequence along a route (paper §4.1). Built in issue 6.
+//! plan: finding the primitive sequence along a route (paper §4.1).
+//!
+//! Reads a motion graph and a route, searches for the sequence of primitives with the
+//! smallest total cost `Σ −lg P(MP_j | MP_i) − lg P(MP_j | R, s)` whose motion ends at the
+//! route's end ([`search`]), and returns it as a [`PlanFile`] recording the route
+//! positions, the cost and its two parts, the search statistics and the graph's
+//! fingerprint. Two searches share the cost model: the paper's adapted Dijkstra
+//! (`Search::Paper`) and an optimal A* over (primitive, route position) (`Search::Astar`).
+//!
+//! ```no_run
+//! use mps_plan::{plan, Config};
+//! use mps_model::formats::graph::GraphFile;
+//! let (header, graph) = GraphFile::load("walks.mpsgraph".as_ref()).unwrap();
+//! let route = mps_model::route::Route::parse("circle:radius=3").unwrap();
+//! let planned = plan(&graph, &header.fingerprint, &route, &Config::default()).unwrap();
+//! println!("{} primitives, cost {:.2}", planned.plan.steps.len(), planned.plan.cost);
+//! ```
 #![deny(missing_docs)]
+
+pub mod fitness;
+pub mod motion;
+pub mod search;
+
+use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
+use mps_model::formats::graph::GraphFile;
+use mps_model::formats::plan::{self, PlanFile, PlanStep};
+use mps_model::route::Route;
+pub use search::NoPlan;
+
+/// Which search to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Search {
+    /// Optimal A* over (primitive, discretised route position).
+    Astar,
+    /// The paper's adapted Dijkstra over the levelled graph.
+    Paper,
+}
+
+impl Search {
+    /// `astar` or `paper`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Search::Astar => "astar",
+            Search::Paper => "paper",
+        }
+    }
+}
+
+/// The first primitive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// A* starts from every primitive at once; the paper's search (which needs one start
+    /// vertex) from the one that fits the route's beginning best.
+    Auto,
+    /// This graph vertex.
+    Vertex(u32),
+}
+
+/// Every knob of the planner; all enter the plan's fingerprint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// The search.
+    pub search: Search,
+    /// The first primitive.
+    pub start: Start,
+    /// How close to the route's end the motion must end, metres.
+    pub end_tolerance_m: f64,
+    /// Fitness scale σ, radians of forced yaw per factor e (see [`fitness`]).
+    pub fitness_scale_rad: f64,
+    /// A*'s route-position resolution, metres.
+    pub position_step_m: f64,
+    /// Most states a search may expand before giving up.
+    pub max_expansions: u64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            search: Search::Astar,
+            start: Start::Auto,
+            end_tolerance_m: 0.25,
+            fitness_scale_rad: 0.05,
+            position_step_m: 0.05,
+            max_expansions: 5_000_000,
+        }
+    }
+}
+
+/// Why planning failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// Bad parameters or inputs (exit 2).
+    #[error("{0}")]
+    Config(String),
+    /// The search found no plan (exit 1).
+    #[error("{0}")]
+    NoPlan(NoPlan),
+}
+
+/// A plan and what it took to find it.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    /// The plan artifact's payload.
+    pub plan: PlanFile,
+    /// The plan artifact's fingerprint.
+    pub fingerprint: Fingerprint,
+}
+
+fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
+    let bad = |m: String| Err(PlanError::Config(m));
+    if !(cfg.end_tolerance_m.is_finite() && cfg.end_tolerance_m > 0.0) {
+        return bad(format!("--end-tolerance must be a positive number of metres, got {}", cfg.end_tolerance_m));
+    }
+    if !(cfg.fitness_scale_rad.is_finite() && cfg.fitness_scale_rad > 0.0) {
+        return bad(format!("--fitness-scale must be a positive number of radians, got {}", cfg.fitness_scale_rad));
+    }
+    if !(cfg.position_step_m.is_finite() && cfg.position_step_m > 0.0) {
+        return bad(format!("--position-step must be a positive number of metres, got {}", cfg.position_step_m));
+    }
+    if cfg.max_expansions == 0 {
+        return bad("--max-expansions must be at least 1".into());
+    }
+    if let Start::Vertex(v) = cfg.start {
+        if v as usize >= graph.vertices.len() {
+            return bad(format!(
+                "--start {v}: the graph has {} vertices (0 to {})",
+                graph.vertices.len(),
+                graph.vertices.len().saturating_sub(1)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The plan's fingerprint: the graph's fingerprint, the route's canonical text and every
+/// parameter.
+pub fn fingerprint(graph_fingerprint: &Fingerprint, route: &Route, cfg: &Config) -> Fingerprint {
+    let mut fp = FingerprintBuilder::new();
+    fp.str("artifact", "mps plan").u64("version", plan::VERSION as u64);
+    fp.fingerprint("graph", graph_fingerprint).str("route", route.spec()).str("config", &format!("{cfg:?}"));
+    fp.finish()
+}
+
+/// Plans `route` on `graph` (whose artifact fingerprint is `graph_fingerprint`).
+pub fn plan(
+    graph: &GraphFile,
+    graph_fingerprint: &Fingerprint,
+    route: &Route,
+    cfg: &Config,
+) -> Result<Planned, PlanError> {
+    validate(graph, cfg)?;
+    let pg = motion::PlanGraph::new(graph);
+    plan_on(&pg, graph_fingerprint, route, cfg)
+}
+
+/// Plans on an already derived [`motion::PlanGraph`] (for many routes on one graph).
+pub fn plan_on(
+    pg: &motion::PlanGraph,
+    graph_fingerprint: &Fingerprint,
+    route: &Route,
+    cfg: &Config,
+) -> Result<Planned, PlanError> {
+    let table = fitness::HeadingTable::new(route);
+    let problem = search::Problem {
+        graph: pg,
+        table: &table,
+        length_m: route.length_m(),
+        tolerance_m: cfg.end_tolerance_m,
+        fitness_scale_rad: cfg.fitness_scale_rad,
+        max_expansions: cfg.max_expansions,
+    };
+    let found = match (cfg.search, cfg.start) {
+        (Search::Astar, Start::Auto) => {
+            let all: Vec<usize> = (0..pg.len()).collect();
+            search::astar(&problem, &all, cfg.position_step_m)
+        }
+        (Search::Astar, Start::Vertex(v)) => search::astar(&problem, &[v as usize], cfg.position_step_m),
+        (Search::Paper, Start::Vertex(v)) => search::paper(&problem, v as usize),
+        (Search::Paper, Start::Auto) => {
+            let best = (0..pg.len())
+                .filter(|&v| pg.moves_forward(v))
+                .map(|v| {
+                    (fitness::fitness_cost(fitness::forced_yaw(&table, 0.0, pg.steps(v)), cfg.fitness_scale_rad), v)
+                })
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            match best {
+                Some((_, v)) => search::paper(&problem, v),
+                None => Err(NoPlan::NoUsableVertex),
+            }
+        }
+    }
+    .map_err(PlanError::NoPlan)?;
+    let steps: Vec<PlanStep> = found
+        .steps
+        .iter()
+        .map(|s| PlanStep {
+            vertex: s.vertex as u32,
+            s_m: s.s_m,
+            cost_transition: s.cost_transition,
+            cost_fitness: s.cost_fitness,
+        })
+        .collect();
+    let cost_transition: f64 = steps.iter().map(|s| s.cost_transition).sum();
+    let cost_fitness: f64 = steps.iter().map(|s| s.cost_fitness).sum();
+    let frames = 1 + found.steps.iter().map(|s| pg.added_frames[s.vertex]).sum::<u32>();
+    let plan = PlanFile {
+        graph_fingerprint: graph_fingerprint.0,
+        route: route.spec().to_string(),
+        route_length_m: route.length_m(),
+        search: cfg.search.name().to_string(),
+        params: params(cfg),
+        steps,
+        frames,
+        end_s_m: found.end_s_m,
+        cost: cost_transition + cost_fitness,
+        cost_transition,
+        cost_fitness,
+        expanded: found.expanded,
+    };
+    Ok(Planned { plan, fingerprint: fingerprint(graph_fingerprint, route, cfg) })
+}
+
+fn params(cfg: &Config) -> Vec<(String, String)> {
+    let kv = |k: &str, v: String| (k.to_string(), v);
+    vec![
+        kv("search", cfg.search.name().into()),
+        kv("start", format!("{:?}", cfg.start)),
+        kv("end_tolerance_m", cfg.end_tolerance_m.to_string()),
+        kv("fitness_scale_rad", cfg.fitness_scale_rad.to_string()),
+        kv("position_step_m", cfg.position_step_m.to_string()),
+        kv("max_expansions", cfg.max_expansions.to_string()),
+    ]
+}

@@ -1,6 +1,6 @@
 //! `mps extract`: clips → primitive library.
 
-use crate::args::{parse_feet, ExtractArgs, Scale};
+use crate::args::{parse_feet, ExtractArgs, ExtractKnobs, Scale};
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
@@ -50,7 +50,7 @@ fn walk(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
 }
 
 /// The extract configuration from the flags.
-pub fn config(a: &ExtractArgs) -> Result<Config> {
+pub fn config(a: &ExtractKnobs) -> Result<Config> {
     Ok(Config {
         canon: CanonConfig {
             scale: match a.scale {
@@ -78,7 +78,7 @@ pub fn config(a: &ExtractArgs) -> Result<Config> {
 
 /// Runs `mps extract`.
 pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
-    let cfg = config(a)?;
+    let cfg = config(&a.knobs)?;
     let files = expand_inputs(&a.inputs)?;
     let bar = Bar::new(out.quiet || out.json);
     let (lib, fp) = mps_extract::extract(&files, &cfg, &bar).map_err(bad)?;

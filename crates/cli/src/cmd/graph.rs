@@ -1,10 +1,16 @@
-//! `mps graph`: primitive library → motion graph.
+//! `mps graph`: primitive library → motion graph (paper §3.2).
 
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
+use crate::progress::Bar;
 use clap::Args;
-use serde_json::Value;
+use mps_graph_build::{Config, GraphError, GraphStats, JointWeights, Prune, Search};
+use mps_model::fingerprint::Fingerprint;
+use mps_model::formats::graph::GraphFile;
+use mps_model::formats::library::LibraryFile;
+use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// `mps graph`.
 #[derive(Args, Debug)]
@@ -14,14 +20,124 @@ pub struct GraphArgs {
     /// The graph to write (.mpsgraph).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Window L, frames: a primitive's last L frames are compared with the L before a successor [default: ⅓ s, 10 at 30 fps].
+    #[arg(long, value_name = "FRAMES")]
+    pub window: Option<usize>,
+    /// α: weight of root position against heading in the trajectory similarity, in [0, 1].
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub alpha: f64,
+    /// β: weight of the trajectory similarity against the pose similarity, in [0, 1].
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub beta: f64,
+    /// Pose weight per joint: uniform, length (the bone length the joint moves) or NAME=W,... (others 0).
+    #[arg(long, default_value = "length")]
+    pub joint_weights: String,
+    /// σ_t: trajectory similarity exp(−d_t/σ_t²), d_t the aligned mean of α·metres² + (1−α)·radians².
+    #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_SIGMA_T, allow_hyphen_values = true)]
+    pub sigma_t: f64,
+    /// σ_p, radians: pose similarity exp(−d_p/σ_p²), d_p the weighted mean squared joint angle.
+    #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_SIGMA_P, allow_hyphen_values = true)]
+    pub sigma_p: f64,
+    /// Successors kept per vertex, besides its natural successor in the clip.
+    #[arg(long, default_value_t = 20)]
+    pub top_k: usize,
+    /// Nearest-neighbour candidates scored exactly per kept successor.
+    #[arg(long, default_value_t = 4)]
+    pub candidates: usize,
+    /// Score all pairs exactly instead of searching nearest neighbours (quadratic: small libraries).
+    #[arg(long)]
+    pub exact: bool,
+    /// Connectivity to a primitive that starts its clip (it has no precedent), before normalisation.
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub no_precedent: f64,
+    /// Dead-end pruning: scc keeps the largest strongly connected component, none keeps all.
+    #[arg(long, default_value = "scc", value_parser = ["scc", "none"])]
+    pub prune: String,
+}
+
+/// The graph-build configuration from the flags.
+fn config(a: &GraphArgs) -> Result<Config> {
+    let joint_weights = JointWeights::parse(&a.joint_weights).map_err(|e| bad(format!("--joint-weights: {e}")))?;
+    Ok(Config {
+        window: a.window,
+        alpha: a.alpha,
+        beta: a.beta,
+        joint_weights,
+        sigma_t: a.sigma_t,
+        sigma_p: a.sigma_p,
+        top_k: a.top_k,
+        search: if a.exact { Search::Exact } else { Search::Nearest { per_k: a.candidates } },
+        prune: if a.prune == "none" { Prune::None } else { Prune::Scc },
+        no_precedent: a.no_precedent,
+    })
 }
 
 /// Runs `mps graph`.
-pub fn run(a: &GraphArgs, _out: &Output) -> Result<()> {
-    Err(bad(format!("{}: graph building is being written", a.library.display())))
+pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
+    let started = Instant::now();
+    let cfg = config(a)?;
+    cfg.validate().map_err(bad)?;
+    let (header, library) = LibraryFile::load(&a.library).map_err(bad)?;
+    let bar = Bar::new(out.quiet || out.json);
+    let built = mps_graph_build::build(library, &header.fingerprint, &cfg, &bar).map_err(|e| match e {
+        GraphError::Config(m) => bad(m),
+        other => bad(format!("{}: {other}", a.library.display())),
+    })?;
+    built
+        .graph
+        .save(&a.output, &built.fingerprint)
+        .map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;
+    let seconds = started.elapsed().as_secs_f64();
+    let s = GraphStats::of(&built.graph);
+    let mut summary = stats_json(&s, &built.graph);
+    if let Some(obj) = summary.as_object_mut() {
+        obj.insert("output".into(), json!(a.output.display().to_string()));
+        obj.insert("fingerprint".into(), json!(built.fingerprint.to_hex()));
+        obj.insert("seconds".into(), json!(seconds));
+    }
+    let human = format!(
+        "{}: {} vertices, {} edges ({} cross-clip), kept {:.1}% of {} primitives, {:.2} s",
+        a.output.display(),
+        s.vertices,
+        s.edges,
+        s.cross_clip_edges,
+        100.0 * s.scc_kept_fraction,
+        s.primitives_before,
+        seconds
+    );
+    out.emit(&summary, &human)
+}
+
+/// The figures of a graph as JSON.
+fn stats_json(s: &GraphStats, g: &GraphFile) -> Value {
+    let dropped: Vec<Value> =
+        g.pruning.dropped_by_clip.iter().map(|(clip, n)| json!({"clip": clip, "dropped": n})).collect();
+    let params: serde_json::Map<String, Value> =
+        g.params.iter().map(|(k, v)| (k.clone(), Value::String(v.clone()))).collect();
+    json!({
+        "vertices": s.vertices,
+        "edges": s.edges,
+        "cross_clip_edges": s.cross_clip_edges,
+        "self_loops": s.self_loops,
+        "primitives_before": s.primitives_before,
+        "scc_kept_fraction": s.scc_kept_fraction,
+        "mean_out_degree": s.mean_out_degree,
+        "min_out_degree": s.out_degree_range.0,
+        "max_out_degree": s.out_degree_range.1,
+        "natural_successors": s.with_natural,
+        "natural_is_top_fraction": s.natural_is_top_fraction,
+        "clips": s.clips,
+        "frames": s.frames,
+        "fps": g.fps,
+        "library_fingerprint": Fingerprint(g.library_fingerprint).to_hex(),
+        "dropped_by_clip": dropped,
+        "clips_without_cross_clip_edges": s.clips_without_cross_edges,
+        "params": params,
+    })
 }
 
 /// The payload summary of a graph for `mps inspect`.
-pub fn summary(_path: &Path) -> Result<Value> {
-    Ok(Value::Object(Default::default()))
+pub fn summary(path: &Path) -> Result<Value> {
+    let (_, g) = GraphFile::load(path).map_err(bad)?;
+    Ok(stats_json(&GraphStats::of(&g), &g))
 }

@@ -36,7 +36,7 @@ fn inspect_artifact(path: &std::path::Path, bytes: &[u8]) -> Result<Value> {
     let summary = match h.kind {
         ArtifactKind::Library => library_summary(path)?,
         ArtifactKind::Graph => super::graph::summary(path)?,
-        _ => json!({}),
+        ArtifactKind::Plan => super::plan::summary(path)?,
     };
     if let (Some(obj), Value::Object(more)) = (v.as_object_mut(), summary) {
         obj.extend(more);

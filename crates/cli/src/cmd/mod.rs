@@ -1,10 +1,12 @@
 //! One module per subcommand; [`run`] dispatches.
 
+pub mod assemble;
 mod convert;
 mod eval;
 mod extract;
 pub mod graph;
 mod inspect;
+pub mod plan;
 
 use crate::args::{Cli, Command};
 use crate::failure::Result;
@@ -17,6 +19,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Convert(a) => convert::run(&a, &out),
         Command::Extract(a) => extract::run(&a, &out),
         Command::Graph(a) => graph::run(&a, &out),
+        Command::Plan(a) => plan::run(&a, &out),
+        Command::Assemble(a) => assemble::run(&a, &out),
         Command::Eval(a) => eval::run(&a, &out),
         Command::Inspect(a) => inspect::run(&a, &out),
     }

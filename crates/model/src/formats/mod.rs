@@ -8,4 +8,5 @@
 
 pub mod graph;
 pub mod library;
+pub mod plan;
 pub mod skeleton;

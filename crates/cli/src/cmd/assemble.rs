@@ -1,0 +1,160 @@
+//! `mps assemble`: plan + graph → motion (BVH, GLB) and preview (SVG).
+
+use crate::cmd::Output;
+use crate::failure::{bad, Result};
+use clap::Args;
+use mps_assemble::{Assembled, Config};
+use mps_model::formats::graph::GraphFile;
+use mps_model::formats::plan::PlanFile;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// `mps assemble`.
+#[derive(Args, Debug)]
+pub struct AssembleArgs {
+    /// The plan (.mpsplan).
+    pub plan: PathBuf,
+    /// The motion graph the plan was made on (.mpsgraph).
+    #[arg(long)]
+    pub graph: PathBuf,
+    /// Outputs: .bvh, .glb or .svg, by extension; may repeat.
+    #[arg(short, long, required = true)]
+    pub output: Vec<PathBuf>,
+    #[command(flatten)]
+    pub knobs: AssembleKnobs,
+}
+
+/// The assembly flags (shared with `mps run`).
+#[derive(Args, Debug, Clone)]
+pub struct AssembleKnobs {
+    /// Pin the pelvis to the route as the paper does, instead of keeping its natural sway.
+    #[arg(long)]
+    pub no_sway: bool,
+    /// Keep the paper's sliding feet instead of locking planted feet with leg IK.
+    #[arg(long)]
+    pub no_foot_lock: bool,
+    /// Half-width T_b of the Gaussian smoothing window at each junction, frames.
+    #[arg(long, default_value_t = Config::default().smooth_frames)]
+    pub smooth_frames: usize,
+    /// σ of the smoothing Gaussian, frames (the paper's standard normal is 1).
+    #[arg(long, default_value_t = Config::default().smooth_sigma)]
+    pub smooth_sigma: f64,
+    /// Frames over which a foot lock eases in and out.
+    #[arg(long, default_value_t = Config::default().lock_blend)]
+    pub lock_blend: usize,
+}
+
+impl AssembleKnobs {
+    /// The assembly configuration.
+    pub fn config(&self) -> Config {
+        Config {
+            sway: !self.no_sway,
+            foot_lock: !self.no_foot_lock,
+            smooth_frames: self.smooth_frames,
+            smooth_sigma: self.smooth_sigma,
+            lock_blend: self.lock_blend,
+        }
+    }
+}
+
+/// The kinds of output, by extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutKind {
+    /// BVH.
+    Bvh,
+    /// GLB.
+    Glb,
+    /// SVG preview.
+    Svg,
+}
+
+/// The kind of each output path, or a bad-input failure naming the first unknown one.
+pub fn output_kinds(outputs: &[PathBuf]) -> Result<Vec<OutKind>> {
+    outputs
+        .iter()
+        .map(|p| match p.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+            Some("bvh") => Ok(OutKind::Bvh),
+            Some("glb") => Ok(OutKind::Glb),
+            Some("svg") => Ok(OutKind::Svg),
+            _ => Err(bad(format!("{}: unknown output format: expected .bvh, .glb or .svg", p.display()))),
+        })
+        .collect()
+}
+
+/// The bytes of every output, computed before any is written.
+pub fn render(out: &Assembled, graph: &GraphFile, kinds: &[OutKind], title: &str) -> Vec<Vec<u8>> {
+    kinds
+        .iter()
+        .map(|k| match k {
+            OutKind::Bvh => mps_io::bvh::write_bvh_string(&out.clip).into_bytes(),
+            OutKind::Glb => mps_io::gltf::write_glb(&out.clip, 1.0),
+            OutKind::Svg => svg_preview(out, graph, title).into_bytes(),
+        })
+        .collect()
+}
+
+fn svg_preview(out: &Assembled, graph: &GraphFile, title: &str) -> String {
+    use mps_assemble::svg::{render_svg, SvgInput, SvgSegment};
+    let mut segments: Vec<SvgSegment> = Vec::new();
+    for (i, src) in out.sources.iter().enumerate() {
+        match segments.last_mut() {
+            Some(s) if i > 0 && out.sources[i - 1].step == src.step => s.end_frame = i + 1,
+            _ => segments.push(SvgSegment {
+                start_frame: i,
+                end_frame: i + 1,
+                clip: src.clip,
+                clip_name: graph.clips[src.clip].name.clone(),
+            }),
+        }
+    }
+    let input = SvgInput {
+        motion: &out.clip,
+        route: Some(&out.route),
+        feet: graph.feet.map(|f| [f[0] as usize, f[1] as usize]),
+        contacts: &out.contacts,
+        segments: &segments,
+        title,
+    };
+    render_svg(&input)
+}
+
+/// Writes every output atomically (all were computed first, so a bad input writes none).
+pub fn write_all(outputs: &[PathBuf], bytes: &[Vec<u8>]) -> Result<()> {
+    for (p, b) in outputs.iter().zip(bytes) {
+        mps_model::artifact::write_atomic(p, b).map_err(|e| bad(format!("{}: cannot write: {e}", p.display())))?;
+    }
+    Ok(())
+}
+
+/// Loads the plan and graph and assembles.
+pub fn assemble_files(plan_path: &Path, graph_path: &Path, cfg: &Config) -> Result<(Assembled, GraphFile)> {
+    let (_, plan) = PlanFile::load(plan_path).map_err(bad)?;
+    let (gh, graph) = GraphFile::load(graph_path).map_err(bad)?;
+    let out = mps_assemble::assemble(&graph, &gh.fingerprint, &plan, cfg)
+        .map_err(|e| bad(format!("{}: {e}", plan_path.display())))?;
+    Ok((out, graph))
+}
+
+/// Runs `mps assemble`.
+pub fn run(a: &AssembleArgs, out: &Output) -> Result<()> {
+    let kinds = output_kinds(&a.output)?;
+    let (assembled, graph) = assemble_files(&a.plan, &a.graph, &a.knobs.config())?;
+    let title = a.plan.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let bytes = render(&assembled, &graph, &kinds, &title);
+    write_all(&a.output, &bytes)?;
+    let clip = &assembled.clip;
+    let summary = json!({
+        "outputs": a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        "frames": clip.frames(),
+        "duration_s": clip.duration_s(),
+        "route": assembled.route.spec(),
+    });
+    let human = format!(
+        "{}: {} frames ({:.2} s) along {}",
+        a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+        clip.frames(),
+        clip.duration_s(),
+        assembled.route.spec()
+    );
+    out.emit(&summary, &human)
+}

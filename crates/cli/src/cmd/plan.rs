@@ -1,0 +1,131 @@
+//! `mps plan`: motion graph + route → plan.
+
+use crate::cmd::Output;
+use crate::failure::{bad, Failure, Result};
+use clap::Args;
+use mps_model::formats::graph::GraphFile;
+use mps_model::formats::plan::PlanFile;
+use mps_model::route::Route;
+use mps_plan::{Config, PlanError, Search, Start};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// `mps plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// The motion graph (.mpsgraph).
+    pub graph: PathBuf,
+    /// The route: line:…, circle:…, sine:…, polyline:… or a JSON file.
+    #[arg(long)]
+    pub route: String,
+    /// The plan to write (.mpsplan).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub knobs: PlanKnobs,
+}
+
+/// The planner flags (shared with `mps run`).
+#[derive(Args, Debug, Clone)]
+pub struct PlanKnobs {
+    /// The search: astar (optimal) or paper (the paper's adapted Dijkstra).
+    #[arg(long, default_value = "astar", value_parser = ["astar", "paper"])]
+    pub search: String,
+    /// The first primitive: a graph vertex number, or auto.
+    #[arg(long, default_value = "auto")]
+    pub start: String,
+    /// How close to the route's end the motion must end, metres.
+    #[arg(long, default_value_t = Config::default().end_tolerance_m)]
+    pub end_tolerance: f64,
+    /// Fitness scale: radians of yaw forced on a primitive per factor e of probability.
+    #[arg(long, default_value_t = Config::default().fitness_scale_rad)]
+    pub fitness_scale: f64,
+    /// A*'s route-position resolution, metres.
+    #[arg(long, default_value_t = Config::default().position_step_m)]
+    pub position_step: f64,
+    /// Most search states to expand before giving up (exit 1).
+    #[arg(long, default_value_t = Config::default().max_expansions)]
+    pub max_expansions: u64,
+}
+
+/// The planner configuration from the flags.
+pub fn config(a: &PlanKnobs) -> Result<Config> {
+    let start = match a.start.as_str() {
+        "auto" => Start::Auto,
+        s => Start::Vertex(
+            s.parse().map_err(|_| bad(format!("--start: expected a vertex number or `auto`, got {s:?}")))?,
+        ),
+    };
+    Ok(Config {
+        search: if a.search == "paper" { Search::Paper } else { Search::Astar },
+        start,
+        end_tolerance_m: a.end_tolerance,
+        fitness_scale_rad: a.fitness_scale,
+        position_step_m: a.position_step,
+        max_expansions: a.max_expansions,
+    })
+}
+
+/// Runs `mps plan`.
+pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
+    let cfg = config(&a.knobs)?;
+    let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
+    let (header, graph) = GraphFile::load(&a.graph).map_err(bad)?;
+    let t0 = Instant::now();
+    let planned = mps_plan::plan(&graph, &header.fingerprint, &route, &cfg).map_err(|e| match e {
+        PlanError::Config(m) => bad(m),
+        PlanError::NoPlan(why) => {
+            Failure::NoResult(format!("{}: no plan for route {}: {why}", a.graph.display(), route.spec()))
+        }
+    })?;
+    let secs = t0.elapsed().as_secs_f64();
+    let p = &planned.plan;
+    p.save(&a.output, &planned.fingerprint).map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;
+    let mut summary = plan_json(p);
+    if let Some(o) = summary.as_object_mut() {
+        o.insert("output".into(), json!(a.output.display().to_string()));
+        o.insert("search_time_s".into(), json!(secs));
+        o.insert("fingerprint".into(), json!(planned.fingerprint.to_hex()));
+    }
+    let human = format!(
+        "{}: {} primitives, {} frames, cost {:.3} (transition {:.3}, fitness {:.3}), {} search: {} states in {:.3} s",
+        a.output.display(),
+        p.steps.len(),
+        p.frames,
+        p.cost,
+        p.cost_transition,
+        p.cost_fitness,
+        p.search,
+        p.expanded,
+        secs
+    );
+    out.emit(&summary, &human)
+}
+
+fn plan_json(p: &PlanFile) -> Value {
+    json!({
+        "primitives": p.steps.len(),
+        "frames": p.frames,
+        "cost": p.cost,
+        "cost_transition": p.cost_transition,
+        "cost_fitness": p.cost_fitness,
+        "search": p.search,
+        "expanded": p.expanded,
+        "route": p.route,
+        "route_length_m": p.route_length_m,
+        "end_s_m": p.end_s_m,
+        "graph_fingerprint": mps_model::fingerprint::Fingerprint(p.graph_fingerprint).to_hex(),
+    })
+}
+
+/// The payload summary of a plan for `mps inspect`.
+pub fn summary(path: &Path) -> Result<Value> {
+    let (_, p) = PlanFile::load(path).map_err(bad)?;
+    let mut v = plan_json(&p);
+    if let Some(o) = v.as_object_mut() {
+        o.insert("vertices".into(), json!(p.steps.iter().map(|s| s.vertex).collect::<Vec<_>>()));
+        o.insert("params".into(), p.params.iter().map(|(k, v)| (k.clone(), Value::String(v.clone()))).collect());
+    }
+    Ok(v)
+}

@@ -1,0 +1,108 @@
+//! The whole pipeline through the real binary, on the project's fixture clips.
+
+mod common;
+use common::*;
+use serde_json::Value;
+
+fn json_of(o: &std::process::Output) -> Value {
+    assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&o.stdout)))
+}
+
+#[test]
+fn extract_graph_plan_assemble_eval_on_fixtures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let walks = repo().join("fixtures/walks");
+    let lib = json_of(&mps(d, &["extract", walks.to_str().unwrap(), "-o", "lib.mpslib", "--json"]));
+    assert!(lib["primitives"].as_u64().unwrap() > 50);
+    let info = json_of(&mps(d, &["inspect", "lib.mpslib", "--json"]));
+    for key in
+        ["kind", "format_version", "producer", "fingerprint", "clips", "frames", "fps", "primitives", "clip_summaries"]
+    {
+        assert!(info.get(key).is_some(), "inspect lacks {key}: {info}");
+    }
+    json_of(&mps(d, &["graph", "lib.mpslib", "-o", "g.mpsgraph", "--json"]));
+    let g = json_of(&mps(d, &["inspect", "g.mpsgraph", "--json"]));
+    for key in ["vertices", "edges", "cross_clip_edges", "scc_kept_fraction", "mean_out_degree"] {
+        assert!(g.get(key).is_some(), "inspect lacks {key}: {g}");
+    }
+    for search in ["astar", "paper"] {
+        let plan = format!("circle-{search}.mpsplan");
+        json_of(&mps(
+            d,
+            &["plan", "g.mpsgraph", "--route", "circle:radius=3", "--search", search, "-o", &plan, "--json"],
+        ));
+        let p = json_of(&mps(d, &["inspect", &plan, "--json"]));
+        for key in ["primitives", "frames", "cost", "search", "expanded", "route_length_m", "graph_fingerprint"] {
+            assert!(p.get(key).is_some(), "inspect lacks {key}: {p}");
+        }
+        assert_eq!(p["search"], search);
+    }
+    let a = json_of(&mps(d, &["inspect", "circle-astar.mpsplan", "--json"]));
+    let p = json_of(&mps(d, &["inspect", "circle-paper.mpsplan", "--json"]));
+    assert!(a["cost"].as_f64().unwrap() <= p["cost"].as_f64().unwrap() + 1e-9);
+    json_of(&mps(
+        d,
+        &[
+            "assemble",
+            "circle-astar.mpsplan",
+            "--graph",
+            "g.mpsgraph",
+            "-o",
+            "c.bvh",
+            "-o",
+            "c.glb",
+            "-o",
+            "c.svg",
+            "--json",
+        ],
+    ));
+    for f in ["c.bvh", "c.glb", "c.svg"] {
+        assert!(std::fs::metadata(d.join(f)).unwrap().len() > 1000, "{f}");
+    }
+    let e = json_of(&mps(d, &["eval", "c.bvh", "--route", "circle:radius=3", "--json"]));
+    assert!(e["route_mean_m"].as_f64().unwrap() < 0.15, "{e}");
+    assert!(e["route_coverage"].as_f64().unwrap() > 0.98, "{e}");
+    assert!(e["route_end_m"].as_f64().unwrap() < 0.3, "{e}");
+    let glb = json_of(&mps(d, &["eval", "c.glb", "--json"]));
+    assert_eq!(glb["frames"], e["frames"]);
+}
+
+#[test]
+fn a_plan_on_another_graph_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let walks = repo().join("fixtures/walks");
+    let one = walks.join("walk_normal.bvh");
+    let two = walks.join("walk_arc_left.bvh");
+    for (clips, name) in [(vec![one.to_str().unwrap(), two.to_str().unwrap()], "a"), (vec![one.to_str().unwrap()], "b")]
+    {
+        let lib = format!("{name}.mpslib");
+        let mut args = vec!["extract"];
+        args.extend(clips);
+        args.extend(["-o", &lib, "-q"]);
+        assert_eq!(mps(d, &args).status.code(), Some(0));
+        assert_eq!(mps(d, &["graph", &lib, "-o", &format!("{name}.mpsgraph"), "-q"]).status.code(), Some(0));
+    }
+    let o = mps(d, &["plan", "a.mpsgraph", "--route", "line:length=4", "-o", "p.mpsplan", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = mps(d, &["assemble", "p.mpsplan", "--graph", "b.mpsgraph", "-o", "x.bvh"]);
+    assert_bad_input(&o, "the plan was made on graph");
+    assert!(!d.join("x.bvh").exists());
+}
+
+#[test]
+fn plan_failures_exit_1_with_a_reason() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    assert_eq!(mps(d, &["extract", walk.to_str().unwrap(), "-o", "l.mpslib", "-q"]).status.code(), Some(0));
+    assert_eq!(mps(d, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]).status.code(), Some(0));
+    let o = mps(d, &["plan", "g.mpsgraph", "--route", "line:length=40", "--max-expansions", "5", "-o", "p.mpsplan"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).starts_with("error: ") && stderr(&o).contains("--max-expansions"), "{}", stderr(&o));
+    assert!(!d.join("p.mpsplan").exists());
+    let o = mps(d, &["plan", "g.mpsgraph", "--route", "circle:radius=0", "-o", "p.mpsplan"]);
+    assert_bad_input(&o, "--route: circle route needs radius > 0");
+}

@@ -1,0 +1,95 @@
+//! The fitness P(MP_j | R, s) of paper §4.1: how little a primitive must be bent to follow
+//! the route from arc position s.
+//!
+//! Assembly (paper §4.2) turns every frame to face along the route's tangent at the
+//! frame's route position. Over one step a frame's facing therefore changes by the
+//! route's turning `Δθ_route = θ(s_f) − θ(s_{f−1})`, while the captured body turned by its
+//! own `Δh_f` (the travel heading's change). The extra yaw forced on that step is
+//! `e_f = Δθ_route − Δh_f`; the total change needed to adapt the primitive is
+//! `C = Σ_f |e_f|` (radians). The fitness is `P = exp(−C / σ)` with the scale σ
+//! (`--fitness-scale`, radians), so its cost is `−lg P = C / (σ · ln 10)`: a primitive
+//! that turns exactly as the route does costs nothing, and every σ radians of forced yaw
+//! cost one factor of e in probability.
+//!
+//! Route headings are tabulated every [`TABLE_STEP_M`] of arc length (interpolated
+//! linearly in between), so a fitness costs a few table reads per frame; beyond the
+//! route's ends the heading is held (the body walks straight on).
+
+use mps_model::route::Route;
+
+/// Spacing of the heading table, metres.
+pub const TABLE_STEP_M: f64 = 0.01;
+
+/// The route's continuous heading as a table.
+#[derive(Debug, Clone)]
+pub struct HeadingTable {
+    heading_rad: Vec<f64>,
+}
+
+impl HeadingTable {
+    /// Tabulates a route's unwrapped heading.
+    pub fn new(route: &Route) -> HeadingTable {
+        let n = (route.length_m() / TABLE_STEP_M).ceil() as usize + 1;
+        let heading_rad =
+            (0..n).map(|i| route.heading_unwrapped_at((i as f64 * TABLE_STEP_M).min(route.length_m()))).collect();
+        HeadingTable { heading_rad }
+    }
+
+    /// The heading at arc position `s` (held constant beyond the ends).
+    pub fn at(&self, s_m: f64) -> f64 {
+        let last = self.heading_rad.len() - 1;
+        let u = (s_m / TABLE_STEP_M).clamp(0.0, last as f64);
+        let i = (u.floor() as usize).min(last.saturating_sub(1));
+        let w = u - i as f64;
+        if last == 0 {
+            return self.heading_rad[0];
+        }
+        self.heading_rad[i] * (1.0 - w) + self.heading_rad[i + 1] * w
+    }
+}
+
+/// The total extra yaw `C` (radians) of a primitive with these steps placed from `s_m`.
+pub fn forced_yaw(table: &HeadingTable, s_m: f64, steps: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let mut s = s_m;
+    let mut prev = table.at(s);
+    let mut total = 0.0;
+    for (forward_m, turn_rad) in steps {
+        s += forward_m;
+        let h = table.at(s);
+        total += (h - prev - turn_rad).abs();
+        prev = h;
+    }
+    total
+}
+
+/// `−lg P(MP_j | R, s)` for a forced yaw `c_rad` and scale `sigma_rad`.
+pub fn fitness_cost(c_rad: f64, sigma_rad: f64) -> f64 {
+    c_rad / (sigma_rad * std::f64::consts::LN_10)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_primitive_turning_like_the_route_costs_nothing() {
+        let route = Route::parse("circle:radius=3").unwrap();
+        let table = HeadingTable::new(&route);
+        // Ten steps of 4 cm turning exactly 4 cm / 3 m each.
+        let steps = vec![(0.04, 0.04 / 3.0); 10];
+        assert!(forced_yaw(&table, 1.0, steps.iter().copied()) < 1e-3);
+        // Walking straight on the circle needs the route's whole turning.
+        let straight = vec![(0.04, 0.0); 10];
+        let c = forced_yaw(&table, 1.0, straight.iter().copied());
+        assert!((c - 0.4 / 3.0).abs() < 1e-3, "{c}");
+        assert!((fitness_cost(c, 0.1) - c / (0.1 * std::f64::consts::LN_10)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn heading_is_held_beyond_the_ends() {
+        let route = Route::parse("line:length=2").unwrap();
+        let table = HeadingTable::new(&route);
+        assert_eq!(table.at(-1.0), table.at(0.0));
+        assert_eq!(table.at(5.0), table.at(2.0));
+    }
+}

@@ -1,0 +1,91 @@
+//! The graph as the planner sees it: per vertex, how far it carries the body along the
+//! route and how it turns, frame by frame; per edge, its transition cost.
+//!
+//! Everything here is derived once from the graph artifact (no search-time decoding). A
+//! vertex's frames `start..end` contribute `end − start − 1` steps (its first frame
+//! replaces the last frame of the motion so far, paper §4.2), each step advancing the
+//! route position by the frame's forward progress ([`mps_model::locomotion`]).
+
+use mps_model::formats::graph::GraphFile;
+use mps_model::locomotion::locomotion;
+
+/// Per-vertex motion and per-edge costs.
+#[derive(Debug, Clone)]
+pub struct PlanGraph {
+    /// Steps of each vertex: `step_start[v]..step_start[v + 1]` index `forward_m`/`turn_rad`.
+    pub step_start: Vec<u32>,
+    /// Forward progress of each step, metres.
+    pub forward_m: Vec<f64>,
+    /// The clip's own turning in each step, radians.
+    pub turn_rad: Vec<f64>,
+    /// Total forward progress of each vertex, metres.
+    pub advance_m: Vec<f64>,
+    /// Frames each vertex adds after the first (its length minus one).
+    pub added_frames: Vec<u32>,
+    /// CSR edges, as in the graph file.
+    pub offsets: Vec<u32>,
+    /// Edge targets.
+    pub targets: Vec<u32>,
+    /// −lg P(target | source) of each edge.
+    pub cost: Vec<f64>,
+}
+
+impl PlanGraph {
+    /// Derives the planner's view of a (validated) graph.
+    pub fn new(g: &GraphFile) -> PlanGraph {
+        let locos: Vec<_> = g.clips.iter().map(|c| locomotion(&c.ground, g.fps)).collect();
+        let nv = g.vertices.len();
+        let mut pg = PlanGraph {
+            step_start: Vec::with_capacity(nv + 1),
+            forward_m: Vec::new(),
+            turn_rad: Vec::new(),
+            advance_m: Vec::with_capacity(nv),
+            added_frames: Vec::with_capacity(nv),
+            offsets: g.offsets.clone(),
+            targets: g.targets.clone(),
+            cost: g.weights.iter().map(|w| -(*w as f64).log10()).collect(),
+        };
+        for v in &g.vertices {
+            pg.step_start.push(pg.forward_m.len() as u32);
+            let loco = &locos[v.clip as usize];
+            let mut adv = 0.0;
+            for f in (v.start + 1) as usize..v.end as usize {
+                pg.forward_m.push(loco.forward_m[f]);
+                pg.turn_rad.push(loco.turn_rad[f]);
+                adv += loco.forward_m[f];
+            }
+            pg.advance_m.push(adv);
+            pg.added_frames.push(v.end - v.start - 1);
+        }
+        pg.step_start.push(pg.forward_m.len() as u32);
+        pg
+    }
+
+    /// Number of vertices.
+    pub fn len(&self) -> usize {
+        self.advance_m.len()
+    }
+
+    /// True without vertices.
+    pub fn is_empty(&self) -> bool {
+        self.advance_m.is_empty()
+    }
+
+    /// The steps of vertex `v`: (forward progress, own turning) per frame after the first.
+    pub fn steps(&self, v: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let (a, b) = (self.step_start[v] as usize, self.step_start[v + 1] as usize);
+        self.forward_m[a..b].iter().copied().zip(self.turn_rad[a..b].iter().copied())
+    }
+
+    /// The successors of `v` with their transition costs.
+    pub fn successors(&self, v: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let (a, b) = (self.offsets[v] as usize, self.offsets[v + 1] as usize);
+        self.targets[a..b].iter().map(|t| *t as usize).zip(self.cost[a..b].iter().copied())
+    }
+
+    /// True if `v` carries the body forward at all (a vertex that doesn't can never help
+    /// reach the end of a route and is left out of every search).
+    pub fn moves_forward(&self, v: usize) -> bool {
+        self.advance_m[v] > 1e-4
+    }
+}

@@ -1,0 +1,339 @@
+//! The two searches over primitive sequences (paper §4.1), on one cost model.
+//!
+//! Appending MP_j at route position s costs `−lg P(MP_j | MP_i) − lg P(MP_j | R, s)`
+//! (transition, from the graph's edge weight, plus fitness, see [`crate::fitness`]); the
+//! route position then advances by MP_j's forward progress. A sequence is complete when
+//! its end lies within the end tolerance of the route's end (on either side: a plan may
+//! not overshoot by more than the tolerance). The first primitive pays its fitness too.
+//!
+//! - [`astar`]: optimal search over states (primitive, route position discretised to
+//!   `position_step_m`) with the heuristic `h(s) = c_min · max(0, L − tol − s)`, where
+//!   `c_min` is the smallest transition cost per metre of progress over all edges
+//!   (`min_j min_in(j) / advance(j)`). Every remaining primitive pays at least its
+//!   cheapest incoming transition and advances by its own progress, so `h` never
+//!   overestimates and is consistent (it drops by `c_min · advance ≤ cost` per edge):
+//!   the first goal state expanded is optimal.
+//! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
+//!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
+//!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
+//!   successors on the next level with `d = Vc.d + cost` and `p_end = Vc.p_end +
+//!   advance`; it stops when the extracted vertex's `p_end` approximates the route's end.
+//!   Where the paper says "update the Vi in Q" we keep the smaller `d` (the Dijkstra
+//!   reading; overwriting unconditionally would let a later, worse path replace a better
+//!   one). Because a vertex is (level, primitive), two paths that reach one primitive at
+//!   one level with different route positions are merged: the paper's search is exact
+//!   only if position did not matter, which is why A* can find cheaper plans.
+
+use crate::fitness::{fitness_cost, forced_yaw, HeadingTable};
+use crate::motion::PlanGraph;
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+
+/// What a search needs besides the graph.
+pub struct Problem<'a> {
+    /// The planner's view of the graph.
+    pub graph: &'a PlanGraph,
+    /// The route's headings.
+    pub table: &'a HeadingTable,
+    /// Route length, metres.
+    pub length_m: f64,
+    /// Allowed distance of the plan's end from the route's end, metres.
+    pub tolerance_m: f64,
+    /// Fitness scale σ, radians.
+    pub fitness_scale_rad: f64,
+    /// Most states a search may expand.
+    pub max_expansions: u64,
+}
+
+/// One primitive of a found sequence.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// The vertex.
+    pub vertex: usize,
+    /// Route position of its first frame.
+    pub s_m: f64,
+    /// Transition cost into it.
+    pub cost_transition: f64,
+    /// Its fitness cost.
+    pub cost_fitness: f64,
+}
+
+/// A found sequence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Found {
+    /// The primitives in order.
+    pub steps: Vec<Step>,
+    /// Where the last frame lands.
+    pub end_s_m: f64,
+    /// States expanded.
+    pub expanded: u64,
+}
+
+/// Why a search found nothing.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoPlan {
+    /// The expansion budget ran out.
+    #[error("the search expanded {0} states (--max-expansions) without reaching the route's end; raise the budget or loosen --end-tolerance")]
+    Budget(u64),
+    /// Every sequence was explored.
+    #[error("no sequence of primitives ends within {tolerance_m} m of the route's end (explored {expanded} states); loosen --end-tolerance or use a library with more varied primitives")]
+    Unreachable {
+        /// The tolerance.
+        tolerance_m: f64,
+        /// States explored.
+        expanded: u64,
+    },
+    /// No primitive moves forward.
+    #[error("no primitive of the graph moves the body forward, so no route can be followed")]
+    NoUsableVertex,
+}
+
+impl Problem<'_> {
+    /// Fitness cost of vertex `v` placed from `s`.
+    fn fitness(&self, v: usize, s_m: f64) -> f64 {
+        fitness_cost(forced_yaw(self.table, s_m, self.graph.steps(v)), self.fitness_scale_rad)
+    }
+
+    fn is_goal(&self, s_m: f64) -> bool {
+        s_m >= self.length_m - self.tolerance_m
+    }
+
+    fn overshoots(&self, s_m: f64) -> bool {
+        s_m > self.length_m + self.tolerance_m
+    }
+}
+
+/// A search node: a primitive placed at a route position, reached with cost `g`.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    vertex: u32,
+    /// Route position after this primitive (where the next one starts).
+    s_end: f64,
+    /// Route position of this primitive's first frame.
+    s_start: f64,
+    g: f64,
+    cost_transition: f64,
+    cost_fitness: f64,
+    parent: u32,
+    closed: bool,
+}
+
+const NO_PARENT: u32 = u32::MAX;
+
+/// A heap entry ordered by smallest key first, then by node index (deterministic ties).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Entry {
+    key: f64,
+    node: u32,
+}
+
+impl Eq for Entry {}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.key.total_cmp(&self.key).then_with(|| other.node.cmp(&self.node))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+fn trace(nodes: &[Node], mut at: u32, expanded: u64) -> Found {
+    let end_s_m = nodes[at as usize].s_end;
+    let mut steps = Vec::new();
+    while at != NO_PARENT {
+        let n = &nodes[at as usize];
+        steps.push(Step {
+            vertex: n.vertex as usize,
+            s_m: n.s_start,
+            cost_transition: n.cost_transition,
+            cost_fitness: n.cost_fitness,
+        });
+        at = n.parent;
+    }
+    steps.reverse();
+    Found { steps, end_s_m, expanded }
+}
+
+/// The smallest transition cost per metre of progress over all edges into usable vertices.
+fn min_cost_per_metre(p: &Problem) -> f64 {
+    let g = p.graph;
+    let mut min_in = vec![f64::INFINITY; g.len()];
+    for v in 0..g.len() {
+        for (t, c) in g.successors(v) {
+            min_in[t] = min_in[t].min(c);
+        }
+    }
+    (0..g.len())
+        .filter(|&v| g.moves_forward(v) && min_in[v].is_finite())
+        .map(|v| min_in[v].max(0.0) / g.advance_m[v])
+        .fold(f64::INFINITY, f64::min)
+        .min(1e9)
+}
+
+/// Optimal search from any of `starts` (see the module docs).
+pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
+    let g = p.graph;
+    let c_min = min_cost_per_metre(p);
+    let h = |s: f64| c_min * (p.length_m - p.tolerance_m - s).max(0.0);
+    let bin = |s: f64| (s / position_step_m).round() as i64;
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut index: HashMap<(u32, i64), u32> = HashMap::new();
+    let mut heap = BinaryHeap::new();
+    let mut push = |nodes: &mut Vec<Node>, heap: &mut BinaryHeap<Entry>, n: Node| {
+        let key = (n.vertex, bin(n.s_end));
+        match index.get(&key) {
+            Some(&i) if nodes[i as usize].closed || nodes[i as usize].g <= n.g => {}
+            Some(&i) => {
+                nodes[i as usize] = n;
+                heap.push(Entry { key: n.g + h(n.s_end), node: i });
+            }
+            None => {
+                let i = nodes.len() as u32;
+                nodes.push(n);
+                index.insert(key, i);
+                heap.push(Entry { key: n.g + h(n.s_end), node: i });
+            }
+        }
+    };
+    for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
+        let s_end = g.advance_m[v];
+        if p.overshoots(s_end) {
+            continue;
+        }
+        let cf = p.fitness(v, 0.0);
+        let n = Node {
+            vertex: v as u32,
+            s_end,
+            s_start: 0.0,
+            g: cf,
+            cost_transition: 0.0,
+            cost_fitness: cf,
+            parent: NO_PARENT,
+            closed: false,
+        };
+        push(&mut nodes, &mut heap, n);
+    }
+    if nodes.is_empty() {
+        return Err(NoPlan::NoUsableVertex);
+    }
+    let mut expanded = 0u64;
+    while let Some(Entry { key, node }) = heap.pop() {
+        let cur = nodes[node as usize];
+        if cur.closed || key > cur.g + h(cur.s_end) + 1e-12 {
+            continue; // stale entry
+        }
+        nodes[node as usize].closed = true;
+        expanded += 1;
+        if p.is_goal(cur.s_end) {
+            return Ok(trace(&nodes, node, expanded));
+        }
+        if expanded >= p.max_expansions {
+            return Err(NoPlan::Budget(expanded));
+        }
+        for (t, ct) in g.successors(cur.vertex as usize) {
+            if !g.moves_forward(t) {
+                continue;
+            }
+            let s_end = cur.s_end + g.advance_m[t];
+            if p.overshoots(s_end) {
+                continue;
+            }
+            let cf = p.fitness(t, cur.s_end);
+            let n = Node {
+                vertex: t as u32,
+                s_end,
+                s_start: cur.s_end,
+                g: cur.g + ct + cf,
+                cost_transition: ct,
+                cost_fitness: cf,
+                parent: node,
+                closed: false,
+            };
+            push(&mut nodes, &mut heap, n);
+        }
+    }
+    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+}
+
+/// The paper's adapted Dijkstra from `start` (see the module docs).
+pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
+    let g = p.graph;
+    if !g.moves_forward(start) {
+        return Err(NoPlan::NoUsableVertex);
+    }
+    let mut nodes: Vec<Node> = Vec::new();
+    // Q and S: the node of each (level, primitive), open or closed.
+    let mut index: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut levels: Vec<u32> = Vec::new();
+    let mut heap = BinaryHeap::new();
+    let cf = p.fitness(start, 0.0);
+    nodes.push(Node {
+        vertex: start as u32,
+        s_end: g.advance_m[start],
+        s_start: 0.0,
+        g: cf,
+        cost_transition: 0.0,
+        cost_fitness: cf,
+        parent: NO_PARENT,
+        closed: false,
+    });
+    levels.push(0);
+    index.insert((0, start as u32), 0);
+    heap.push(Entry { key: cf, node: 0 });
+    let mut expanded = 0u64;
+    while let Some(Entry { key, node }) = heap.pop() {
+        let vc = nodes[node as usize];
+        if vc.closed || key > vc.g {
+            continue;
+        }
+        nodes[node as usize].closed = true; // Add(Vc, S); Remove(Vc, Q)
+        expanded += 1;
+        if p.is_goal(vc.s_end) {
+            return Ok(trace(&nodes, node, expanded));
+        }
+        if expanded >= p.max_expansions {
+            return Err(NoPlan::Budget(expanded));
+        }
+        let level = levels[node as usize] + 1;
+        for (t, ct) in g.successors(vc.vertex as usize) {
+            if !g.moves_forward(t) {
+                continue;
+            }
+            let p_end = vc.s_end + g.advance_m[t]; // Reach-end(R, Vc.p_end, Vi)
+            if p.overshoots(p_end) {
+                continue;
+            }
+            let cf = p.fitness(t, vc.s_end);
+            let d = vc.g + ct + cf;
+            let n = Node {
+                vertex: t as u32,
+                s_end: p_end,
+                s_start: vc.s_end,
+                g: d,
+                cost_transition: ct,
+                cost_fitness: cf,
+                parent: node,
+                closed: false,
+            };
+            match index.get(&(level, t as u32)) {
+                Some(&i) if nodes[i as usize].closed || nodes[i as usize].g <= d => {}
+                Some(&i) => {
+                    nodes[i as usize] = n;
+                    heap.push(Entry { key: d, node: i });
+                }
+                None => {
+                    let i = nodes.len() as u32;
+                    nodes.push(n);
+                    levels.push(level);
+                    index.insert((level, t as u32), i);
+                    heap.push(Entry { key: d, node: i });
+                }
+            }
+        }
+    }
+    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+}

@@ -1,0 +1,169 @@
+//! Both searches on a small constructed graph: straight, left-arc and right-arc walking.
+
+use mps_model::fingerprint::Fingerprint;
+use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, NO_VERTEX};
+use mps_model::formats::library::{ClipFile, GroundFrame};
+use mps_model::formats::skeleton::{JointFile, SkeletonFile};
+use mps_model::route::Route;
+use mps_plan::{plan, Config, PlanError, Search, Start};
+use proptest::prelude::*;
+
+const FPS: f64 = 30.0;
+const FRAMES: u32 = 120;
+const PRIM: u32 = 10;
+
+/// A clip walking at 1.2 m/s turning at `turn` rad/s.
+fn clip(name: &str, turn: f64) -> ClipFile {
+    let (mut x, mut z, mut h) = (0.0f64, 0.0f64, 0.0f64);
+    let mut ground = Vec::new();
+    for _ in 0..FRAMES {
+        ground.push(GroundFrame { x: x as f32, z: z as f32, heading_rad: h as f32, height_m: 0.9 });
+        x += 1.2 / FPS * h.sin();
+        z += 1.2 / FPS * h.cos();
+        h += turn / FPS;
+    }
+    ClipFile {
+        name: name.into(),
+        source_fingerprint: [0; 32],
+        source_frames: FRAMES,
+        skipped_frames: 0,
+        source_fps: FPS,
+        metres_per_unit: 1.0,
+        frames: FRAMES,
+        translations: vec![[0.0, 0.9, 0.0]; FRAMES as usize],
+        rotations: vec![[0.0, 0.0, 0.0, 1.0]; FRAMES as usize],
+        ground,
+        contacts: vec![0; FRAMES as usize],
+    }
+}
+
+/// Clips turning at 0, +0.6 and −0.6 rad/s, cut into 10-frame vertices; every vertex may
+/// follow every other, the natural successor being the likeliest.
+fn graph() -> GraphFile {
+    let clips = vec![clip("straight", 0.0), clip("left", 0.6), clip("right", -0.6)];
+    let mut vertices = Vec::new();
+    for c in 0..3u32 {
+        for k in 0..FRAMES / PRIM {
+            vertices.push(VertexFile {
+                clip: c,
+                start: k * PRIM,
+                end: (k + 1) * PRIM,
+                primitive: vertices.len() as u32,
+            });
+        }
+    }
+    let nv = vertices.len();
+    let natural: Vec<u32> =
+        (0..nv).map(|i| if (i + 1) % (FRAMES / PRIM) as usize == 0 { NO_VERTEX } else { i as u32 + 1 }).collect();
+    let (mut offsets, mut targets, mut weights) = (vec![0u32], Vec::new(), Vec::new());
+    for i in 0..nv {
+        let raw: Vec<f64> = (0..nv).map(|j| if natural[i] == j as u32 { 5.0 } else { 1.0 }).collect();
+        let sum: f64 = raw.iter().sum();
+        for (j, w) in raw.iter().enumerate() {
+            targets.push(j as u32);
+            weights.push((w / sum) as f32);
+        }
+        offsets.push(targets.len() as u32);
+    }
+    GraphFile {
+        library_fingerprint: [0; 32],
+        skeleton: SkeletonFile {
+            joints: vec![JointFile {
+                name: "Hips".into(),
+                parent: None,
+                offset: [0.0; 3],
+                channels: vec![0, 1, 2, 5, 3, 4],
+                end_site: None,
+            }],
+        },
+        fps: FPS,
+        hips: 0,
+        hip_joints: None,
+        feet: None,
+        params: vec![],
+        clips,
+        vertices,
+        offsets,
+        targets,
+        weights,
+        natural,
+        pruning: PruningFile::default(),
+    }
+}
+
+fn run(g: &GraphFile, route: &Route, search: Search) -> Result<mps_plan::Planned, PlanError> {
+    plan(g, &Fingerprint::default(), route, &Config { search, ..Config::default() })
+}
+
+#[test]
+fn a_left_circle_is_walked_with_left_turning_primitives() {
+    let g = graph();
+    g.validate().unwrap();
+    let route = Route::parse("circle:radius=2").unwrap();
+    let p = run(&g, &route, Search::Astar).unwrap().plan;
+    assert!((p.end_s_m - route.length_m()).abs() <= 0.25);
+    let left = p.steps.iter().filter(|s| g.vertices[s.vertex as usize].clip == 1).count();
+    assert!(left * 10 >= p.steps.len() * 9, "{left} of {} primitives turn left", p.steps.len());
+    assert!((p.cost - p.cost_transition - p.cost_fitness).abs() < 1e-9);
+    // Frames: the first primitive's 10, then 9 for each further one.
+    assert_eq!(p.frames as usize, 10 + 9 * (p.steps.len() - 1));
+}
+
+#[test]
+fn a_line_is_walked_straight() {
+    let g = graph();
+    let p = run(&g, &Route::parse("line:length=6").unwrap(), Search::Paper).unwrap().plan;
+    assert!(p.steps.iter().all(|s| g.vertices[s.vertex as usize].clip == 0));
+}
+
+#[test]
+fn failures_are_reasons_not_hangs() {
+    let g = graph();
+    let route = Route::parse("line:length=40").unwrap();
+    let cfg = Config { max_expansions: 10, ..Config::default() };
+    let e = plan(&g, &Fingerprint::default(), &route, &cfg).unwrap_err();
+    assert!(matches!(e, PlanError::NoPlan(mps_plan::NoPlan::Budget(10))), "{e}");
+    assert!(e.to_string().contains("--max-expansions"));
+    // A tolerance far below a step's length on a route no sum of steps can hit.
+    let cfg = Config { end_tolerance_m: 1e-6, search: Search::Paper, max_expansions: 2_000_000, ..Config::default() };
+    let e = plan(&g, &Fingerprint::default(), &Route::parse("line:length=0.7").unwrap(), &cfg).unwrap_err();
+    assert!(e.to_string().contains("no sequence of primitives ends within"), "{e}");
+    let bad = Config { start: Start::Vertex(999), ..Config::default() };
+    assert!(plan(&g, &Fingerprint::default(), &route, &bad).unwrap_err().to_string().contains("--start 999"));
+}
+
+fn route_strategy() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (2.0f64..20.0).prop_map(|l| format!("line:length={l:.2}")),
+        (1.5f64..6.0, prop::bool::ANY)
+            .prop_map(|(r, cw)| format!("circle:radius={r:.2},direction={}", if cw { "cw" } else { "ccw" })),
+        (0.2f64..1.5, 4.0f64..10.0, 5.0f64..15.0)
+            .prop_map(|(a, w, l)| format!("sine:amplitude={a:.2},wavelength={w:.2},length={l:.2}")),
+        prop::collection::vec((-6.0f64..6.0, -6.0f64..6.0), 2..5).prop_map(|pts| {
+            let mut s = String::from("polyline:0,0");
+            let mut at = (0.0, 0.0);
+            for (dx, dz) in pts {
+                at = (at.0 + dx, at.1 + dz.abs() + 1.0);
+                s.push_str(&format!(";{:.2},{:.2}", at.0, at.1));
+            }
+            s
+        }),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    // On the same cost model, A* is never more expensive than the paper's search, and both
+    // end at the route's end.
+    #[test]
+    fn astar_is_never_worse_than_the_paper(spec in route_strategy()) {
+        let g = graph();
+        let route = Route::parse(&spec).unwrap();
+        let a = run(&g, &route, Search::Astar).unwrap().plan;
+        let p = run(&g, &route, Search::Paper).unwrap().plan;
+        for plan in [&a, &p] {
+            prop_assert!((plan.end_s_m - route.length_m()).abs() <= 0.25 + 1e-9, "{spec}: ends at {}", plan.end_s_m);
+        }
+        prop_assert!(a.cost <= p.cost + 1e-9, "{spec}: astar {} > paper {}", a.cost, p.cost);
+    }
+}
