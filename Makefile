@@ -10,7 +10,9 @@ WALKGEN := target/release/walkgen
 OUT     ?= out
 FIXTURE_LIB := fixtures/walks
 
-.PHONY: all build test test-lapack check fmt clippy demo validate-gltf fixtures clean
+.PHONY: all build test test-lapack check fmt clippy demo demo-real validate-gltf fixtures clean
+# Keep the intermediate artifacts (plans) so a second `make` redoes nothing.
+.SECONDARY:
 
 all: build
 
@@ -43,14 +45,49 @@ $(MPS) $(WALKGEN): build
 fixtures: build
 	$(WALKGEN) demo -o $(FIXTURE_LIB)
 
-demo: build
+# The pipeline as file targets: library → graph → plans → motions. `make` redoes only
+# what changed; `make -j` plans routes in parallel on one graph.
+ROUTE_circle := circle:radius=3
+ROUTE_sine   := sine:amplitude=1,wavelength=8,length=40
+ROUTES       := circle sine
+
+$(OUT)/demo.mpslib: $(wildcard $(FIXTURE_LIB)/*.bvh) | $(MPS)
 	@mkdir -p $(OUT)
-	$(MPS) convert $(FIXTURE_LIB)/walk_normal.bvh -o $(OUT)/walk_normal.glb
-	$(MPS) convert $(OUT)/walk_normal.glb -o $(OUT)/walk_normal_from_glb.bvh
-	$(MPS) eval $(OUT)/walk_normal_from_glb.bvh
-	$(MPS) extract $(FIXTURE_LIB) -o $(OUT)/demo.mpslib
-	$(MPS) inspect $(OUT)/demo.mpslib
-	@echo "demo outputs in $(OUT)/"
+	$(MPS) extract $(FIXTURE_LIB) -o $@
+
+$(OUT)/demo.mpsgraph: $(OUT)/demo.mpslib
+	$(MPS) graph $< -o $@
+
+$(OUT)/demo-%.mpsplan: $(OUT)/demo.mpsgraph
+	$(MPS) plan $< --route $(ROUTE_$*) -o $@
+
+$(OUT)/demo-%.bvh: $(OUT)/demo-%.mpsplan $(OUT)/demo.mpsgraph
+	$(MPS) assemble $< --graph $(OUT)/demo.mpsgraph -o $@ -o $(OUT)/demo-$*.glb -o $(OUT)/demo-$*.svg
+	$(MPS) eval $@ --route $(ROUTE_$*)
+
+demo: build $(foreach r,$(ROUTES),$(OUT)/demo-$(r).bvh)
+	@echo "demo outputs in $(OUT)/: $(foreach r,$(ROUTES),demo-$(r).bvh demo-$(r).glb demo-$(r).svg)"
+
+# The same on the paper-analogue clips (Bandai Namco "walk normal" and "walk feminine").
+MOCAP ?= ../shared/mocap
+PAPER_CLIPS := $(MOCAP)/bandai_namco_1/dataset-1_walk_normal_001.bvh $(MOCAP)/bandai_namco_1/dataset-1_walk_feminine_001.bvh
+
+$(OUT)/paper.mpslib: $(PAPER_CLIPS) | $(MPS)
+	@mkdir -p $(OUT)
+	$(MPS) extract $(PAPER_CLIPS) -o $@
+
+$(OUT)/paper.mpsgraph: $(OUT)/paper.mpslib
+	$(MPS) graph $< -o $@
+
+$(OUT)/paper-%.mpsplan: $(OUT)/paper.mpsgraph
+	$(MPS) plan $< --route $(ROUTE_$*) -o $@
+
+$(OUT)/paper-%.bvh: $(OUT)/paper-%.mpsplan $(OUT)/paper.mpsgraph
+	$(MPS) assemble $< --graph $(OUT)/paper.mpsgraph -o $@ -o $(OUT)/paper-$*.glb -o $(OUT)/paper-$*.svg
+	$(MPS) eval $@ --route $(ROUTE_$*)
+
+demo-real: build $(foreach r,$(ROUTES),$(OUT)/paper-$(r).bvh)
+	@echo "outputs in $(OUT)/: $(foreach r,$(ROUTES),paper-$(r).bvh paper-$(r).glb paper-$(r).svg)"
 
 # Runs the Khronos glTF validator on the GLB of a real clip and a fixture clip.
 validate-gltf: build

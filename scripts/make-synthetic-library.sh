@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Makes a synthetic primitive library of about N primitives with the walk generator, for
-# graph-build benchmarks (SPEC §6): walkgen writes BVH clips of 10 s (about 25 primitives
+# graph-build benchmarks (SPEC §6): walkgen writes BVH clips of 10 s (about 23 primitives
 # each at 30 fps), `mps extract` cuts them.
 #
 #   scripts/make-synthetic-library.sh N [SEED] [DIR]
@@ -14,7 +14,7 @@ n=${1:?usage: make-synthetic-library.sh N [SEED] [DIR]}
 seed=${2:-1}
 dir=${3:-bench/cache/synthetic-$n}
 bin=${CARGO_TARGET_DIR:-target}/release
-per_clip=25
+per_clip=22
 clips=$(( (n + per_clip - 1) / per_clip ))
 rm -rf "$dir/clips"
 mkdir -p "$dir"

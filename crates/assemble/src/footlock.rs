@@ -33,6 +33,13 @@ pub struct Leg {
     pub contact: usize,
 }
 
+/// The most a lock may shift a foot, in leg lengths (thigh plus shin).
+pub const MAX_LOCK_SHIFT_LEGS: f64 = 0.25;
+
+fn leg_length(world: &[(DQuat, DVec3)], leg: Leg) -> f64 {
+    (world[leg.knee].1 - world[leg.hip].1).length() + (world[leg.ankle].1 - world[leg.knee].1).length()
+}
+
 /// The leg above a contact point: its ancestors. For a toe joint the ankle is its parent;
 /// a foot joint with no toe below it is its own ankle. `None` if the chain is too short.
 pub fn leg_of(sk: &Skeleton, contact: usize) -> Option<Leg> {
@@ -64,7 +71,8 @@ pub fn lock_schedule(planted: &[bool], blend: usize) -> Vec<(f64, Option<usize>)
             *slot = (1.0, Some(start));
         }
         for k in 1..=blend {
-            let w = 1.0 - k as f64 / (blend + 1) as f64;
+            // A smooth (cosine) ease: no sudden change of speed where the lock starts.
+            let w = 0.5 + 0.5 * (std::f64::consts::PI * k as f64 / (blend + 1) as f64).cos();
             if start >= k && out[start - k].0 < w {
                 out[start - k] = (w, Some(start));
             }
@@ -88,7 +96,18 @@ fn arc(from: DVec3, to: DVec3) -> DQuat {
 /// Moves the leg so the ankle reaches `target` (as far as the leg allows), editing the
 /// local rotations of hip, knee and ankle. `world` holds the frame's world transforms and
 /// is left stale.
-pub fn solve_leg(sk: &Skeleton, leg: Leg, world: &[(DQuat, DVec3)], rotations: &mut [DQuat], target: DVec3) {
+///
+/// `forward` is the body's facing on the ground: a nearly straight leg has no bending
+/// plane of its own, so then the knee bends towards it (knees bend forward), which keeps
+/// the plane from spinning from one frame to the next.
+pub fn solve_leg(
+    sk: &Skeleton,
+    leg: Leg,
+    world: &[(DQuat, DVec3)],
+    rotations: &mut [DQuat],
+    target: DVec3,
+    forward: DVec3,
+) {
     let (h, k, a) = (world[leg.hip].1, world[leg.knee].1, world[leg.ankle].1);
     let (l1, l2) = ((k - h).length(), (a - k).length());
     if l1 < 1e-6 || l2 < 1e-6 {
@@ -100,8 +119,20 @@ pub fn solve_leg(sk: &Skeleton, leg: Leg, world: &[(DQuat, DVec3)], rotations: &
     if u == DVec3::ZERO {
         return;
     }
-    let bend = (k - h) - u * (k - h).dot(u);
-    let n = if bend.length() > 1e-9 { bend.normalize() } else { u.any_orthonormal_vector() };
+    let perpendicular = |v: DVec3| v - u * v.dot(u);
+    let bend = perpendicular(k - h);
+    let ahead = perpendicular(forward);
+    let n = if bend.length() > 0.05 * l1 {
+        bend.normalize()
+    } else if ahead.length() > 1e-6 {
+        // Nearly straight: blend the weak bend with the forward direction.
+        (bend + ahead.normalize() * (0.05 * l1 - bend.length())).normalize_or_zero()
+    } else {
+        u.any_orthonormal_vector()
+    };
+    if n == DVec3::ZERO {
+        return;
+    }
     let along = (l1 * l1 - l2 * l2 + d * d) / (2.0 * d);
     let up = (l1 * l1 - along * along).max(0.0).sqrt();
     let k_new = h + u * along + n * up;
@@ -121,11 +152,14 @@ pub fn solve_leg(sk: &Skeleton, leg: Leg, world: &[(DQuat, DVec3)], rotations: &
 }
 
 /// Locks both feet over a whole motion (frames × joints arrays, frame-major).
+///
+/// `forward[f]` is the body's facing at frame f, on the ground.
 pub fn lock_feet(
     sk: &Skeleton,
     legs: &[(Leg, Vec<bool>)],
     translations: &[DVec3],
     rotations: &mut [DQuat],
+    forward: &[DVec3],
     blend: usize,
 ) {
     let nj = sk.len();
@@ -150,12 +184,18 @@ pub fn lock_feet(
             let contact = world[leg.contact].1;
             // Hold the ground position; the height stays the frame's own (the foot rolls).
             let locked = DVec3::new(anchor.x, contact.y, anchor.z);
-            let delta = (locked - contact) * w;
+            let mut delta = (locked - contact) * w;
+            // A foot that would have to be dragged further than a fraction of the leg is
+            // let go gradually instead (the lock must not tear the leg to full stretch).
+            let reach = MAX_LOCK_SHIFT_LEGS * leg_length(&world, *leg);
+            if delta.length() > reach {
+                delta *= reach / delta.length();
+            }
             if delta.length() < 1e-6 {
                 continue;
             }
             let target = world[leg.ankle].1 + delta;
-            solve_leg(sk, *leg, &world, &mut rotations[f * nj..(f + 1) * nj], target);
+            solve_leg(sk, *leg, &world, &mut rotations[f * nj..(f + 1) * nj], target, forward[f]);
         }
     }
 }
@@ -196,7 +236,7 @@ mod tests {
         let target = world[3].1 + DVec3::new(0.05, 0.08, 0.1);
         let leg = leg_of(&sk, 4).unwrap();
         assert_eq!(leg, Leg { hip: 1, knee: 2, ankle: 3, contact: 4 });
-        solve_leg(&sk, leg, &world, &mut r, target);
+        solve_leg(&sk, leg, &world, &mut r, target, DVec3::Z);
         forward_kinematics(&sk, &t, &r, &mut world);
         assert!((world[3].1 - target).length() < 1e-9, "{:?} vs {target:?}", world[3].1);
         assert!(mps_model::rotation::angle_between(world[3].0, foot_q) < 1e-9);

@@ -81,6 +81,51 @@ pub struct Assembled {
     pub route: Route,
 }
 
+/// Makes the root joint follow the body when it is not the hips.
+///
+/// Some skeletons (Bandai Namco's) put a static `joint_Root` above the travelling hips.
+/// Moving the body rigidly onto the route moves that root wherever the source's origin
+/// lands, which jumps at every junction. Where the joint below the root (towards the hips)
+/// has position channels, the root is instead put under the body — at the hips' ground
+/// point, turned to the body's facing — and that joint's local transform is recomputed so
+/// every world position stays as it was.
+fn carry_ground_motion_on_root(
+    sk: &mps_model::Skeleton,
+    hips: usize,
+    translations: &mut [DVec3],
+    rotations: &mut [DQuat],
+    facing: &[DVec3],
+) {
+    if hips == 0 {
+        return;
+    }
+    // The root's child on the way down to the hips.
+    let mut below = hips;
+    while sk.joints()[below].parent != Some(0) {
+        match sk.joints()[below].parent {
+            Some(p) => below = p,
+            None => return,
+        }
+    }
+    if !sk.joints()[below].has_position_channels() {
+        return;
+    }
+    let nj = sk.len();
+    let mut world = Vec::with_capacity(nj);
+    for (f, fwd) in facing.iter().enumerate() {
+        let (t, r) = (&mut translations[f * nj..(f + 1) * nj], &mut rotations[f * nj..(f + 1) * nj]);
+        mps_model::clip::forward_kinematics(sk, t, r, &mut world);
+        let hips_p = world[hips].1;
+        let (below_q, below_p) = world[below];
+        let root_q = DQuat::from_rotation_y(fwd.x.atan2(fwd.z));
+        let root_p = DVec3::new(hips_p.x, 0.0, hips_p.z);
+        t[0] = root_p;
+        r[0] = root_q;
+        t[below] = root_q.inverse() * (below_p - root_p);
+        r[below] = (root_q.inverse() * below_q).normalize();
+    }
+}
+
 /// Assembles `plan` on `graph` (whose artifact fingerprint is `graph_fingerprint`).
 pub fn assemble(
     graph: &GraphFile,
@@ -108,15 +153,20 @@ pub fn assemble(
     let sk = graph.skeleton.to_skeleton().map_err(|e| AssembleError::Invalid(e.to_string()))?;
     let nj = sk.len();
     let locos = place::clip_locomotion(graph);
-    let sources = place::frame_sources(plan, graph, &locos);
+    let (sources, replaced) = place::frame_sources(plan, graph, &locos);
+    let sway = place::continuous_sway(&sources, &locos, &replaced);
     let mut translations = Vec::with_capacity(sources.len() * nj);
     let mut rotations = Vec::with_capacity(sources.len() * nj);
     let mut contacts = Vec::with_capacity(sources.len());
-    for src in &sources {
+    let mut facing = Vec::with_capacity(sources.len());
+    for (src, sway) in sources.iter().zip(&sway) {
         let clip = &graph.clips[src.clip];
         let g = &clip.ground[src.frame];
-        let (yaw, shift) = place::ground_move(&route, &locos[src.clip], g, src.frame, src.s_m, cfg.sway);
+        let keep = cfg.sway.then_some(*sway);
+        let (yaw, shift) = place::ground_move(&route, g, src.s_m, keep);
         let turn = DQuat::from_rotation_y(yaw);
+        let heading = g.heading_rad as f64 + yaw;
+        facing.push(DVec3::new(heading.sin(), 0.0, heading.cos()));
         for j in 0..nj {
             let t = clip.translations[src.frame * nj + j];
             let q = clip.rotations[src.frame * nj + j];
@@ -146,6 +196,7 @@ pub fn assemble(
         cfg.smooth_frames,
         cfg.smooth_sigma,
         &height_joints,
+        hips,
     );
     if cfg.foot_lock {
         if let Some(feet) = graph.feet {
@@ -155,9 +206,10 @@ pub fn assemble(
                     footlock::leg_of(&sk, j as usize).map(|leg| (leg, contacts.iter().map(|c| c & bit != 0).collect()))
                 })
                 .collect();
-            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, cfg.lock_blend);
+            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, cfg.lock_blend);
         }
     }
+    carry_ground_motion_on_root(&sk, hips, &mut translations, &mut rotations, &facing);
     let clip = Clip::new("synthesized", sk, 1.0 / graph.fps, translations, rotations)
         .map_err(|e| AssembleError::Invalid(e.to_string()))?;
     Ok(Assembled { clip, sources, contacts, route })

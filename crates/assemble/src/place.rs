@@ -1,7 +1,8 @@
 //! Joining and adapting, frame by frame (paper §4.2).
 //!
-//! For each primitive of the plan, in order, each of its frames is appended: the first
-//! frame of a primitive replaces the last frame of the motion so far; every later frame
+//! For each primitive of the plan, in order, each of its frames
+//! ([`mps_model::formats::graph::VertexFile::play_range`]) is appended: the first frame
+//! of a primitive replaces the last frame of the motion so far; every later frame
 //! advances the route position PS by the frame's own forward progress
 //! ([`mps_model::locomotion`]), exactly as the planner counted it. Each frame is then moved
 //! rigidly on the ground (a yaw about the vertical and a ground translation, applied to
@@ -35,28 +36,37 @@ pub struct FrameSource {
     pub s_m: f64,
 }
 
-/// The output frames of a plan, with their route positions.
-pub fn frame_sources(plan: &PlanFile, graph: &GraphFile, locos: &[Locomotion]) -> Vec<FrameSource> {
+/// The output frames of a plan, with their route positions, and for each output frame the
+/// source frame it replaced (at junctions).
+pub fn frame_sources(
+    plan: &PlanFile,
+    graph: &GraphFile,
+    locos: &[Locomotion],
+) -> (Vec<FrameSource>, Vec<Option<FrameSource>>) {
     let mut out: Vec<FrameSource> = Vec::with_capacity(plan.frames as usize);
+    let mut replaced: Vec<Option<FrameSource>> = Vec::with_capacity(plan.frames as usize);
     for (k, step) in plan.steps.iter().enumerate() {
         let v = graph.vertices[step.vertex as usize];
         let (c, loco) = (v.clip as usize, &locos[v.clip as usize]);
+        let frames = v.play_range(graph.clips[c].frames);
         let mut s = step.s_m;
-        for f in v.start as usize..v.end as usize {
-            if f > v.start as usize {
+        for f in frames.clone() {
+            if f > frames.start {
                 s += loco.forward_m[f];
             }
             let src = FrameSource { clip: c, frame: f, step: k, s_m: s };
-            if f == v.start as usize && !out.is_empty() {
+            if f == frames.start && !out.is_empty() {
                 // The first frame of the next primitive replaces the last frame so far.
                 let last = out.len() - 1;
+                replaced[last] = Some(out[last]);
                 out[last] = src;
             } else {
                 out.push(src);
+                replaced.push(None);
             }
         }
     }
-    out
+    (out, replaced)
 }
 
 /// The route point and heading at `s`, continued straight beyond the ends.
@@ -68,23 +78,68 @@ pub fn route_pose(route: &Route, s_m: f64) -> (DVec2, f64) {
     (p + DVec2::new(h.sin(), h.cos()) * beyond, h)
 }
 
-/// The rigid ground move (yaw `yaw_rad` about y, then `shift` on the ground) that places
-/// source frame `frame` of a clip at route position `s_m`.
+/// Frames over which a jump in the sway at a junction is faded out.
+pub const SWAY_FADE_FRAMES: usize = 12;
+
+/// The body's sway about its track in each output frame, (leftward offset m, yaw rad),
+/// made continuous across junctions.
+///
+/// Each source frame has its own sway (the pelvis' offset and yaw from its smoothed
+/// track). At a junction the new primitive's first frame replaces a frame whose sway may
+/// differ; the difference is carried as a correction that fades out linearly over
+/// [`SWAY_FADE_FRAMES`] frames, so the pelvis never jumps sideways (offset blending, as in
+/// inertialization).
+pub fn continuous_sway(
+    sources: &[FrameSource],
+    locos: &[Locomotion],
+    replaced: &[Option<FrameSource>],
+) -> Vec<(f64, f64)> {
+    let raw = |s: &FrameSource| (locos[s.clip].sway_m[s.frame], locos[s.clip].sway_rad[s.frame]);
+    let mut out: Vec<(f64, f64)> = sources.iter().map(raw).collect();
+    let mut correction = (0.0, 0.0);
+    let mut since = usize::MAX;
+    for (i, slot) in out.iter_mut().enumerate() {
+        if let Some(old) = replaced.get(i).copied().flatten() {
+            // The frame that would have been shown had sway a, plus what was left of the
+            // running correction; the new frame has b.
+            let (a, b) = (raw(&old), raw(&sources[i]));
+            let left = fade_weight(since);
+            correction = (a.0 + correction.0 * left - b.0, a.1 + correction.1 * left - b.1);
+            since = 0;
+        }
+        let w = fade_weight(since);
+        *slot = (slot.0 + correction.0 * w, slot.1 + correction.1 * w);
+        since = since.saturating_add(1);
+    }
+    out
+}
+
+fn fade_weight(since: usize) -> f64 {
+    if since >= SWAY_FADE_FRAMES {
+        0.0
+    } else {
+        1.0 - since as f64 / SWAY_FADE_FRAMES as f64
+    }
+}
+
+/// The rigid ground move (yaw about y, then a shift on the ground) that places a source
+/// frame with ground data `g` at route position `s_m`. `sway` is the (leftward offset m,
+/// yaw rad) to keep about the route, or `None` to pin the hips to it as the paper does.
 pub fn ground_move(
     route: &Route,
-    loco: &Locomotion,
     g: &mps_model::formats::library::GroundFrame,
-    frame: usize,
     s_m: f64,
-    sway: bool,
+    sway: Option<(f64, f64)>,
 ) -> (f64, DVec3) {
     let (p, theta) = route_pose(route, s_m);
-    let (src_heading, target) = if sway {
-        // Keep the sway: align the travel heading, put the smoothed track on the route.
-        let left = DVec2::new(theta.cos(), -theta.sin());
-        (loco.heading_rad[frame], p + left * loco.sway_m[frame])
-    } else {
-        (g.heading_rad as f64, p)
+    let (src_heading, target) = match sway {
+        // The facing becomes tangent + sway yaw; the hips sit at the sway offset to the
+        // left of the route point.
+        Some((offset_m, yaw_rad)) => {
+            let left = DVec2::new(theta.cos(), -theta.sin());
+            (g.heading_rad as f64 - yaw_rad, p + left * offset_m)
+        }
+        None => (g.heading_rad as f64, p),
     };
     let yaw = theta - src_heading;
     let rotated = DQuat::from_rotation_y(yaw) * DVec3::new(g.x as f64, 0.0, g.z as f64);

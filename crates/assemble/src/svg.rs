@@ -18,17 +18,17 @@
 //! mps' axes are right-handed with y up. Seen from above (from +y), with z up the page,
 //! +x points to the **left** of the page; drawing +x to the right would be a view from
 //! below, a mirror image in which a left turn looks like a right turn and the left foot's
-//! prints fall on the walker's right. [`X_TO_THE_LEFT`] keeps the true view from above:
-//! the default `circle:radius=R` (centre (R, 0), a left turn) is drawn counter-clockwise,
-//! as SPEC §3 calls it. The axis glyph under the view says so.
+//! prints fall on the walker's right. [`X_TO_THE_LEFT`](crate::svg::X_TO_THE_LEFT) keeps
+//! the true view from above: the default `circle:radius=R` (centre (R, 0), a left turn)
+//! is drawn counter-clockwise, as SPEC §3 calls it. The caption under the view says so.
 //!
 //! The body's facing is `forward = (left hip − right hip) × up` from the hip joints on
 //! the chains from the hips to the two feet (the facing extract uses); without feet, the
 //! hips' world yaw, turned by the mean angle between it and the direction of travel.
 //!
 //! Output is deterministic: the same input gives the same string. Numbers carry at most
-//! two decimals; names are XML-escaped; path points closer than [`MIN_STEP_PX`] to the
-//! previous kept point are skipped.
+//! two decimals; names are XML-escaped; path points closer than
+//! [`MIN_STEP_PX`](crate::svg::MIN_STEP_PX) to the previous kept point are skipped.
 
 use mps_model::rotation::{wrap_angle, yaw_of};
 use mps_model::route::{DVec2, Route};
@@ -101,6 +101,7 @@ const FIGURES_AIM: usize = 13;
 const FIGURES_MAX: usize = 20;
 
 /// Renders the preview (see the module docs).
+#[must_use]
 pub fn render_svg(input: &SvgInput) -> String {
     let mut out = String::with_capacity(64 * 1024);
     // Writing into a String cannot fail.
@@ -138,10 +139,10 @@ fn write_title(out: &mut String, input: &SvgInput) -> fmt::Result {
     let m = input.motion;
     writeln!(
         out,
-        r#"<text x="{}" y="32"><tspan font-size="18" font-weight="bold">{}</tspan><tspan dx="14" font-size="13" fill="{MUTED}">{} frames · {} s at {} fps</tspan></text>"#,
+        r#"<text x="{}" y="32"><tspan font-size="18" font-weight="bold">{}</tspan><tspan dx="14" font-size="13" fill="{MUTED}">{} · {} s at {} fps</tspan></text>"#,
         Num(PAD_PX),
         escape(&truncate(input.title, 70)),
-        m.frames(),
+        frames(m.frames()),
         Num(m.duration_s()),
         Num(m.fps())
     )
@@ -378,8 +379,8 @@ impl TopView {
         if let Some(route) = input.route {
             self.write_route(out, route)?;
         }
-        self.write_footprints(out, prints)?;
         self.write_path(out, input.segments, track)?;
+        self.write_footprints(out, prints)?;
         self.write_junctions(out, input.segments, track)?;
         if let Some(first) = track.hips.first() {
             let (x, y) = self.page(*first);
@@ -402,30 +403,32 @@ impl TopView {
         writeln!(out, "</g>")
     }
 
-    /// A grid line every `step` metres (1 m unless that would be more than 40 lines), the
-    /// lines through the origin darker.
+    /// A grid line every `step` metres (1 m unless that would be more than 40 lines; none
+    /// beyond 500 km), the lines through the origin darker.
     fn write_grid(&self, out: &mut String) -> fmt::Result {
         let extent = (self.x1 - self.x0).max(self.z1 - self.z0);
-        let step = nice_steps().find(|s| *s >= 1.0 && extent / s <= 40.0).unwrap_or(1.0);
-        let mut d = String::new();
-        let mut axes = String::new();
-        let mut k = (self.x0 / step).ceil();
-        while k * step <= self.x1 {
+        let Some(step) = nice_steps().find(|s| *s >= 1.0 && extent / s <= 40.0) else {
+            return Ok(());
+        };
+        let (mut d, mut axes) = (String::new(), String::new());
+        let lines = |lo: f64, hi: f64| {
+            let first = (lo / step).ceil();
+            (0..=((hi / step).floor() - first).max(-1.0) as i64).map(move |i| first + i as f64)
+        };
+        for k in lines(self.x0, self.x1) {
             let (px, _) = self.page(DVec2::new(k * step, 0.0));
             let target = if k == 0.0 { &mut axes } else { &mut d };
             write!(target, "M{} {}V{}", Num(px), Num(self.oy), Num(self.oy + self.h))?;
-            k += 1.0;
         }
-        let mut k = (self.z0 / step).ceil();
-        while k * step <= self.z1 {
+        for k in lines(self.z0, self.z1) {
             let (_, py) = self.page(DVec2::new(0.0, k * step));
             let target = if k == 0.0 { &mut axes } else { &mut d };
             write!(target, "M{} {}H{}", Num(self.ox), Num(py), Num(self.ox + self.w))?;
-            k += 1.0;
         }
-        writeln!(out, r##"<path d="{d}" stroke="#ececec" stroke-width="1" fill="none"/>"##)?;
-        if !axes.is_empty() {
-            writeln!(out, r##"<path d="{axes}" stroke="#cfcfcf" stroke-width="1" fill="none"/>"##)?;
+        for (path, colour) in [(d, "#ececec"), (axes, "#cfcfcf")] {
+            if !path.is_empty() {
+                writeln!(out, r#"<path d="{path}" stroke="{colour}" stroke-width="1" fill="none"/>"#)?;
+            }
         }
         Ok(())
     }
@@ -637,7 +640,13 @@ impl Legend {
         let mut rows = vec![LegendRow::Heading("Top view".into())];
         if let Some(r) = input.route {
             rows.push(LegendRow::Route);
-            rows.push(LegendRow::Note(format!("{} · {} m", truncate(r.spec(), 34), Num(r.length_m()))));
+            let spec: Vec<char> = r.spec().chars().collect();
+            for (k, line) in spec.chunks(40).take(2).enumerate() {
+                let line: String = line.iter().collect();
+                let more = k == 1 && spec.len() > 80;
+                rows.push(LegendRow::Note(if more { truncate(&line, 39) } else { line }));
+            }
+            rows.push(LegendRow::Note(format!("{} m long", Num(r.length_m()))));
             rows.push(LegendRow::StartEnd);
             rows.push(LegendRow::Direction);
         }
@@ -757,6 +766,8 @@ struct SideView {
 /// bone's depth towards the viewer (the body's right side).
 struct Figure {
     bones: Vec<([f64; 2], [f64; 2], f64)>,
+    /// The head as a circle: centre (forward, up) and radius, metres.
+    head: Option<([f64; 2], f64)>,
 }
 
 impl SideView {
@@ -764,7 +775,8 @@ impl SideView {
         let n = motion.frames();
         let every = n.div_ceil(FIGURES_MAX).max((n as f64 / FIGURES_AIM as f64).round() as usize).max(1);
         let frames: Vec<usize> = (0..n).step_by(every).collect();
-        let figures: Vec<Figure> = frames.iter().map(|&f| Figure::new(motion, track, f)).collect();
+        let head = head_end_site(motion, &frames);
+        let figures: Vec<Figure> = frames.iter().map(|&f| Figure::new(motion, track, f, head)).collect();
         // Lay frames 0..n−1 out linearly so the figures sit at their time, with half a
         // figure's spacing free at either end.
         let span = (n.max(2) - 1) as f64;
@@ -782,8 +794,8 @@ impl SideView {
             y_hi = y_hi.max(b.0[1]).max(b.1[1]);
         }
         let s = (1.2 * spacing / (2.0 * reach)).min(FIGURE_MAX_H_PX / (y_hi - y_lo));
-        let ground = top + 30.0 + y_hi * s;
-        SideView { frames, every, figures, x_first, px_per_frame, s, top, ground: ground.max(top + 30.0) }
+        let ground = top + 40.0 + y_hi * s;
+        SideView { frames, every, figures, x_first, px_per_frame, s, top, ground: ground.max(top + 40.0) }
     }
 
     fn height(&self) -> f64 {
@@ -799,10 +811,10 @@ impl SideView {
         writeln!(out, r#"<g id="side-view">"#)?;
         writeln!(
             out,
-            r#"<text x="{}" y="{}"><tspan font-weight="bold">Side view</tspan><tspan dx="10" font-size="11" fill="{MUTED}">every {} frames ({} s), each figure seen from its right in its own facing, walking →</tspan></text>"#,
+            r#"<text x="{}" y="{}"><tspan font-weight="bold">Side view</tspan><tspan dx="10" font-size="11" fill="{MUTED}">every {} ({} s), each figure seen from its right in its own facing, walking →</tspan></text>"#,
             Num(PAD_PX),
             Num(self.top + 12.0),
-            self.every,
+            if self.every == 1 { "frame".to_string() } else { frames(self.every) },
             Num(self.every as f64 / fps)
         )?;
         writeln!(
@@ -849,6 +861,15 @@ impl SideView {
                 )?;
             }
         }
+        if let Some((c, r)) = fig.head {
+            writeln!(
+                out,
+                r##"<circle cx="{}" cy="{}" r="{}" fill="#ffffff" stroke="{colour}" stroke-width="1.8"/>"##,
+                Num(cx + c[0] * self.s),
+                Num(self.ground - c[1] * self.s),
+                Num(r * self.s)
+            )?;
+        }
         Ok(())
     }
 
@@ -883,38 +904,69 @@ impl Figure {
     /// The bones of frame `f` (joint to parent, end site to its joint) inside the hips'
     /// subtree, in the facing frame: `forward = (sin h, cos h)`, depth along the body's
     /// right `forward × up = (−cos h, sin h)`, both relative to the hips' ground point.
-    fn new(motion: &Clip, track: &Track, f: usize) -> Figure {
+    /// `head` (joint, point index) is drawn as a circle instead of a bone.
+    fn new(motion: &Clip, track: &Track, f: usize, head: Option<(usize, usize)>) -> Figure {
         let sk = &motion.skeleton;
         let hips = sk.hips();
         let pts = motion.world_points(f);
-        let h = track.heading_rad[f];
-        let (sin, cos) = h.sin_cos();
+        let (sin, cos) = track.heading_rad[f].sin_cos();
         let origin = track.hips[f];
         let local = |p: DVec3| {
             let (x, z) = (p.x - origin.x, p.z - origin.y);
             ([x * sin + z * cos, p.y], -x * cos + z * sin)
+        };
+        let bone = |a: usize, b: usize| {
+            let ((a, da), (b, db)) = (local(pts[a]), local(pts[b]));
+            (a, b, (da + db) / 2.0)
         };
         let mut bones = Vec::new();
         let mut end = sk.len();
         for (i, j) in sk.joints().iter().enumerate() {
             let inside = sk.is_in_subtree(i, hips);
             if let Some(p) = j.parent.filter(|_| inside && i != hips) {
-                let ((a, da), (b, db)) = (local(pts[p]), local(pts[i]));
-                bones.push((a, b, (da + db) / 2.0));
+                bones.push(bone(p, i));
             }
             if j.end_site.is_some() {
-                if inside {
-                    let ((a, da), (b, db)) = (local(pts[i]), local(pts[end]));
-                    bones.push((a, b, (da + db) / 2.0));
+                if inside && head.is_none_or(|h| h.1 != end) {
+                    bones.push(bone(i, end));
                 }
                 end += 1;
             }
         }
-        // Painter's order: farthest first (ties by index keep it deterministic).
-        let mut order: Vec<usize> = (0..bones.len()).collect();
-        order.sort_by(|&a, &b| bones[a].2.total_cmp(&bones[b].2).then(a.cmp(&b)));
-        Figure { bones: order.into_iter().map(|k| bones[k]).collect() }
+        // The head circle spans the head bone, at least 8 cm and at most 12 cm in radius.
+        let head = head.map(|(j, e)| {
+            let (a, b) = (local(pts[j]).0, local(pts[e]).0);
+            let r = (0.5 * (b[0] - a[0]).hypot(b[1] - a[1])).clamp(0.08, 0.12);
+            ([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0], r)
+        });
+        Figure { bones, head }
     }
+}
+
+/// The head's end site, as (its joint, its index in [`Clip::world_points`]): the end site
+/// of a joint named like "head", else the end site highest above the hips on average over
+/// `frames`. Only end sites in the hips' subtree count.
+fn head_end_site(motion: &Clip, frames: &[usize]) -> Option<(usize, usize)> {
+    let sk = &motion.skeleton;
+    let hips = sk.hips();
+    let with_end = sk.joints().iter().enumerate().filter(|(_, j)| j.end_site.is_some());
+    let ends: Vec<(usize, usize)> = with_end
+        .enumerate()
+        .map(|(k, (i, _))| (i, sk.len() + k))
+        .filter(|(i, _)| sk.is_in_subtree(*i, hips) && *i != hips)
+        .collect();
+    if let Some(e) = ends.iter().find(|(i, _)| sk.joints()[*i].name.to_ascii_lowercase().contains("head")) {
+        return Some(*e);
+    }
+    let mut height = vec![0.0; ends.len()];
+    for &f in frames {
+        let pts = motion.world_points(f);
+        for (h, (_, e)) in height.iter_mut().zip(&ends) {
+            *h += pts[*e].y - pts[hips].y;
+        }
+    }
+    let best = (0..ends.len()).max_by(|&a, &b| height[a].total_cmp(&height[b]).then(b.cmp(&a)))?;
+    (height[best] > 0.0).then_some(ends[best])
 }
 
 // ---------------------------------------------------------------------------------------
@@ -946,7 +998,7 @@ impl fmt::Display for Points<'_> {
     }
 }
 
-/// Drops points closer than [`MIN_STEP_PX`] to the previous kept one; the last point is
+/// Drops points closer than [`MIN_STEP_PX`](crate::svg::MIN_STEP_PX) to the previous kept one; the last point is
 /// always kept (it replaces a near kept one).
 fn thin(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -986,6 +1038,11 @@ fn escape(s: &str) -> String {
     out
 }
 
+/// "1 frame", "2 frames".
+fn frames(n: usize) -> String {
+    format!("{n} frame{}", if n == 1 { "" } else { "s" })
+}
+
 /// `s` cut to at most `max` characters, with an ellipsis if cut.
 fn truncate(s: &str, max: usize) -> String {
     if s.chars().count() <= max {
@@ -994,5 +1051,276 @@ fn truncate(s: &str, max: usize) -> String {
         let mut t: String = s.chars().take(max.saturating_sub(1)).collect();
         t.push('…');
         t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mps_model::rotation::Axis;
+    use mps_model::{Channel, DQuat, Joint};
+    use std::f64::consts::TAU;
+
+    const RADIUS_M: f64 = 3.0;
+    const FRAMES: usize = 120;
+
+    /// Hips with two legs (hip → foot, toe end site pointing forward) and a chest with a
+    /// head.
+    fn skeleton() -> Skeleton {
+        let j = |name: &str, parent: Option<usize>, offset: DVec3, end_site: Option<DVec3>| Joint {
+            name: name.into(),
+            parent,
+            offset,
+            channels: vec![Channel::Rotation(Axis::Z), Channel::Rotation(Axis::X), Channel::Rotation(Axis::Y)],
+            end_site,
+        };
+        let toe = Some(DVec3::new(0.0, 0.0, 0.15));
+        Skeleton::new(vec![
+            j("hips", None, DVec3::new(0.0, 0.9, 0.0), None),
+            j("hip_l", Some(0), DVec3::new(0.1, 0.0, 0.0), None),
+            j("foot_l", Some(1), DVec3::new(0.0, -0.9, 0.0), toe),
+            j("hip_r", Some(0), DVec3::new(-0.1, 0.0, 0.0), None),
+            j("foot_r", Some(3), DVec3::new(0.0, -0.9, 0.0), toe),
+            j("chest", Some(0), DVec3::new(0.0, 0.5, 0.0), None),
+            j("head", Some(5), DVec3::new(0.0, 0.15, 0.0), Some(DVec3::new(0.0, 0.2, 0.0))),
+        ])
+        .unwrap()
+    }
+
+    /// One turn of the default `circle:radius=3` (centre (3, 0), starting at the origin
+    /// heading +z), facing along it, feet lifting 10 cm in turn, one stride a second.
+    fn circle_walk(frames: usize) -> Clip {
+        let sk = skeleton();
+        let (mut t, mut r) = (Vec::new(), Vec::new());
+        for f in 0..frames {
+            let theta = TAU * f as f64 / (frames.max(2) - 1) as f64;
+            let phase = (TAU * f as f64 / 30.0).sin();
+            let (lift_l, lift_r) = (0.1 * phase.max(0.0), 0.1 * (-phase).max(0.0));
+            for (i, j) in sk.joints().iter().enumerate() {
+                t.push(match i {
+                    0 => DVec3::new(RADIUS_M - RADIUS_M * theta.cos(), 0.9, RADIUS_M * theta.sin()),
+                    2 => j.offset + DVec3::Y * lift_l,
+                    4 => j.offset + DVec3::Y * lift_r,
+                    _ => j.offset,
+                });
+                r.push(if i == 0 { DQuat::from_rotation_y(theta) } else { DQuat::IDENTITY });
+            }
+        }
+        Clip::new("circle walk", sk, 1.0 / 30.0, t, r).unwrap()
+    }
+
+    fn segments() -> Vec<SvgSegment> {
+        let names = ["walk_normal", "walk_feminine", "walk_normal", "a&b <c> \"d\""];
+        let clips = [0, 1, 0, 12];
+        (0..4)
+            .map(|k| SvgSegment {
+                start_frame: k * 30,
+                end_frame: (k + 1) * 30,
+                clip: clips[k],
+                clip_name: names[k].to_string(),
+            })
+            .collect()
+    }
+
+    fn render(motion: &Clip, route: Option<&Route>, contacts: &[u8], segments: &[SvgSegment]) -> String {
+        let feet = [motion.skeleton.find("foot_l"), motion.skeleton.find("foot_r")];
+        let feet = feet[0].zip(feet[1]).map(|(l, r)| [l, r]);
+        render_svg(&SvgInput { motion, route, feet, contacts, segments, title: "test & <title>" })
+    }
+
+    /// Checks that every tag is closed in order, attributes are quoted, `&` starts an
+    /// entity and there is one root element. Returns the element names in order.
+    fn check_xml(svg: &str) -> Vec<String> {
+        let mut stack: Vec<String> = Vec::new();
+        let mut names = Vec::new();
+        let mut rest = svg.trim();
+        let mut roots = 0;
+        while let Some(open) = rest.find('<') {
+            check_text(&rest[..open]);
+            let close = rest[open..].find('>').expect("unterminated tag") + open;
+            let tag = &rest[open + 1..close];
+            if let Some(name) = tag.strip_prefix('/') {
+                assert_eq!(stack.pop().as_deref(), Some(name.trim()), "mismatched </{name}>");
+            } else {
+                let self_closing = tag.ends_with('/');
+                let body = tag.trim_end_matches('/');
+                let name: String = body.chars().take_while(|c| !c.is_whitespace()).collect();
+                assert!(!name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric()), "bad tag <{tag}>");
+                assert_eq!(body.matches('"').count() % 2, 0, "unbalanced quotes in <{tag}>");
+                check_text(body);
+                if stack.is_empty() {
+                    roots += 1;
+                }
+                names.push(name.clone());
+                if !self_closing {
+                    stack.push(name);
+                }
+            }
+            rest = &rest[close + 1..];
+        }
+        assert!(stack.is_empty(), "unclosed {stack:?}");
+        assert_eq!(roots, 1);
+        assert!(rest.trim().is_empty());
+        names
+    }
+
+    fn check_text(text: &str) {
+        assert!(!text.contains('<') && !text.contains('>'), "raw bracket in {text:?}");
+        for (i, _) in text.match_indices('&') {
+            let entity = &text[i..text[i..].find(';').map_or(text.len(), |k| i + k + 1)];
+            assert!(["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"].contains(&entity), "raw & in {text:?}");
+        }
+    }
+
+    /// Runs `xmllint --noout` on the SVG when xmllint is installed.
+    fn xmllint(svg: &str, tag: &str) {
+        let path = std::env::temp_dir().join(format!("mps-svg-test-{}-{tag}.svg", std::process::id()));
+        std::fs::write(&path, svg).unwrap();
+        if let Ok(out) = std::process::Command::new("xmllint").arg("--noout").arg(&path).output() {
+            assert!(out.status.success(), "xmllint: {}", String::from_utf8_lossy(&out.stderr));
+        }
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn circle_walk_draws_every_part() {
+        let motion = circle_walk(FRAMES);
+        let route = Route::parse("circle:radius=3").unwrap();
+        let segs = segments();
+        let svg = render(&motion, Some(&route), &[], &segs);
+        assert!(svg.starts_with("<svg"));
+        assert!(svg.trim_end().ends_with("</svg>"));
+        let names = check_xml(&svg);
+        xmllint(&svg, "circle");
+        assert!(names.contains(&"polyline".to_string()) && names.contains(&"ellipse".to_string()));
+        // One polyline per segment, in order, in its clip's colour (clip 12 cycles to 2).
+        let seg_lines: Vec<&str> = svg.lines().filter(|l| l.contains(r#"class="seg""#)).collect();
+        assert_eq!(seg_lines.len(), 4);
+        for (line, colour) in seg_lines.iter().zip(["#1f77b4", "#ff7f0e", "#1f77b4", "#2ca02c"]) {
+            assert!(line.contains(&format!(r#"stroke="{colour}""#)), "{line}");
+        }
+        // Four strides: footprints of both feet from the derived contacts.
+        let (left, right) = (svg.matches(r#"class="foot-l""#).count(), svg.matches(r#"class="foot-r""#).count());
+        assert!((3..=5).contains(&left) && (3..=5).contains(&right), "{left} left, {right} right");
+        // Junctions, the route, its markers, the legend with escaped names, the title.
+        assert_eq!(svg.matches(r#"class="junctions""#).count(), 1);
+        assert_eq!(svg.matches(r#"class="route""#).count(), 1);
+        assert!(svg.contains("a&amp;b &lt;c&gt; &quot;d&quot; ×1"));
+        assert!(svg.contains("walk_normal ×2"));
+        assert!(svg.contains("test &amp; &lt;title&gt;") && svg.contains("120 frames · 4 s at 30 fps"));
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+        // Side view: about 13 figures, each labelled with its frame.
+        let figures = svg.matches(r#"class="figure""#).count();
+        assert!((12..=40).contains(&figures), "{figures} figure paths");
+        assert!(svg.contains(">108</text>"));
+        assert!(svg.len() < 60_000, "{} bytes", svg.len());
+        assert_eq!(svg, render(&motion, Some(&route), &[], &segs), "not deterministic");
+    }
+
+    #[test]
+    fn given_contacts_place_one_footprint_per_run() {
+        let motion = circle_walk(FRAMES);
+        // Left planted in frames 0–9 and 40–49, right in 20–29; both at 100–119.
+        let contacts: Vec<u8> = (0..FRAMES)
+            .map(|f| match f {
+                0..=9 | 40..=49 => 1,
+                20..=29 => 2,
+                100.. => 3,
+                _ => 0,
+            })
+            .collect();
+        let svg = render(&motion, None, &contacts, &segments());
+        assert_eq!(svg.matches(r#"class="foot-l""#).count(), 3);
+        assert_eq!(svg.matches(r#"class="foot-r""#).count(), 2);
+        check_xml(&svg);
+    }
+
+    #[test]
+    fn degenerate_inputs_render() {
+        let one = circle_walk(1);
+        let sk = skeleton();
+        let still = Clip::new(
+            "still",
+            sk.clone(),
+            0.1,
+            sk.joints().iter().map(|j| j.offset).cycle().take(sk.len() * 5).collect(),
+            vec![DQuat::IDENTITY; sk.len() * 5],
+        )
+        .unwrap();
+        let empty = Clip::new("empty", sk, 0.1, vec![], vec![]).unwrap();
+        let bad_segments =
+            [SvgSegment { start_frame: 3, end_frame: 1_000, clip: usize::MAX, clip_name: String::new() }];
+        for (tag, motion) in [("one", &one), ("still", &still), ("empty", &empty)] {
+            for segs in [&[][..], &bad_segments[..]] {
+                for feet in [None, Some([2, 4]), Some([99, 4])] {
+                    let input = SvgInput { motion, route: None, feet, contacts: &[1], segments: segs, title: "" };
+                    let svg = render_svg(&input);
+                    check_xml(&svg);
+                    assert!(!svg.contains("NaN") && !svg.contains("inf"), "{tag}");
+                }
+            }
+        }
+        let svg = render(&still, None, &[], &[]);
+        xmllint(&svg, "still");
+        assert!(svg.contains(r#"class="root""#) && svg.contains("root path (hips on the ground)"));
+    }
+
+    #[test]
+    fn top_view_is_seen_from_above() {
+        // The default circle turns left (towards +x from +z): counter-clockwise from
+        // above, so its quarter point (3, 3) is left of its start on the page.
+        let route = Route::parse("circle:radius=3").unwrap();
+        let track = Track::new(&circle_walk(10), None);
+        let view = TopView::fit(Some(&route), &track, &[]);
+        let (start, quarter) = (view.page(route.start()), view.page(route.point_at(route.length_m() / 4.0)));
+        assert!(quarter.0 < start.0 && quarter.1 < start.1, "{start:?} {quarter:?}");
+        // 1:1 aspect and the whole route inside the plot.
+        assert!((view.w / (view.x1 - view.x0) - view.h / (view.z1 - view.z0)).abs() < 1e-9);
+        for p in route.polyline() {
+            let (x, y) = view.page(*p);
+            assert!(x > view.ox && x < view.ox + view.w && y > view.oy && y < view.oy + view.h);
+        }
+    }
+
+    #[test]
+    fn figures_face_forward_and_left_prints_lie_left() {
+        let motion = circle_walk(FRAMES);
+        let feet = Some([2, 4]);
+        let track = Track::new(&motion, feet);
+        for f in (0..FRAMES).step_by(7) {
+            // The toes (end sites 0 and 1) point forward of the feet in the facing frame.
+            let fig = Figure::new(&motion, &track, f, head_end_site(&motion, &[f]));
+            let toes: Vec<_> = fig.bones.iter().filter(|b| (b.1[0] - b.0[0] - 0.15).abs() < 1e-9).collect();
+            assert_eq!(toes.len(), 2, "frame {f}");
+            // The left leg is away from the viewer, the right towards.
+            assert!(toes.iter().any(|b| b.2 < -0.05) && toes.iter().any(|b| b.2 > 0.05));
+            assert!(fig.head.is_some());
+            let expected = TAU * f as f64 / (FRAMES - 1) as f64;
+            assert!(wrap_angle(track.heading_rad[f] - expected).abs() < 1e-9, "frame {f}");
+        }
+        // On a left turn the left foot is inside the circle (nearer its centre (3, 0)).
+        let prints = footprints(&track, &[]);
+        let centre = DVec2::new(RADIUS_M, 0.0);
+        for p in &prints {
+            let d = p.at.distance(centre);
+            assert!(if p.left { d < RADIUS_M } else { d > RADIUS_M }, "{d}");
+        }
+    }
+
+    #[test]
+    fn helpers() {
+        let cases = [(0.0, "0"), (-0.001, "0"), (2.5, "2.5"), (3.0, "3"), (-1.234, "-1.23"), (f64::NAN, "0")];
+        for (v, text) in cases {
+            assert_eq!(Num(v).to_string(), text);
+        }
+        let pts = thin([(0.0, 0.0), (0.5, 0.0), (2.0, 0.0), (2.3, 0.0), (2.6, 0.0)].into_iter());
+        assert_eq!(pts, vec![(0.0, 0.0), (2.6, 0.0)]);
+        assert_eq!(thin([(1.0, 1.0)].into_iter()), vec![(1.0, 1.0)]);
+        assert_eq!(escape("a&b<c>\"d'"), "a&amp;b&lt;c&gt;&quot;d&apos;");
+        assert_eq!(truncate("abcdef", 4), "abc…");
+        assert_eq!(percentile(&[3.0, 1.0, 2.0], 50.0), 2.0);
+        // Left low in frames 0–1 (a pair), right low in 0 and 2 (never two in a row).
+        let feet = [[DVec3::ZERO, DVec3::ZERO], [DVec3::ZERO, DVec3::Y], [DVec3::Y * 0.5, DVec3::ZERO]];
+        assert_eq!(derive_contacts(&feet), vec![1, 1, 0]);
     }
 }

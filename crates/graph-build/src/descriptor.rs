@@ -101,7 +101,7 @@ impl<'a> Describer<'a> {
                     for f in w.last(w.len as usize) {
                         let q = m.rotation(w.clip, f, j);
                         let q = align_hemisphere(*first.get_or_insert(q), q);
-                        sum = sum + q;
+                        sum += q;
                     }
                 }
                 if sum.length() > 1e-9 {

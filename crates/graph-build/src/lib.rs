@@ -92,7 +92,26 @@
 //!   clip starts. With 4 × 20 nearest-neighbour candidates the search keeps 99.6 % of the
 //!   exact top-20 edges on the Bandai library.
 //!
-//! //! # Example
+//! //! # What pruning drops, and why
+//!
+//! The paper's 0.5 for a successor without precedent is a middling similarity on this
+//! scale, so it enters a row only when the row's real candidates are poor; of the clip
+//! starts, the lowest-indexed k are the ones offered (ties go to the lower index). Clip
+//! starts that no row offers and clips that nothing else resembles have no way in and
+//! are pruned: on the Bandai library the first primitive of 14 later clips and the one
+//! short dataset-2 run (11 primitives), 96.1 % surviving; `--top-k 40` keeps all.
+//!
+//! # Scale
+//!
+//! Time and memory grow linearly: no pair table is ever built, each row keeps k + 1
+//! entries, and the work per row is one kd-tree query and about `per_k·k` window
+//! comparisons, most of them cut short by the bound of [`similarity::bounded_similarity`].
+//! `mps graph` on synthetic walks (`scripts/make-synthetic-library.sh`, 2 cores shared
+//! with other work): 1,058 primitives 0.34 s / 42 MB, 10,278 primitives 3.2 s / 261 MB,
+//! 103,490 primitives 29.6 s / 2.4 GiB peak, most of the memory being the library's
+//! frames, which the graph carries, held while the artifact is encoded.
+//!
+//! # Example
 //!
 //! ```no_run
 //! use mps_graph_build::{build, Config};
@@ -111,6 +130,8 @@ pub mod prune;
 pub mod search;
 pub mod similarity;
 pub mod stats;
+#[cfg(test)]
+mod testlib;
 pub mod weights;
 
 pub use config::{Config, JointWeights, Prune, Search};
@@ -156,7 +177,11 @@ pub fn params(cfg: &Config, fps: f64) -> Vec<(String, String)> {
     let kv = |k: &str, v: String| (k.to_string(), v);
     let search = match cfg.search {
         Search::Nearest { per_k } => {
-            format!("nearest, {per_k} candidates per successor, descriptor pca{}", descriptor::DIMS)
+            format!(
+                "nearest, {per_k} candidates per successor, descriptor: {} frames reduced to {} dimensions",
+                descriptor::SAMPLES,
+                descriptor::DIMS
+            )
         }
         Search::Exact => "exact".into(),
     };
@@ -292,5 +317,87 @@ fn pruning_file(library: &LibraryFile, pruned: &prune::Pruned) -> PruningFile {
             .filter(|(_, &d)| d > 0)
             .map(|(c, &d)| (library.clips[c].name.clone(), d))
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mps_model::progress::Silent;
+
+    fn built(cfg: &Config) -> Built {
+        let lib = testlib::library(6);
+        assert!(lib.validate().is_ok());
+        build(lib, &Fingerprint([3; 32]), cfg, &Silent).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn the_graph_is_valid_and_follows_its_clips() {
+        let b = built(&Config { top_k: 5, ..Config::default() });
+        let g = &b.graph;
+        assert!(g.validate().is_ok());
+        assert_eq!(g.library_fingerprint, [3; 32]);
+        let s = GraphStats::of(g);
+        assert!(s.vertices > 40 && s.cross_clip_edges > 0, "{s:?}");
+        assert_eq!(s.natural_is_top_fraction, 1.0);
+        for i in 0..g.vertices.len() {
+            let (t, _) = g.successors(i);
+            assert!(t.len() <= 6);
+            if g.natural[i] != NO_VERTEX {
+                let (v, n) = (g.vertices[i], g.vertices[g.natural[i] as usize]);
+                assert_eq!((n.clip, n.start), (v.clip, v.end));
+            }
+        }
+    }
+
+    #[test]
+    fn same_input_same_graph_other_params_other_fingerprint() {
+        let cfg = Config { top_k: 5, ..Config::default() };
+        assert_eq!(built(&cfg), built(&cfg));
+        let other = built(&Config { top_k: 5, sigma_p: 0.3, ..Config::default() });
+        assert_ne!(built(&cfg).fingerprint, other.fingerprint);
+    }
+
+    /// The bounded, ordered search keeps exactly what scoring every pair in full and
+    /// sorting keeps.
+    #[test]
+    fn bounded_search_equals_brute_force() {
+        let lib = testlib::library(6);
+        let sk = lib.reference_skeleton().unwrap();
+        let weights = weights::PoseWeights::new(&sk, 0, &JointWeights::Length).unwrap();
+        let motion = motion::Motion::new(&lib, weights);
+        for (k, beta) in [(3, 0.5), (8, 0.2), (4, 1.0)] {
+            let rows = search::Rows {
+                motion: &motion,
+                primitives: &lib.primitives,
+                window: 10,
+                params: similarity::SimParams { alpha: 0.5, beta, sigma_t: 0.1, sigma_p: 0.25 },
+                top_k: k,
+                no_precedent: 0.5,
+            };
+            let fast = rows.all(Search::Exact, &Silent).unwrap();
+            let natural = rows.natural();
+            let n = lib.primitives.len();
+            for (i, row) in fast.iter().enumerate() {
+                let mut all: Vec<search::Scored> =
+                    (0..n).map(|j| search::Scored { target: j as u32, sim: rows.similarity(i, j) }).collect();
+                all.sort_by(|a, b| b.sim.total_cmp(&a.sim).then(a.target.cmp(&b.target)));
+                let mut want: Vec<search::Scored> = all[..k].to_vec();
+                if let Some(nat) = natural[i].filter(|t| want.iter().all(|s| s.target != *t)) {
+                    want.push(all.iter().find(|s| s.target == nat).copied().unwrap());
+                }
+                assert_eq!(row, &want, "row {i}, k {k}, beta {beta}");
+            }
+        }
+    }
+
+    #[test]
+    fn empty_libraries_and_bad_weights_are_refused() {
+        let mut lib = testlib::library(2);
+        lib.primitives.clear();
+        assert_eq!(build(lib, &Fingerprint::default(), &Config::default(), &Silent), Err(GraphError::Empty));
+        let cfg = Config { joint_weights: JointWeights::parse("Tail=1").unwrap(), ..Config::default() };
+        let err = build(testlib::library(2), &Fingerprint::default(), &cfg, &Silent).unwrap_err();
+        assert!(err.to_string().contains("\"Tail\", which the skeleton lacks"), "{err}");
     }
 }

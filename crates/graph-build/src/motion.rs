@@ -148,9 +148,35 @@ impl<'a> Motion<'a> {
         }
     }
 
+    /// The stored rotations of frame `f` of clip `clip`.
+    pub fn frame(&self, clip: u32, f: usize) -> FrameRotations<'_> {
+        let nj = self.joints_per_frame;
+        FrameRotations {
+            tilt: &self.tilt[clip as usize][f],
+            local: &self.clips[clip as usize].rotations[f * nj..(f + 1) * nj],
+        }
+    }
+
     /// The rotation of compared joint `j` at frame `f` of clip `clip`.
     pub fn rotation(&self, clip: u32, f: usize, j: PoseJoint) -> DQuat {
         quat(self.stored(clip, f, j))
+    }
+}
+
+/// The stored rotations of one frame.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameRotations<'a> {
+    tilt: &'a [f32; 4],
+    local: &'a [[f32; 4]],
+}
+
+impl<'a> FrameRotations<'a> {
+    /// The stored rotation of compared joint `j`.
+    pub fn get(&self, j: PoseJoint) -> &'a [f32; 4] {
+        match j {
+            PoseJoint::Tilt => self.tilt,
+            PoseJoint::Local(k) => &self.local[k],
+        }
     }
 }
 

@@ -96,7 +96,7 @@ impl<'a> Rows<'a> {
                 .map(|i| {
                     let mut cands: Vec<u32> = natural[i].into_iter().chain(starts.iter().copied()).collect();
                     match &index {
-                        Some((ix, per_k)) => cands.extend(self.nearest(ix, i, per_k * self.top_k)),
+                        Some((ix, per_k)) => cands.extend(self.nearest(ix, i, per_k.saturating_mul(self.top_k))),
                         None => cands.extend(0..n as u32),
                     }
                     self.best(i, cands, natural[i], index.is_none())
@@ -117,9 +117,10 @@ impl<'a> Rows<'a> {
             .collect();
         let mut fit_on: Vec<Window> = ins.iter().map(|(_, w)| *w).collect();
         fit_on.extend(self.primitives.iter().map(|p| Window::out_of(p, l)));
-        progress.start("descriptors", 1);
+        progress.start("descriptors", ins.len() as u64);
         let describer = Describer::fit(self.motion, &fit_on, l, self.params);
         let points: Vec<[f32; DIMS]> = ins.par_iter().map(|(_, w)| describer.describe(*w)).collect();
+        progress.advance(ins.len() as u64);
         progress.finish();
         let tree = match points.is_empty() {
             true => None,
@@ -192,7 +193,7 @@ impl<'a> Rows<'a> {
         if by_bound {
             parts.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
         }
-        let mut top = TopK { k: self.top_k, kept: Vec::with_capacity(self.top_k + 1) };
+        let mut top = TopK { k: self.top_k, kept: Vec::with_capacity(self.top_k.min(parts.len()) + 1) };
         for (bound, target, part) in parts {
             let floor = top.floor().max(MIN_SIMILARITY);
             if bound < floor {

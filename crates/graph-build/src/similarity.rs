@@ -28,7 +28,9 @@
 //! scalar part is `w = a·b` and, by Lagrange's identity, its vector part has
 //! `|v|² = |a|²|b|² − (a·b)²`, so `θ = 2·atan2(|v|, |w|)` — the same value as
 //! `angle_between`, exact for the f32-stored (nearly unit) quaternions since products of
-//! f32 numbers are exact in f64.
+//! f32 numbers are exact in f64. The arctangent is Cephes' rational approximation on
+//! [0, 1] ([`atan_unit`], within 1.2·10⁻¹⁶ of `f64::atan`): this angle is the inner loop of
+//! the whole build, and the library `atan2` took a third of it.
 
 use crate::motion::{Motion, RootFrame, Window};
 use mps_model::rotation::wrap_angle;
@@ -118,45 +120,92 @@ pub fn angle(a: &[f32; 4], b: &[f32; 4]) -> f64 {
         na += x * x;
         nb += y * y;
     }
-    let v = (na * nb - dot * dot).max(0.0).sqrt();
-    2.0 * v.atan2(dot.abs())
+    let (v, w) = ((na * nb - dot * dot).max(0.0).sqrt(), dot.abs());
+    let half = if v <= w {
+        if w > 0.0 {
+            atan_unit(v / w)
+        } else {
+            0.0
+        }
+    } else {
+        std::f64::consts::FRAC_PI_2 - atan_unit(w / v)
+    };
+    2.0 * half
 }
 
-/// Σ_j ω_j θ_j² at one frame of each window.
-fn frame_pose(motion: &Motion, a: (u32, usize), b: (u32, usize)) -> f64 {
-    let mut sum = 0.0;
-    for &(j, w) in &motion.weights.joints {
-        let theta = angle(motion.stored(a.0, a.1, j), motion.stored(b.0, b.1, j));
-        sum += w * theta * theta;
-    }
-    sum
+/// atan(x) for x in [0, 1]: Cephes' `atan` (S. L. Moshier), a rational approximation of
+/// degree 4/5 in x² on [0, 0.66], and π/4 + atan((x − 1)/(x + 1)) above.
+pub fn atan_unit(x: f64) -> f64 {
+    const P: [f64; 5] = [
+        -8.750608600031904122785e-1,
+        -1.615753718733365076637e1,
+        -7.500855792314704667340e1,
+        -1.228866684490136173410e2,
+        -6.485021904942025371773e1,
+    ];
+    const Q: [f64; 5] = [
+        2.485846490142306297962e1,
+        1.650270098316988542046e2,
+        4.328810604912902668951e2,
+        4.853903996359136964868e2,
+        1.945506571482613964425e2,
+    ];
+    const MORE_BITS: f64 = 6.123233995736765886130e-17;
+    let (base, x, extra) = match x <= 0.66 {
+        true => (0.0, x, 0.0),
+        false => (std::f64::consts::FRAC_PI_4, (x - 1.0) / (x + 1.0), 0.5 * MORE_BITS),
+    };
+    let z = x * x;
+    let p = P.iter().fold(0.0, |acc, c| acc * z + c);
+    let q = Q.iter().fold(1.0, |acc, c| acc * z + c);
+    base + (x * (z * p / q) + x + extra)
 }
 
-/// d_p of the last `n` frames of two windows.
-pub fn pose_distance(motion: &Motion, a: Window, b: Window, n: usize) -> f64 {
-    let (ra, rb) = (a.last(n), b.last(n));
-    let frames = ra.len().max(1) as f64;
-    ra.zip(rb).map(|(fa, fb)| frame_pose(motion, (a.clip, fa), (b.clip, fb))).sum::<f64>() / frames
-}
-
-/// The similarity of windows `a` and `b` given the trajectory part `st` (from
-/// [`SimParams::trajectory_term`]), or `None` as soon as it is certain to fall below
-/// `floor`. The pose distance only grows as frames are added, so after each frame
-/// `st + pose_term(partial sum / n)` bounds the result from above; a pair whose bound
-/// drops below the k-th best similarity found so far cannot make the top k, and the rest
-/// of its frames are skipped. The value returned is the same as
-/// `st + pose_term(pose_distance(..))`, bit for bit.
-pub fn bounded_similarity(motion: &Motion, a: Window, b: Window, p: &SimParams, st: f64, floor: f64) -> Option<f64> {
-    let n = a.len.min(b.len) as usize;
+/// `Σ_t Σ_j ω_j θ_j(t)²` over the last `n` frames of two windows (frame by frame, each
+/// frame joint by joint, in [`crate::weights::PoseWeights`] order: heaviest first), and the
+/// number of frames; `None` as soon as the running sum exceeds `budget` at the end of a
+/// frame (checking after every joint would stop sooner but stalls the pipeline).
+fn pose_sum(motion: &Motion, a: Window, b: Window, n: usize, budget: f64) -> Option<(f64, f64)> {
     let (ra, rb) = (a.last(n), b.last(n));
     let frames = ra.len().max(1) as f64;
     let mut sum = 0.0;
     for (fa, fb) in ra.zip(rb) {
-        sum += frame_pose(motion, (a.clip, fa), (b.clip, fb));
-        if st + p.pose_term(sum / frames) < floor {
+        let (qa, qb) = (motion.frame(a.clip, fa), motion.frame(b.clip, fb));
+        for &(j, w) in &motion.weights.joints {
+            let theta = angle(qa.get(j), qb.get(j));
+            sum += w * theta * theta;
+        }
+        if sum > budget {
             return None;
         }
     }
+    Some((sum, frames))
+}
+
+/// d_p of the last `n` frames of two windows.
+pub fn pose_distance(motion: &Motion, a: Window, b: Window, n: usize) -> f64 {
+    pose_sum(motion, a, b, n, f64::INFINITY).map_or(f64::INFINITY, |(sum, frames)| sum / frames)
+}
+
+/// The similarity of windows `a` and `b` given the trajectory part `st` (from
+/// [`SimParams::trajectory_term`]), or `None` once it is certain to fall below `floor`
+/// (the k-th best similarity found so far).
+///
+/// `st + (1 − β)·exp(−d_p/σ_p²) < floor` exactly when `d_p > −σ_p²·ln((floor − st)/(1 − β))`,
+/// and the running sum behind d_p only grows, so the comparison with that budget can be
+/// made after every frame: a hopeless pair stops after its first frames.
+/// The budget carries a relative margin of 10⁻⁹, so a pair is dropped only when its
+/// similarity is below `floor` beyond any rounding; a pair kept gets the value
+/// `st + pose_term(pose_distance(..))`, bit for bit.
+pub fn bounded_similarity(motion: &Motion, a: Window, b: Window, p: &SimParams, st: f64, floor: f64) -> Option<f64> {
+    let n = a.len.min(b.len) as usize;
+    let room = (floor - st) / (1.0 - p.beta);
+    let budget = match room {
+        r if r.is_nan() || r <= 0.0 => f64::INFINITY,
+        r if r >= 1.0 => return None,
+        r => -(p.sigma_p * p.sigma_p) * r.ln() * n as f64 * (1.0 + 1e-9) + 1e-12,
+    };
+    let (sum, frames) = pose_sum(motion, a, b, n, budget)?;
     Some(st + p.pose_term(sum / frames))
 }
 
@@ -213,6 +262,13 @@ mod tests {
         assert!(trajectory_distance(&a, &walk(10, 0.08, 0.0), 0.5) > 1e-3);
         assert!(trajectory_distance(&a, &walk(10, 0.04, 0.05), 0.5) > 1e-4);
         assert_eq!(trajectory_distance(&a, &a, 0.5), 0.0);
+    }
+
+    #[test]
+    fn atan_unit_is_atan() {
+        let worst =
+            (0..=100_000).map(|i| i as f64 / 100_000.0).map(|x| (atan_unit(x) - x.atan()).abs()).fold(0.0, f64::max);
+        assert!(worst < 2e-16, "{worst}");
     }
 
     #[test]

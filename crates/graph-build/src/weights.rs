@@ -19,7 +19,8 @@ pub enum PoseJoint {
     Local(usize),
 }
 
-/// The compared joints with their normalised weights (zero weights left out).
+/// The compared joints with their normalised weights (zero weights left out), heaviest
+/// first (ties in skeleton order), so that a running sum over them grows fastest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoseWeights {
     /// Joints and weights ω_j, Σ ω_j = 1.
@@ -67,7 +68,9 @@ impl PoseWeights {
                 "every joint weight is zero: name at least one joint below the hips with --joint-weights".into(),
             ));
         }
-        let joints = all.into_iter().zip(raw).filter(|(_, w)| *w > 0.0).map(|(p, w)| (p, w / total)).collect();
+        let mut joints: Vec<(PoseJoint, f64)> =
+            all.into_iter().zip(raw).filter(|(_, w)| *w > 0.0).map(|(p, w)| (p, w / total)).collect();
+        joints.sort_by(|a, b| b.1.total_cmp(&a.1));
         Ok(PoseWeights { joints })
     }
 }
@@ -130,7 +133,7 @@ mod tests {
     fn lists_name_joints_and_refuse_strangers() {
         let sk = skeleton();
         let w = PoseWeights::new(&sk, 1, &JointWeights::parse("hips=1,shin=3").unwrap()).unwrap();
-        assert_eq!(w.joints, vec![(PoseJoint::Tilt, 0.25), (PoseJoint::Local(3), 0.75)]);
+        assert_eq!(w.joints, vec![(PoseJoint::Local(3), 0.75), (PoseJoint::Tilt, 0.25)]);
         let err = |s: &str| PoseWeights::new(&sk, 1, &JointWeights::parse(s).unwrap()).unwrap_err().to_string();
         assert!(err("knee=1").contains("lacks"));
         assert!(err("root=1").contains("carries no pose"));

@@ -2,9 +2,12 @@
 //! route and how it turns, frame by frame; per edge, its transition cost.
 //!
 //! Everything here is derived once from the graph artifact (no search-time decoding). A
-//! vertex's frames `start..end` contribute `end − start − 1` steps (its first frame
-//! replaces the last frame of the motion so far, paper §4.2), each step advancing the
-//! route position by the frame's forward progress ([`mps_model::locomotion`]).
+//! vertex plays the frames of [`VertexFile::play_range`]; its first frame replaces the
+//! last frame of the motion so far (paper §4.2), so it contributes one step per further
+//! frame, each advancing the route position by the frame's forward progress
+//! ([`mps_model::locomotion`]).
+//!
+//! [`VertexFile::play_range`]: mps_model::formats::graph::VertexFile::play_range
 
 use mps_model::formats::graph::GraphFile;
 use mps_model::locomotion::locomotion;
@@ -48,14 +51,15 @@ impl PlanGraph {
         for v in &g.vertices {
             pg.step_start.push(pg.forward_m.len() as u32);
             let loco = &locos[v.clip as usize];
+            let frames = v.play_range(g.clips[v.clip as usize].frames);
             let mut adv = 0.0;
-            for f in (v.start + 1) as usize..v.end as usize {
+            for f in frames.start + 1..frames.end {
                 pg.forward_m.push(loco.forward_m[f]);
                 pg.turn_rad.push(loco.turn_rad[f]);
                 adv += loco.forward_m[f];
             }
             pg.advance_m.push(adv);
-            pg.added_frames.push(v.end - v.start - 1);
+            pg.added_frames.push((frames.len() - 1) as u32);
         }
         pg.step_start.push(pg.forward_m.len() as u32);
         pg

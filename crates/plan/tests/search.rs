@@ -105,8 +105,10 @@ fn a_left_circle_is_walked_with_left_turning_primitives() {
     let left = p.steps.iter().filter(|s| g.vertices[s.vertex as usize].clip == 1).count();
     assert!(left * 10 >= p.steps.len() * 9, "{left} of {} primitives turn left", p.steps.len());
     assert!((p.cost - p.cost_transition - p.cost_fitness).abs() < 1e-9);
-    // Frames: the first primitive's 10, then 9 for each further one.
-    assert_eq!(p.frames as usize, 10 + 9 * (p.steps.len() - 1));
+    // Frames: each primitive plays its 10 frames plus its successor's first (11, clipped
+    // at the clip's end), the first of which replaces the last frame so far.
+    let played: usize = p.steps.iter().map(|s| g.vertices[s.vertex as usize].play_range(FRAMES).len() - 1).sum();
+    assert_eq!(p.frames as usize, 1 + played);
 }
 
 #[test]

@@ -67,6 +67,23 @@ pub struct VertexFile {
     pub primitive: u32,
 }
 
+impl VertexFile {
+    /// The frames a vertex contributes to a synthesized motion: `start` through `end`
+    /// inclusive, i.e. its own frames plus the first frame of its natural successor
+    /// (clipped at the clip's end).
+    ///
+    /// Paper §4.2 joins primitives by letting the first frame of the next primitive
+    /// replace the last frame of the motion so far. Our primitives tile a clip without
+    /// sharing frames, so the frame that gets replaced must be the one the next primitive
+    /// stands in for: the frame right after this primitive. Then a natural successor
+    /// replaces a frame with itself and the source clip is reproduced exactly, and any
+    /// other successor MP_j — chosen because the frames before it resemble the end of
+    /// this one (paper §3.2) — takes the place of the frame it resembles.
+    pub fn play_range(&self, clip_frames: u32) -> std::ops::Range<usize> {
+        self.start as usize..(self.end + 1).min(clip_frames) as usize
+    }
+}
+
 /// What pruning removed.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct PruningFile {
