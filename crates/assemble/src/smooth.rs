@@ -52,7 +52,7 @@ pub fn smooth_junctions(
                 let reference = src_r[i * joints + joint];
                 let mut acc = DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0);
                 for (w, j) in weights.iter().zip(lo..=hi) {
-                    acc = acc + align_hemisphere(reference, src_r[j * joints + joint]) * (*w / total);
+                    acc += align_hemisphere(reference, src_r[j * joints + joint]) * (*w / total);
                 }
                 rotations[i * joints + joint] = acc.normalize();
             }

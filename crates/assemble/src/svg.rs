@@ -71,8 +71,6 @@ pub struct SvgInput<'a> {
 pub const X_TO_THE_LEFT: bool = true;
 /// Path points closer than this to the previous kept point are skipped.
 pub const MIN_STEP_PX: f64 = 1.0;
-/// Contact height above a foot's ground level (SPEC §5).
-const CONTACT_HEIGHT_M: f64 = 0.02;
 /// The qualitative palette for source clips (d3's category10), cycled by clip index.
 const PALETTE: [&str; 10] =
     ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
@@ -283,35 +281,18 @@ fn footprints(track: &Track, contacts: &[u8]) -> Vec<Footprint> {
     out
 }
 
-/// SPEC §5's contact rule per foot: a foot is planted while it is less than 2 cm above
-/// the 5th percentile of its height in two consecutive frames (both frames of such a pair
-/// count).
+/// SPEC §5's contact rule per foot ([`mps_model::contact::planted`]) as contact bits.
 fn derive_contacts(feet: &[[DVec3; 2]]) -> Vec<u8> {
     let mut out = vec![0u8; feet.len()];
     for side in 0..2 {
         let heights: Vec<f64> = feet.iter().map(|p| p[side].y).collect();
-        let level = percentile(&heights, 5.0) + CONTACT_HEIGHT_M;
-        let low: Vec<bool> = heights.iter().map(|h| *h < level).collect();
-        for f in 0..low.len() {
-            let paired = (f > 0 && low[f - 1]) || low.get(f + 1).copied().unwrap_or(false);
-            if low[f] && paired {
+        for (f, planted) in mps_model::contact::planted(&heights).into_iter().enumerate() {
+            if planted {
                 out[f] |= 1 << side;
             }
         }
     }
     out
-}
-
-/// The `q`-th percentile by linear interpolation between order statistics (0 if empty).
-fn percentile(values: &[f64], q: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let rank = (q / 100.0).clamp(0.0, 1.0) * (v.len() - 1) as f64;
-    let (lo, hi) = (rank.floor() as usize, rank.ceil() as usize);
-    v[lo] + (v[hi] - v[lo]) * (rank - lo as f64)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1318,7 +1299,6 @@ mod tests {
         assert_eq!(thin([(1.0, 1.0)].into_iter()), vec![(1.0, 1.0)]);
         assert_eq!(escape("a&b<c>\"d'"), "a&amp;b&lt;c&gt;&quot;d&apos;");
         assert_eq!(truncate("abcdef", 4), "abc…");
-        assert_eq!(percentile(&[3.0, 1.0, 2.0], 50.0), 2.0);
         // Left low in frames 0–1 (a pair), right low in 0 and 2 (never two in a row).
         let feet = [[DVec3::ZERO, DVec3::ZERO], [DVec3::ZERO, DVec3::Y], [DVec3::Y * 0.5, DVec3::ZERO]];
         assert_eq!(derive_contacts(&feet), vec![1, 1, 0]);

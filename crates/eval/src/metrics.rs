@@ -9,16 +9,7 @@ use mps_model::rotation::{angle_between, wrap_angle, yaw_of};
 use mps_model::route::{DVec2, Route};
 use mps_model::{Clip, DQuat, DVec3};
 
-/// The `q`-th percentile (0–100) of `values`, interpolating linearly between order
-/// statistics (the rank is `q/100 · (n − 1)`, as numpy's default). `values` must not
-/// be empty.
-pub fn percentile(values: &[f64], q: f64) -> f64 {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let rank = (q / 100.0).clamp(0.0, 1.0) * (v.len() - 1) as f64;
-    let (lo, hi) = (rank.floor() as usize, rank.ceil() as usize);
-    v[lo] + (v[hi] - v[lo]) * (rank - lo as f64)
-}
+pub use mps_model::contact::percentile;
 
 /// The ground point (x, z) of a world position.
 pub fn ground(p: DVec3) -> DVec2 {

@@ -43,19 +43,6 @@ pub fn hip_joints(sk: &Skeleton, hips: usize, feet: [usize; 2]) -> Option<[usize
     (l != r).then_some([l, r])
 }
 
-/// Contact height above a foot's ground level, metres (SPEC §5).
-pub const CONTACT_HEIGHT_M: f64 = 0.02;
-
-/// Per frame, whether a foot point is planted, by SPEC §5's rule: its ground level is the
-/// 5th percentile of its height over the clip, and it is in contact while it is less than
-/// [`CONTACT_HEIGHT_M`] above that level in two consecutive frames; a frame is flagged if
-/// it belongs to such a pair.
-pub fn planted(heights_m: &[f64]) -> Vec<bool> {
-    let level = mps_eval::metrics::percentile(heights_m, 5.0) + CONTACT_HEIGHT_M;
-    let low: Vec<bool> = heights_m.iter().map(|h| *h < level).collect();
-    (0..low.len()).map(|f| low[f] && ((f > 0 && low[f - 1]) || low.get(f + 1).copied().unwrap_or(false))).collect()
-}
-
 /// Per frame, the contact bits of both feet of a canonical (metres, y up) clip.
 pub fn contact_flags(clip: &Clip, feet: [usize; 2]) -> Vec<u8> {
     use mps_model::formats::library::{CONTACT_LEFT, CONTACT_RIGHT};
@@ -65,6 +52,6 @@ pub fn contact_flags(clip: &Clip, feet: [usize; 2]) -> Vec<u8> {
             [xf[feet[0]].1.y, xf[feet[1]].1.y]
         })
         .collect();
-    let [l, r] = [0, 1].map(|s| planted(&heights.iter().map(|h| h[s]).collect::<Vec<_>>()));
+    let [l, r] = [0, 1].map(|s| mps_model::contact::planted(&heights.iter().map(|h| h[s]).collect::<Vec<_>>()));
     l.iter().zip(&r).map(|(a, b)| (u8::from(*a) * CONTACT_LEFT) | (u8::from(*b) * CONTACT_RIGHT)).collect()
 }

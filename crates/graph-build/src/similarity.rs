@@ -134,7 +134,9 @@ pub fn angle(a: &[f32; 4], b: &[f32; 4]) -> f64 {
 }
 
 /// atan(x) for x in [0, 1]: Cephes' `atan` (S. L. Moshier), a rational approximation of
-/// degree 4/5 in x² on [0, 0.66], and π/4 + atan((x − 1)/(x + 1)) above.
+/// degree 4/5 in x² on [0, 0.66], and π/4 + atan((x − 1)/(x + 1)) above. The
+/// coefficients are kept as Cephes prints them.
+#[allow(clippy::excessive_precision)]
 pub fn atan_unit(x: f64) -> f64 {
     const P: [f64; 5] = [
         -8.750608600031904122785e-1,

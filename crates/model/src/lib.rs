@@ -9,6 +9,7 @@
 //! - [`clip`]: a motion: per-frame local translations and rotations, and forward
 //!   kinematics.
 //! - [`units`]: unit detection from a skeleton's standing height.
+//! - [`contact`]: SPEC §5's foot-contact rule.
 //! - [`artifact`] and [`codec`]: the versioned, checksummed on-disk container and the one
 //!   place that knows bincode.
 //! - [`locomotion`]: per-frame forward progress, turning and sway along a clip.
@@ -32,6 +33,7 @@
 pub mod artifact;
 pub mod clip;
 pub mod codec;
+pub mod contact;
 pub mod fingerprint;
 pub mod formats;
 pub mod locomotion;

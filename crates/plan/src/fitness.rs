@@ -76,10 +76,10 @@ mod tests {
         let route = Route::parse("circle:radius=3").unwrap();
         let table = HeadingTable::new(&route);
         // Ten steps of 4 cm turning exactly 4 cm / 3 m each.
-        let steps = vec![(0.04, 0.04 / 3.0); 10];
+        let steps = [(0.04, 0.04 / 3.0); 10];
         assert!(forced_yaw(&table, 1.0, steps.iter().copied()) < 1e-3);
         // Walking straight on the circle needs the route's whole turning.
-        let straight = vec![(0.04, 0.0); 10];
+        let straight = [(0.04, 0.0); 10];
         let c = forced_yaw(&table, 1.0, straight.iter().copied());
         assert!((c - 0.4 / 3.0).abs() < 1e-3, "{c}");
         assert!((fitness_cost(c, 0.1) - c / (0.1 * std::f64::consts::LN_10)).abs() < 1e-12);

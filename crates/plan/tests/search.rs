@@ -56,8 +56,8 @@ fn graph() -> GraphFile {
     let natural: Vec<u32> =
         (0..nv).map(|i| if (i + 1) % (FRAMES / PRIM) as usize == 0 { NO_VERTEX } else { i as u32 + 1 }).collect();
     let (mut offsets, mut targets, mut weights) = (vec![0u32], Vec::new(), Vec::new());
-    for i in 0..nv {
-        let raw: Vec<f64> = (0..nv).map(|j| if natural[i] == j as u32 { 5.0 } else { 1.0 }).collect();
+    for next in &natural {
+        let raw: Vec<f64> = (0..nv).map(|j| if *next == j as u32 { 5.0 } else { 1.0 }).collect();
         let sum: f64 = raw.iter().sum();
         for (j, w) in raw.iter().enumerate() {
             targets.push(j as u32);
