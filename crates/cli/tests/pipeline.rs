@@ -106,3 +106,72 @@ fn plan_failures_exit_1_with_a_reason() {
     let o = mps(d, &["plan", "g.mpsgraph", "--route", "circle:radius=0", "-o", "p.mpsplan"]);
     assert_bad_input(&o, "--route: circle route needs radius > 0");
 }
+
+#[test]
+fn run_caches_by_fingerprint_and_is_deterministic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let walks = repo().join("fixtures/walks");
+    let w = walks.to_str().unwrap();
+    let first = json_of(&mps(
+        d,
+        &["run", w, "--route", "line:length=6", "-o", "a.bvh", "-o", "a.glb", "--cache", "c", "--json"],
+    ));
+    assert_eq!(first["reused"], serde_json::json!([]));
+    let a = std::fs::read(d.join("a.bvh")).unwrap();
+    let second = json_of(&mps(
+        d,
+        &["run", w, "--route", "line:length=6", "-o", "a.bvh", "-o", "a.glb", "--cache", "c", "--json"],
+    ));
+    assert_eq!(second["reused"], serde_json::json!(["library", "graph", "plan"]));
+    assert_eq!(std::fs::read(d.join("a.bvh")).unwrap(), a);
+    // Without a cache, the same bytes.
+    json_of(&mps(d, &["run", w, "--route", "line:length=6", "-o", "b.bvh", "--json"]));
+    assert_eq!(std::fs::read(d.join("b.bvh")).unwrap(), a);
+    // Another route reuses the library and graph only.
+    let third = json_of(&mps(d, &["run", w, "--route", "circle:radius=2", "-o", "c.bvh", "--cache", "c", "--json"]));
+    assert_eq!(third["reused"], serde_json::json!(["library", "graph"]));
+    // A damaged cache entry is rebuilt, not trusted.
+    let lib = std::fs::read_dir(d.join("c"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.extension().is_some_and(|e| e == "mpslib"))
+        .unwrap();
+    let mut bytes = std::fs::read(&lib).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x55;
+    std::fs::write(&lib, &bytes).unwrap();
+    let fourth = json_of(&mps(d, &["run", w, "--route", "line:length=6", "-o", "a.bvh", "--cache", "c", "--json"]));
+    assert_eq!(fourth["reused"], serde_json::json!(["graph", "plan"]));
+    assert_eq!(std::fs::read(d.join("a.bvh")).unwrap(), a);
+}
+
+#[test]
+fn two_runs_filling_one_cache_at_once_both_succeed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path().to_path_buf();
+    let walks = repo().join("fixtures/walks");
+    let runs: Vec<_> = (0..2)
+        .map(|i| {
+            let (d, w) = (d.clone(), walks.clone());
+            std::thread::spawn(move || {
+                let out = format!("m{i}.bvh");
+                mps(&d, &["run", w.to_str().unwrap(), "--route", "line:length=5", "-o", &out, "--cache", "c", "-q"])
+            })
+        })
+        .collect();
+    for r in runs {
+        let o = r.join().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    assert_eq!(std::fs::read(d.join("m0.bvh")).unwrap(), std::fs::read(d.join("m1.bvh")).unwrap());
+    // The cache holds exactly the three artifacts, each complete.
+    let names = files_in(&d.join("c"));
+    assert_eq!(names.len(), 3, "{names:?}");
+    let again = json_of(&mps(
+        &d,
+        &["run", walks.to_str().unwrap(), "--route", "line:length=5", "-o", "m2.bvh", "--cache", "c", "--json"],
+    ));
+    assert_eq!(again["reused"], serde_json::json!(["library", "graph", "plan"]));
+}

@@ -20,6 +20,13 @@ pub struct GraphArgs {
     /// The graph to write (.mpsgraph).
     #[arg(short, long)]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub knobs: GraphKnobs,
+}
+
+/// The graph-build flags (shared with `mps run`).
+#[derive(Args, Debug, Clone)]
+pub struct GraphKnobs {
     /// Window L, frames: a primitive's last L frames are compared with the L before a successor [default: ⅓ s, 10 at 30 fps].
     #[arg(long, value_name = "FRAMES")]
     pub window: Option<usize>,
@@ -56,7 +63,7 @@ pub struct GraphArgs {
 }
 
 /// The graph-build configuration from the flags.
-fn config(a: &GraphArgs) -> Result<Config> {
+pub fn config(a: &GraphKnobs) -> Result<Config> {
     let joint_weights = JointWeights::parse(&a.joint_weights).map_err(|e| bad(format!("--joint-weights: {e}")))?;
     Ok(Config {
         window: a.window,
@@ -75,7 +82,7 @@ fn config(a: &GraphArgs) -> Result<Config> {
 /// Runs `mps graph`.
 pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
     let started = Instant::now();
-    let cfg = config(a)?;
+    let cfg = config(&a.knobs)?;
     cfg.validate().map_err(bad)?;
     let (header, library) = LibraryFile::load(&a.library).map_err(bad)?;
     let bar = Bar::new(out.quiet || out.json);
@@ -109,7 +116,7 @@ pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
 }
 
 /// The figures of a graph as JSON.
-fn stats_json(s: &GraphStats, g: &GraphFile) -> Value {
+pub fn stats_json(s: &GraphStats, g: &GraphFile) -> Value {
     let dropped: Vec<Value> =
         g.pruning.dropped_by_clip.iter().map(|(clip, n)| json!({"clip": clip, "dropped": n})).collect();
     let params: serde_json::Map<String, Value> =

@@ -3,10 +3,11 @@
 pub mod assemble;
 mod convert;
 mod eval;
-mod extract;
+pub mod extract;
 pub mod graph;
 mod inspect;
 pub mod plan;
+pub mod run;
 
 use crate::args::{Cli, Command};
 use crate::failure::Result;
@@ -21,6 +22,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Graph(a) => graph::run(&a, &out),
         Command::Plan(a) => plan::run(&a, &out),
         Command::Assemble(a) => assemble::run(&a, &out),
+        Command::Run(a) => run::run(&a, &out),
         Command::Eval(a) => eval::run(&a, &out),
         Command::Inspect(a) => inspect::run(&a, &out),
     }

@@ -1,0 +1,178 @@
+//! `mps run`: every stage in one command, with a content-addressed artifact cache.
+//!
+//! With `--cache DIR`, each artifact is stored as `DIR/<kind>-<fingerprint>.<ext>` where
+//! the fingerprint is computed *before* the stage runs, from exactly what determines its
+//! output (like cargo's fingerprints): the library's from the input files' bytes and the
+//! extract parameters, the graph's from the library's fingerprint and the graph
+//! parameters, the plan's from the graph's fingerprint, the route and the plan
+//! parameters — never paths or times. A cached artifact is reused only if it reads back
+//! whole (every header and checksum check) with the expected fingerprint; anything else is
+//! rebuilt and replaced. Writes are atomic, so two runs filling one cache at once each
+//! leave a complete artifact (the same bytes), never a torn one.
+
+use crate::args::ExtractKnobs;
+use crate::cmd::assemble::{output_kinds, render, write_all, AssembleKnobs};
+use crate::cmd::graph::GraphKnobs;
+use crate::cmd::plan::PlanKnobs;
+use crate::cmd::Output;
+use crate::failure::{bad, Failure, Result};
+use crate::progress::Bar;
+use clap::Args;
+use mps_model::fingerprint::Fingerprint;
+use mps_model::formats::{graph::GraphFile, library::LibraryFile, plan::PlanFile};
+use mps_model::route::Route;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// `mps run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Clips (.bvh, .gltf, .glb) or folders searched recursively for them.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The route: line:…, circle:…, sine:…, polyline:… or a JSON file.
+    #[arg(long)]
+    pub route: String,
+    /// Outputs: .bvh, .glb or .svg, by extension; may repeat.
+    #[arg(short, long, required = true)]
+    pub output: Vec<PathBuf>,
+    /// Cache folder for the library, graph and plan, keyed by content fingerprints.
+    #[arg(long)]
+    pub cache: Option<PathBuf>,
+    #[command(flatten)]
+    pub extract: ExtractKnobs,
+    #[command(flatten)]
+    pub graph: GraphKnobs,
+    #[command(flatten)]
+    pub plan: PlanKnobs,
+    #[command(flatten)]
+    pub assemble: AssembleKnobs,
+}
+
+/// The cache file of an artifact with this fingerprint.
+fn cache_path(dir: &Path, kind: &str, fp: &Fingerprint, ext: &str) -> PathBuf {
+    dir.join(format!("{kind}-{}.{ext}", fp.to_hex()))
+}
+
+/// Loads a cached artifact if it is complete and has the expected fingerprint.
+fn cached<T>(path: Option<&Path>, want: &Fingerprint, load: impl Fn(&Path) -> Option<(Fingerprint, T)>) -> Option<T> {
+    let p = path?;
+    if !p.is_file() {
+        return None;
+    }
+    match load(p) {
+        Some((fp, v)) if fp == *want => Some(v),
+        _ => None,
+    }
+}
+
+fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> Result<()> {
+    match path {
+        Some(p) => save(p).map_err(|e| bad(format!("{}: cannot write the cache: {e}", p.display()))),
+        None => Ok(()),
+    }
+}
+
+/// Runs `mps run`.
+pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
+    let kinds = output_kinds(&a.output)?;
+    let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
+    let extract_cfg = crate::cmd::extract::config(&a.extract)?;
+    let graph_cfg = crate::cmd::graph::config(&a.graph)?;
+    graph_cfg.validate().map_err(bad)?;
+    let plan_cfg = crate::cmd::plan::config(&a.plan)?;
+    let assemble_cfg = a.assemble.config();
+    if let Some(dir) = &a.cache {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| bad(format!("{}: cannot create the cache folder: {e}", dir.display())))?;
+    }
+    let cache = a.cache.as_deref();
+    let bar = Bar::new(out.quiet || out.json);
+    let mut reused: Vec<&str> = Vec::new();
+
+    // Library.
+    let files = crate::cmd::extract::expand_inputs(&a.inputs)?;
+    let bytes: Vec<Vec<u8>> = files
+        .iter()
+        .map(|f| std::fs::read(f).map_err(|e| bad(format!("{}: cannot read: {e}", f.display()))))
+        .collect::<Result<_>>()?;
+    let lib_fp = mps_extract::fingerprint(&extract_cfg, &bytes);
+    let lib_path = cache.map(|d| cache_path(d, "library", &lib_fp, "mpslib"));
+    let library =
+        match cached(lib_path.as_deref(), &lib_fp, |p| LibraryFile::load(p).ok().map(|(h, l)| (h.fingerprint, l))) {
+            Some(l) => {
+                reused.push("library");
+                l
+            }
+            None => {
+                let (lib, fp) = mps_extract::extract(&files, &extract_cfg, &bar).map_err(bad)?;
+                save_to(lib_path.as_deref(), |p| lib.save(p, &fp))?;
+                lib
+            }
+        };
+
+    // Graph.
+    let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.fps));
+    let graph_path = cache.map(|d| cache_path(d, "graph", &graph_fp, "mpsgraph"));
+    let graph =
+        match cached(graph_path.as_deref(), &graph_fp, |p| GraphFile::load(p).ok().map(|(h, g)| (h.fingerprint, g))) {
+            Some(g) => {
+                reused.push("graph");
+                g
+            }
+            None => {
+                let built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
+                if built.fingerprint != graph_fp {
+                    return Err(bad("internal error: the graph's fingerprint changed while building it"));
+                }
+                save_to(graph_path.as_deref(), |p| built.graph.save(p, &built.fingerprint))?;
+                built.graph
+            }
+        };
+
+    // Plan.
+    let plan_fp = mps_plan::fingerprint(&graph_fp, &route, &plan_cfg);
+    let plan_path = cache.map(|d| cache_path(d, "plan", &plan_fp, "mpsplan"));
+    let plan =
+        match cached(plan_path.as_deref(), &plan_fp, |p| PlanFile::load(p).ok().map(|(h, pl)| (h.fingerprint, pl))) {
+            Some(p) => {
+                reused.push("plan");
+                p
+            }
+            None => {
+                let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg).map_err(|e| match e {
+                    mps_plan::PlanError::Config(m) => bad(m),
+                    mps_plan::PlanError::NoPlan(why) => {
+                        Failure::NoResult(format!("no plan for route {}: {why}", route.spec()))
+                    }
+                })?;
+                save_to(plan_path.as_deref(), |p| planned.plan.save(p, &planned.fingerprint))?;
+                planned.plan
+            }
+        };
+
+    // Motion.
+    let assembled = mps_assemble::assemble(&graph, &graph_fp, &plan, &assemble_cfg).map_err(bad)?;
+    let title = a.output[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let rendered = render(&assembled, &graph, &kinds, &title);
+    write_all(&a.output, &rendered)?;
+    let summary = json!({
+        "outputs": a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        "frames": assembled.clip.frames(),
+        "primitives": plan.steps.len(),
+        "cost": plan.cost,
+        "reused": reused,
+        "library_fingerprint": lib_fp.to_hex(),
+        "graph_fingerprint": graph_fp.to_hex(),
+        "plan_fingerprint": plan_fp.to_hex(),
+    });
+    let human = format!(
+        "{}: {} frames from {} primitives along {} (cache: {})",
+        a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+        assembled.clip.frames(),
+        plan.steps.len(),
+        route.spec(),
+        if reused.is_empty() { "nothing reused".to_string() } else { format!("reused {}", reused.join(", ")) }
+    );
+    out.emit(&summary, &human)
+}
