@@ -81,6 +81,52 @@ pub struct Assembled {
     pub route: Route,
 }
 
+/// Per clip, the reference skeleton's leg length over the clip's own: clips of another
+/// performer are played on the reference skeleton, so their hips height is scaled by this
+/// ratio to keep the feet on the ground (1 where no legs are known).
+fn leg_scales(graph: &GraphFile, sk: &mps_model::Skeleton) -> Vec<f64> {
+    let nj = sk.len();
+    let Some(feet) = graph.feet else { return vec![1.0; graph.clips.len()] };
+    let hips = graph.hips as usize;
+    // The joints from just below the hips down to a foot.
+    let chain = |foot: usize| {
+        let mut c = Vec::new();
+        let mut j = foot;
+        while j != hips {
+            c.push(j);
+            match sk.joints()[j].parent {
+                Some(p) => j = p,
+                None => break,
+            }
+        }
+        c
+    };
+    let chains: Vec<Vec<usize>> = feet.iter().map(|&f| chain(f as usize)).collect();
+    let reference: f64 = chains.iter().flatten().map(|&j| sk.joints()[j].offset.length()).sum();
+    graph
+        .clips
+        .iter()
+        .map(|c| {
+            if c.translations.len() < nj {
+                return 1.0;
+            }
+            let own: f64 = chains
+                .iter()
+                .flatten()
+                .map(|&j| {
+                    let t = c.translations[j];
+                    (t[0] as f64).hypot(t[1] as f64).hypot(t[2] as f64)
+                })
+                .sum();
+            if own > 1e-6 && reference > 1e-6 {
+                reference / own
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
 /// Makes the root joint follow the body when it is not the hips.
 ///
 /// Some skeletons (Bandai Namco's) put a static `joint_Root` above the travelling hips.
@@ -154,6 +200,9 @@ pub fn assemble(
     let nj = sk.len();
     let locos = place::clip_locomotion(graph);
     let (sources, replaced) = place::frame_sources(plan, graph, &locos);
+    let hips = graph.hips as usize;
+    let on_hips_path: Vec<bool> = (0..nj).map(|j| sk.is_in_subtree(hips, j)).collect();
+    let leg_scale = leg_scales(graph, &sk);
     let sway = place::continuous_sway(&sources, &locos, &replaced);
     let mut translations = Vec::with_capacity(sources.len() * nj);
     let mut rotations = Vec::with_capacity(sources.len() * nj);
@@ -167,10 +216,15 @@ pub fn assemble(
         let turn = DQuat::from_rotation_y(yaw);
         let heading = g.heading_rad as f64 + yaw;
         facing.push(DVec3::new(heading.sin(), 0.0, heading.cos()));
-        for j in 0..nj {
+        let height_scale = leg_scale[src.clip];
+        for (j, &on_path) in on_hips_path.iter().enumerate() {
             let t = clip.translations[src.frame * nj + j];
             let q = clip.rotations[src.frame * nj + j];
             let mut t = DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64);
+            if on_path {
+                // Retarget the height: the reference's legs may be longer or shorter.
+                t.y *= height_scale;
+            }
             let mut q = DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize();
             let joint = &sk.joints()[j];
             if j == 0 {
@@ -186,7 +240,6 @@ pub fn assemble(
         contacts.push(clip.contacts[src.frame]);
     }
     let junctions: Vec<usize> = (1..sources.len()).filter(|&i| sources[i].step != sources[i - 1].step).collect();
-    let hips = graph.hips as usize;
     let height_joints: Vec<usize> = (0..=hips).filter(|&j| sk.is_in_subtree(hips, j)).collect();
     smooth::smooth_junctions(
         &mut rotations,

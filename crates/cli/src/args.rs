@@ -31,7 +31,7 @@ pub enum Command {
     /// Join a plan's primitives onto its route (paper §4.2) and write BVH, GLB or SVG.
     Assemble(crate::cmd::assemble::AssembleArgs),
     /// All stages at once: clips + route → motion, reusing cached artifacts by fingerprint.
-    Run(crate::cmd::run::RunArgs),
+    Run(Box<crate::cmd::run::RunArgs>),
     /// Re-export one clip in another format (BVH ↔ GLB), same skeleton and frames.
     Convert(ConvertArgs),
     /// Measure a motion's quality: speed, route fit, foot skating, jumps (SPEC §5).

@@ -103,7 +103,7 @@ pub struct Config {
     /// Dead-end pruning.
     pub prune: Prune,
     /// The connectivity to a primitive that starts its clip (no precedent), before
-    /// normalisation: the paper's 0.5.
+    /// normalisation. The paper uses 0.5; see [`DEFAULT_NO_PRECEDENT`] for ours.
     pub no_precedent: f64,
 }
 
@@ -119,7 +119,7 @@ impl Default for Config {
             top_k: 20,
             search: Search::Nearest { per_k: 4 },
             prune: Prune::Scc,
-            no_precedent: 0.5,
+            no_precedent: DEFAULT_NO_PRECEDENT,
         }
     }
 }
@@ -128,6 +128,16 @@ impl Default for Config {
 pub const DEFAULT_SIGMA_T: f64 = 0.1;
 /// Default σ_p, radians (see the crate docs).
 pub const DEFAULT_SIGMA_P: f64 = 0.25;
+
+/// The default connectivity to a clip's first primitive (which has no precedent to
+/// compare with). The paper's 0.5 is a middling similarity on our scale (kept edges span
+/// 0.6–0.95), so every row offered the clip starts as nearly-good transitions and the
+/// planner exploited them: on all Bandai walks a circle r = 3 was walked as 27 repeats of
+/// one clip's first primitive. With 0.05 clip starts stay reachable where nothing measured
+/// fits, and the same route uses 15 natural transitions and no repeats (measured with
+/// `mps eval`: foot skate without foot lock 0.77 → 0.58 m/s). `--no-precedent 0.5`
+/// reproduces the paper.
+pub const DEFAULT_NO_PRECEDENT: f64 = 0.05;
 
 /// Longest window accepted, frames: far beyond any primitive, it only bounds the work.
 pub const MAX_WINDOW: usize = 10_000;

@@ -55,7 +55,7 @@ pub struct GraphKnobs {
     #[arg(long)]
     pub exact: bool,
     /// Connectivity to a primitive that starts its clip (it has no precedent), before normalisation.
-    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_NO_PRECEDENT, allow_hyphen_values = true)]
     pub no_precedent: f64,
     /// Dead-end pruning: scc keeps the largest strongly connected component, none keeps all.
     #[arg(long, default_value = "scc", value_parser = ["scc", "none"])]
