@@ -18,6 +18,7 @@
 #![deny(missing_docs)]
 
 pub mod fitness;
+pub mod heuristic;
 pub mod motion;
 pub mod search;
 

@@ -7,12 +7,10 @@
 //! not overshoot by more than the tolerance). The first primitive pays its fitness too.
 //!
 //! - [`astar`]: optimal search over states (primitive, route position discretised to
-//!   `position_step_m`) with the heuristic `h(s) = c_min · max(0, L − tol − s)`, where
-//!   `c_min` is the smallest transition cost per metre of progress over all edges
-//!   (`min_j min_in(j) / advance(j)`). Every remaining primitive pays at least its
-//!   cheapest incoming transition and advances by its own progress, so `h` never
-//!   overestimates and is consistent (it drops by `c_min · advance ≤ cost` per edge):
-//!   the first goal state expanded is optimal.
+//!   `position_step_m`) with the heuristic of [`crate::heuristic`]: a table of the least
+//!   transition cost any sequence needs to cover the remaining route length from a vertex.
+//!   It never overestimates, so the first goal state expanded is optimal (states reached
+//!   again more cheaply are reopened).
 //! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
 //!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
 //!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
@@ -158,27 +156,11 @@ fn trace(nodes: &[Node], mut at: u32, expanded: u64) -> Found {
     Found { steps, end_s_m, expanded }
 }
 
-/// The smallest transition cost per metre of progress over all edges into usable vertices.
-fn min_cost_per_metre(p: &Problem) -> f64 {
-    let g = p.graph;
-    let mut min_in = vec![f64::INFINITY; g.len()];
-    for v in 0..g.len() {
-        for (t, c) in g.successors(v) {
-            min_in[t] = min_in[t].min(c);
-        }
-    }
-    (0..g.len())
-        .filter(|&v| g.moves_forward(v) && min_in[v].is_finite())
-        .map(|v| min_in[v].max(0.0) / g.advance_m[v])
-        .fold(f64::INFINITY, f64::min)
-        .min(1e9)
-}
-
 /// Optimal search from any of `starts` (see the module docs).
 pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
     let g = p.graph;
-    let c_min = min_cost_per_metre(p);
-    let h = |s: f64| c_min * (p.length_m - p.tolerance_m - s).max(0.0);
+    let cost_to_go = crate::heuristic::CostToGo::new(g, p.length_m - p.tolerance_m);
+    let h = |v: u32, s: f64| cost_to_go.at(v as usize, p.length_m - p.tolerance_m - s);
     let bin = |s: f64| (s / position_step_m).round() as i64;
     let mut nodes: Vec<Node> = Vec::new();
     let mut index: HashMap<(u32, i64), u32> = HashMap::new();
@@ -186,16 +168,18 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Foun
     let mut push = |nodes: &mut Vec<Node>, heap: &mut BinaryHeap<Entry>, n: Node| {
         let key = (n.vertex, bin(n.s_end));
         match index.get(&key) {
-            Some(&i) if nodes[i as usize].closed || nodes[i as usize].g <= n.g => {}
+            // A state is reopened when reached more cheaply (the rounded heuristic is
+            // admissible but not always consistent).
+            Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => {}
             Some(&i) => {
                 nodes[i as usize] = n;
-                heap.push(Entry { key: n.g + h(n.s_end), node: i });
+                heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
             }
             None => {
                 let i = nodes.len() as u32;
                 nodes.push(n);
                 index.insert(key, i);
-                heap.push(Entry { key: n.g + h(n.s_end), node: i });
+                heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
             }
         }
     };
@@ -223,7 +207,7 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Foun
     let mut expanded = 0u64;
     while let Some(Entry { key, node }) = heap.pop() {
         let cur = nodes[node as usize];
-        if cur.closed || key > cur.g + h(cur.s_end) + 1e-12 {
+        if cur.closed || key > cur.g + h(cur.vertex, cur.s_end) + 1e-12 {
             continue; // stale entry
         }
         nodes[node as usize].closed = true;
