@@ -32,7 +32,7 @@
 
 use mps_model::rotation::{wrap_angle, yaw_of};
 use mps_model::route::{DVec2, Route};
-use mps_model::{Clip, DVec3, Skeleton};
+use mps_model::{Clip, DVec3};
 use std::fmt::{self, Write};
 
 /// One primitive of the assembled motion: output frames `start_frame..end_frame` were
@@ -171,7 +171,7 @@ impl Track {
         let sk = &motion.skeleton;
         let hips_joint = sk.hips();
         let feet = feet.filter(|f| f[0] < sk.len() && f[1] < sk.len());
-        let hip_joints = feet.and_then(|f| hip_joints(sk, hips_joint, f));
+        let hip_joints = feet.and_then(|f| sk.hip_joints(hips_joint, f));
         let n = motion.frames();
         let (mut hips, mut yaw, mut facing) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
         let mut feet_pos = feet.map(|_| Vec::with_capacity(n));
@@ -202,28 +202,6 @@ impl Track {
     fn frames(&self) -> usize {
         self.hips.len()
     }
-}
-
-/// On the chain from `hips` down to each foot, the first joint at least 2 % of the
-/// skeleton's size from the hips in the rest pose: the hip joint centres. `None` if a
-/// foot is not below the hips or both chains pick one joint.
-fn hip_joints(sk: &Skeleton, hips: usize, feet: [usize; 2]) -> Option<[usize; 2]> {
-    let rest = sk.rest_points();
-    let min_dist = 0.02 * sk.rest_height();
-    let pick = |foot: usize| -> Option<usize> {
-        let mut chain = vec![foot];
-        let mut k = foot;
-        while let Some(p) = sk.joints()[k].parent {
-            if p == hips {
-                return chain.into_iter().rev().find(|&j| (rest[j] - rest[hips]).length() >= min_dist);
-            }
-            chain.push(p);
-            k = p;
-        }
-        None
-    };
-    let (l, r) = (pick(feet[0])?, pick(feet[1])?);
-    (l != r).then_some([l, r])
 }
 
 /// The angle to add to the hips' yaw to get the direction of travel: the circular mean,
@@ -1039,7 +1017,7 @@ fn truncate(s: &str, max: usize) -> String {
 mod tests {
     use super::*;
     use mps_model::rotation::Axis;
-    use mps_model::{Channel, DQuat, Joint};
+    use mps_model::{Channel, DQuat, Joint, Skeleton};
     use std::f64::consts::TAU;
 
     const RADIUS_M: f64 = 3.0;

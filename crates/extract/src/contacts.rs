@@ -17,32 +17,6 @@ pub fn find_feet(sk: &Skeleton, names: Option<&(String, String)>) -> Result<Opti
     }
 }
 
-/// On the chain from `hips` down to each foot, the first joint at least 2 % of the
-/// skeleton's size away from the hips in the rest pose: the hip joint centres, whose
-/// lateral vector gives the pelvis' facing. `None` if the chains are degenerate.
-pub fn hip_joints(sk: &Skeleton, hips: usize, feet: [usize; 2]) -> Option<[usize; 2]> {
-    let rest = sk.rest_points();
-    let min_dist = 0.02 * sk.rest_height();
-    let pick = |foot: usize| -> Option<usize> {
-        // The chain foot → hips, reversed to run from the hips down.
-        let mut chain = vec![foot];
-        let mut k = foot;
-        while let Some(p) = sk.joints()[k].parent {
-            if p == hips {
-                break;
-            }
-            chain.push(p);
-            k = p;
-        }
-        if sk.joints()[k].parent != Some(hips) {
-            return None;
-        }
-        chain.into_iter().rev().find(|&j| (rest[j] - rest[hips]).length() >= min_dist)
-    };
-    let (l, r) = (pick(feet[0])?, pick(feet[1])?);
-    (l != r).then_some([l, r])
-}
-
 /// Per frame, the contact bits of both feet of a canonical (metres, y up) clip.
 pub fn contact_flags(clip: &Clip, feet: [usize; 2]) -> Vec<u8> {
     use mps_model::formats::library::{CONTACT_LEFT, CONTACT_RIGHT};

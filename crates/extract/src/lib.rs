@@ -188,7 +188,7 @@ pub fn build_library(
     let sk = &reference.skeleton;
     let hips = sk.hips();
     let feet = contacts::find_feet(sk, cfg.feet.as_ref()).map_err(|m| clip_err(&files[0], m))?;
-    let hip_joints = feet.and_then(|f| contacts::hip_joints(sk, hips, f));
+    let hip_joints = feet.and_then(|f| sk.hip_joints(hips, f));
     let facing = match hip_joints {
         Some([left, right]) => pose::Facing::HipJoints { left, right },
         None => pose::Facing::HipsYaw { offset_rad: 0.0 },

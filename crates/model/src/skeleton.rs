@@ -204,6 +204,31 @@ impl Skeleton {
         }
     }
 
+    /// The hip joint centres: on the chain from `hips` down to each foot, the first joint
+    /// at least 2 % of the skeleton's size away from the hips in the rest pose. Their
+    /// lateral vector gives the pelvis' facing, `forward = (left − right) × up`, whatever
+    /// the hips' local axes. `None` if a foot is not below the hips or both chains pick
+    /// one joint.
+    pub fn hip_joints(&self, hips: usize, feet: [usize; 2]) -> Option<[usize; 2]> {
+        let rest = self.rest_points();
+        let min_dist = 0.02 * self.rest_height();
+        let pick = |foot: usize| -> Option<usize> {
+            // The chain foot → hips, then searched from the hips down.
+            let mut chain = vec![foot];
+            let mut k = foot;
+            while let Some(p) = self.joints.get(k)?.parent {
+                if p == hips {
+                    return chain.into_iter().rev().find(|&j| (rest[j] - rest[hips]).length() >= min_dist);
+                }
+                chain.push(p);
+                k = p;
+            }
+            None
+        };
+        let (l, r) = (pick(feet[0])?, pick(feet[1])?);
+        (l != r).then_some([l, r])
+    }
+
     /// True if joint `j` is `ancestor` or lies below it.
     pub fn is_in_subtree(&self, j: usize, ancestor: usize) -> bool {
         let mut k = j;

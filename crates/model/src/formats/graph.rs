@@ -118,29 +118,7 @@ impl GraphFile {
 
     /// Checks every index and length, so consumers may index without checks.
     pub fn validate(&self) -> Result<(), String> {
-        let sk = self.skeleton.to_skeleton().map_err(|e| e.to_string())?;
-        let nj = sk.len();
-        if !(self.fps.is_finite() && self.fps > 0.0) {
-            return Err(format!("frame rate {} is not positive", self.fps));
-        }
-        if self.hips as usize >= nj {
-            return Err("hips joint out of range".into());
-        }
-        for (what, pair) in [("foot", self.feet), ("hip", self.hip_joints)] {
-            if pair.is_some_and(|f| f.iter().any(|&j| j as usize >= nj)) {
-                return Err(format!("{what} joint out of range"));
-            }
-        }
-        for (i, c) in self.clips.iter().enumerate() {
-            let n = c.frames as usize;
-            let ok = c.translations.len() == n * nj
-                && c.rotations.len() == n * nj
-                && c.ground.len() == n
-                && c.contacts.len() == n;
-            if !ok {
-                return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
-            }
-        }
+        super::library::validate_body(&self.skeleton, self.fps, self.hips, [self.feet, self.hip_joints], &self.clips)?;
         let nv = self.vertices.len();
         for (i, v) in self.vertices.iter().enumerate() {
             let Some(c) = self.clips.get(v.clip as usize) else {

@@ -116,29 +116,7 @@ impl LibraryFile {
 
     /// Checks every cross-reference and array length.
     pub fn validate(&self) -> Result<(), String> {
-        let sk = self.skeleton.to_skeleton().map_err(|e| e.to_string())?;
-        let nj = sk.len();
-        if !(self.fps.is_finite() && self.fps > 0.0) {
-            return Err(format!("frame rate {} is not positive", self.fps));
-        }
-        if self.hips as usize >= nj {
-            return Err("hips joint out of range".into());
-        }
-        for (what, pair) in [("foot", self.feet), ("hip", self.hip_joints)] {
-            if pair.is_some_and(|f| f.iter().any(|&j| j as usize >= nj)) {
-                return Err(format!("{what} joint out of range"));
-            }
-        }
-        for (i, c) in self.clips.iter().enumerate() {
-            let n = c.frames as usize;
-            let ok = c.translations.len() == n * nj
-                && c.rotations.len() == n * nj
-                && c.ground.len() == n
-                && c.contacts.len() == n;
-            if !ok {
-                return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
-            }
-        }
+        validate_body(&self.skeleton, self.fps, self.hips, [self.feet, self.hip_joints], &self.clips)?;
         for (i, p) in self.primitives.iter().enumerate() {
             let Some(c) = self.clips.get(p.clip as usize) else {
                 return Err(format!("primitive {i} refers to a missing clip"));
@@ -154,6 +132,38 @@ impl LibraryFile {
     pub fn reference_skeleton(&self) -> Result<Skeleton, String> {
         self.skeleton.to_skeleton().map_err(|e| e.to_string())
     }
+}
+
+/// The checks a library and a graph share: a valid skeleton, a positive frame rate,
+/// joint references in range, and clip arrays of frames × joints.
+pub(crate) fn validate_body(
+    skeleton: &SkeletonFile,
+    fps: f64,
+    hips: u32,
+    joint_pairs: [Option<[u32; 2]>; 2],
+    clips: &[ClipFile],
+) -> Result<(), String> {
+    let nj = skeleton.to_skeleton().map_err(|e| e.to_string())?.len();
+    if !(fps.is_finite() && fps > 0.0) {
+        return Err(format!("frame rate {fps} is not positive"));
+    }
+    if hips as usize >= nj {
+        return Err("hips joint out of range".into());
+    }
+    if joint_pairs.iter().flatten().any(|f| f.iter().any(|&j| j as usize >= nj)) {
+        return Err("foot or hip joint out of range".into());
+    }
+    for (i, c) in clips.iter().enumerate() {
+        let n = c.frames as usize;
+        let ok = c.translations.len() == n * nj
+            && c.rotations.len() == n * nj
+            && c.ground.len() == n
+            && c.contacts.len() == n;
+        if !ok {
+            return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
+        }
+    }
+    Ok(())
 }
 
 impl ClipFile {
