@@ -1,20 +1,7 @@
 //! The BVH reader and writer on every real clip in the shared mocap folder.
 
 use mps_io::bvh::{parse_bvh, read_bvh, write_bvh_string};
-use mps_model::Clip;
 use std::path::Path;
-
-/// Largest distance between corresponding world points of two clips, over all frames.
-fn max_world_difference(a: &Clip, b: &Clip) -> f64 {
-    assert_eq!(a.frames(), b.frames());
-    let mut worst: f64 = 0.0;
-    for f in 0..a.frames() {
-        for (p, q) in a.world_points(f).iter().zip(b.world_points(f)) {
-            worst = worst.max((*p - q).length());
-        }
-    }
-    worst
-}
 
 #[test]
 fn every_real_clip_round_trips_bvh_to_bvh() {
@@ -32,7 +19,8 @@ fn every_real_clip_round_trips_bvh_to_bvh() {
         }
         assert_eq!(again.frame_time_s, clip.frame_time_s);
         let height = mps_model::units::standing_height(&clip);
-        let diff = max_world_difference(&clip, &again);
+        assert_eq!(clip.frames(), again.frames());
+        let diff = clip.max_world_distance(&again);
         assert!(diff <= 1e-6 * height, "{}: {diff} > 1e-6 × {height}", path.display());
     }
 }

@@ -13,18 +13,6 @@ use mps_model::{Channel, Clip, DVec3, Joint, Skeleton};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Largest distance between corresponding world points of two clips, over all frames.
-fn max_world_difference(a: &Clip, b: &Clip) -> f64 {
-    assert_eq!(a.frames(), b.frames());
-    let mut worst: f64 = 0.0;
-    for f in 0..a.frames() {
-        for (p, q) in a.world_points(f).iter().zip(b.world_points(f)) {
-            worst = worst.max((*p - q).length());
-        }
-    }
-    worst
-}
-
 /// The clip's unit, as `mps convert` chooses it: detected from the standing height.
 fn metres_per_unit(clip: &Clip) -> f64 {
     detect_unit(standing_height(clip)).0
@@ -43,7 +31,7 @@ fn assert_same_motion(name: &str, clip: &Clip, back: &Clip, m: f64) {
     assert!(dt <= 1e-6 * clip.frame_time_s, "{name}: frame time {} vs {}", back.frame_time_s, clip.frame_time_s);
     let metres = clip.scaled(m);
     let height = standing_height(&metres);
-    let diff = max_world_difference(&metres, back);
+    let diff = metres.max_world_distance(back);
     assert!(diff <= 1e-4 * height, "{name}: {diff} m > 1e-4 × {height} m");
 }
 

@@ -149,6 +149,19 @@ impl Clip {
         pts
     }
 
+    /// The largest distance between corresponding world points (joints and end sites) of
+    /// two clips over their common frames: how far apart two versions of one motion are,
+    /// e.g. after a file round trip. Points beyond the shorter list are ignored.
+    pub fn max_world_distance(&self, other: &Clip) -> f64 {
+        let mut worst: f64 = 0.0;
+        for f in 0..self.frames.min(other.frames) {
+            for (p, q) in self.world_points(f).iter().zip(other.world_points(f)) {
+                worst = worst.max((*p - q).length());
+            }
+        }
+        worst
+    }
+
     /// The same motion with every length (offsets, translations) multiplied by `s`.
     pub fn scaled(&self, s: f64) -> Clip {
         Clip {

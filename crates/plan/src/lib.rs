@@ -170,24 +170,26 @@ pub fn plan_on(
         fitness_scale_rad: cfg.fitness_scale_rad,
         max_expansions: cfg.max_expansions,
     };
-    let found = match (cfg.search, cfg.start) {
-        (Search::Astar, Start::Auto) => {
-            let all: Vec<usize> = (0..pg.len()).collect();
-            search::astar(&problem, &all, cfg.position_step_m)
-        }
-        (Search::Astar, Start::Vertex(v)) => search::astar(&problem, &[v as usize], cfg.position_step_m),
-        (Search::Paper, Start::Vertex(v)) => search::paper(&problem, v as usize),
-        (Search::Paper, Start::Auto) => {
-            let best = (0..pg.len())
-                .filter(|&v| pg.moves_forward(v))
-                .map(|v| {
-                    (fitness::fitness_cost(fitness::forced_yaw(&table, 0.0, pg.steps(v)), cfg.fitness_scale_rad), v)
-                })
-                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            match best {
-                Some((_, v)) => search::paper(&problem, v),
-                None => Err(NoPlan::NoUsableVertex),
-            }
+    // The paper search needs one start: the given vertex, or the best fit to the route's
+    // beginning.
+    let paper_start = match cfg.start {
+        Start::Vertex(v) => Some(v as usize),
+        Start::Auto => (0..pg.len())
+            .filter(|&v| pg.moves_forward(v))
+            .map(|v| (fitness::fitness_cost(fitness::forced_yaw(&table, 0.0, pg.steps(v)), cfg.fitness_scale_rad), v))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, v)| v),
+    };
+    let paper = || paper_start.map_or(Err(NoPlan::NoUsableVertex), |v| search::paper(&problem, v));
+    let found = match cfg.search {
+        Search::Paper => paper(),
+        Search::Astar => {
+            let starts: Vec<usize> = match cfg.start {
+                Start::Auto => (0..pg.len()).collect(),
+                Start::Vertex(v) => vec![v as usize],
+            };
+            let incumbent = paper().ok();
+            search::astar(&problem, &starts, cfg.position_step_m, incumbent.as_ref())
         }
     }
     .map_err(PlanError::NoPlan)?;

@@ -10,7 +10,10 @@
 //!   `position_step_m`) with the heuristic of [`crate::heuristic`]: a table of the least
 //!   transition cost any sequence needs to cover the remaining route length from a vertex.
 //!   It never overestimates, so the first goal state expanded is optimal (states reached
-//!   again more cheaply are reopened).
+//!   again more cheaply are reopened). Merging positions within a bin could still lose a
+//!   plan the paper's search finds, so A* is given that plan as an incumbent (branch and
+//!   bound): it never returns anything more expensive, and it falls back to it when its
+//!   own budget runs out.
 //! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
 //!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
 //!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
@@ -67,6 +70,13 @@ pub struct Found {
     pub expanded: u64,
 }
 
+impl Found {
+    /// The total cost: every step's transition and fitness.
+    pub fn cost(&self) -> f64 {
+        self.steps.iter().map(|s| s.cost_transition + s.cost_fitness).sum()
+    }
+}
+
 /// Why a search found nothing.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NoPlan {
@@ -114,6 +124,8 @@ struct Node {
     cost_fitness: f64,
     parent: u32,
     closed: bool,
+    /// The paper search's level (unused by A*).
+    level: u32,
 }
 
 const NO_PARENT: u32 = u32::MAX;
@@ -156,8 +168,31 @@ fn trace(nodes: &[Node], mut at: u32, expanded: u64) -> Found {
     Found { steps, end_s_m, expanded }
 }
 
+/// Stores `n` as search state `key` when the state is new or `n` reaches it more cheaply,
+/// and returns the node index to queue; `None` when `n` is no better than what is there.
+fn relax<K: std::hash::Hash + Eq>(nodes: &mut Vec<Node>, index: &mut HashMap<K, u32>, key: K, n: Node) -> Option<u32> {
+    match index.get(&key) {
+        Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => None,
+        Some(&i) => {
+            nodes[i as usize] = n;
+            Some(i)
+        }
+        None => {
+            let i = nodes.len() as u32;
+            nodes.push(n);
+            index.insert(key, i);
+            Some(i)
+        }
+    }
+}
+
 /// Optimal search from any of `starts` (see the module docs).
-pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
+pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64, incumbent: Option<&Found>) -> Result<Found, NoPlan> {
+    // Branch and bound: with a known plan (the paper search's), states that cannot beat it
+    // are never queued, and if nothing beats it, it is the answer. So A* is never more
+    // expensive than the paper's search, even though it merges positions within a bin.
+    let bound = incumbent.map_or(f64::INFINITY, Found::cost);
+    let fallback = |expanded: u64| incumbent.map(|f| Found { expanded: f.expanded + expanded, ..f.clone() });
     let g = p.graph;
     let cost_to_go = crate::heuristic::CostToGo::new(g, p.length_m - p.tolerance_m);
     let h = |v: u32, s: f64| cost_to_go.at(v as usize, p.length_m - p.tolerance_m - s);
@@ -165,22 +200,14 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Foun
     let mut nodes: Vec<Node> = Vec::new();
     let mut index: HashMap<(u32, i64), u32> = HashMap::new();
     let mut heap = BinaryHeap::new();
+    // A state is reopened when reached more cheaply (the rounded heuristic is admissible
+    // but not always consistent).
     let mut push = |nodes: &mut Vec<Node>, heap: &mut BinaryHeap<Entry>, n: Node| {
-        let key = (n.vertex, bin(n.s_end));
-        match index.get(&key) {
-            // A state is reopened when reached more cheaply (the rounded heuristic is
-            // admissible but not always consistent).
-            Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => {}
-            Some(&i) => {
-                nodes[i as usize] = n;
-                heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
-            }
-            None => {
-                let i = nodes.len() as u32;
-                nodes.push(n);
-                index.insert(key, i);
-                heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
-            }
+        if n.g + h(n.vertex, n.s_end) > bound + 1e-9 {
+            return;
+        }
+        if let Some(i) = relax(nodes, &mut index, (n.vertex, bin(n.s_end)), n) {
+            heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
         }
     };
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
@@ -198,11 +225,12 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Foun
             cost_fitness: cf,
             parent: NO_PARENT,
             closed: false,
+            level: 0,
         };
         push(&mut nodes, &mut heap, n);
     }
     if nodes.is_empty() {
-        return Err(NoPlan::NoUsableVertex);
+        return fallback(0).ok_or(NoPlan::NoUsableVertex);
     }
     let mut expanded = 0u64;
     while let Some(Entry { key, node }) = heap.pop() {
@@ -216,7 +244,7 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Foun
             return Ok(trace(&nodes, node, expanded));
         }
         if expanded >= p.max_expansions {
-            return Err(NoPlan::Budget(expanded));
+            return fallback(expanded).ok_or(NoPlan::Budget(expanded));
         }
         for (t, ct) in g.successors(cur.vertex as usize) {
             if !g.moves_forward(t) {
@@ -236,11 +264,12 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64) -> Result<Foun
                 cost_fitness: cf,
                 parent: node,
                 closed: false,
+                level: 0,
             };
             push(&mut nodes, &mut heap, n);
         }
     }
-    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+    fallback(expanded).ok_or(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
 }
 
 /// The paper's adapted Dijkstra from `start` (see the module docs).
@@ -252,7 +281,6 @@ pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
     let mut nodes: Vec<Node> = Vec::new();
     // Q and S: the node of each (level, primitive), open or closed.
     let mut index: HashMap<(u32, u32), u32> = HashMap::new();
-    let mut levels: Vec<u32> = Vec::new();
     let mut heap = BinaryHeap::new();
     let cf = p.fitness(start, 0.0);
     nodes.push(Node {
@@ -264,8 +292,8 @@ pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
         cost_fitness: cf,
         parent: NO_PARENT,
         closed: false,
+        level: 0,
     });
-    levels.push(0);
     index.insert((0, start as u32), 0);
     heap.push(Entry { key: cf, node: 0 });
     let mut expanded = 0u64;
@@ -282,7 +310,7 @@ pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
         if expanded >= p.max_expansions {
             return Err(NoPlan::Budget(expanded));
         }
-        let level = levels[node as usize] + 1;
+        let level = vc.level + 1;
         for (t, ct) in g.successors(vc.vertex as usize) {
             if !g.moves_forward(t) {
                 continue;
@@ -302,20 +330,11 @@ pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
                 cost_fitness: cf,
                 parent: node,
                 closed: false,
+                level,
             };
-            match index.get(&(level, t as u32)) {
-                Some(&i) if nodes[i as usize].closed || nodes[i as usize].g <= d => {}
-                Some(&i) => {
-                    nodes[i as usize] = n;
-                    heap.push(Entry { key: d, node: i });
-                }
-                None => {
-                    let i = nodes.len() as u32;
-                    nodes.push(n);
-                    levels.push(level);
-                    index.insert((level, t as u32), i);
-                    heap.push(Entry { key: d, node: i });
-                }
+            // A closed vertex is never improved: Dijkstra extracts in increasing d.
+            if let Some(i) = relax(&mut nodes, &mut index, (level, t as u32), n) {
+                heap.push(Entry { key: d, node: i });
             }
         }
     }

@@ -169,3 +169,14 @@ proptest! {
         prop_assert!(a.cost <= p.cost + 1e-9, "{spec}: astar {} > paper {}", a.cost, p.cost);
     }
 }
+
+/// Regression: A* merges route positions within a bin and once returned 38.2125 where the
+/// paper's search found 38.1668 on this polyline.
+#[test]
+fn astar_not_worse_than_paper_on_a_polyline_where_bins_merged_its_plan() {
+    let g = graph();
+    let route = Route::parse("polyline:0,0;-2.72,3.88;-1.86,5.22;1.97,10.23").unwrap();
+    let a = run(&g, &route, Search::Astar).unwrap().plan;
+    let p = run(&g, &route, Search::Paper).unwrap().plan;
+    assert!(a.cost <= p.cost + 1e-9, "astar {} > paper {}", a.cost, p.cost);
+}

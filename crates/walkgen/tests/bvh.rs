@@ -2,17 +2,6 @@
 
 use mps_walkgen::{demo_library, generate, GaitParams};
 
-/// Largest distance between the same joint or end site in the two clips, metres.
-fn largest_difference(a: &mps_model::Clip, b: &mps_model::Clip) -> f64 {
-    let mut worst: f64 = 0.0;
-    for f in 0..a.frames() {
-        for (p, q) in a.world_points(f).iter().zip(b.world_points(f)) {
-            worst = worst.max((*p - q).length());
-        }
-    }
-    worst
-}
-
 #[test]
 fn bvh_round_trip_keeps_the_motion() {
     let clip = generate(&GaitParams { turn_rate_rad_per_s: 0.4, duration_s: 3.0, ..GaitParams::default() });
@@ -21,7 +10,7 @@ fn bvh_round_trip_keeps_the_motion() {
         mps_io::bvh::parse_bvh(std::path::Path::new("walk.bvh"), text.as_bytes()).expect("the writer's output parses");
     assert_eq!(back.frames(), clip.frames());
     assert!(back.skeleton.hierarchy_difference(&clip.skeleton).is_none());
-    let diff = largest_difference(&clip, &back);
+    let diff = clip.max_world_distance(&back);
     assert!(diff < 1e-3, "joints moved by {diff} m");
 }
 

@@ -66,17 +66,6 @@ fn test_clip(frames: usize) -> Clip {
     Clip::new("test", skeleton, 1.0 / 60.0, translations, rotations).unwrap()
 }
 
-fn max_world_difference(a: &Clip, b: &Clip) -> f64 {
-    assert_eq!(a.frames(), b.frames());
-    let mut worst: f64 = 0.0;
-    for f in 0..a.frames() {
-        for (p, q) in a.world_points(f).iter().zip(b.world_points(f)) {
-            worst = worst.max((*p - q).length());
-        }
-    }
-    worst
-}
-
 fn parse_ok(bytes: &[u8]) -> Clip {
     parse_gltf(Path::new("test.glb"), bytes).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -104,7 +93,8 @@ fn round_trip_keeps_skeleton_motion_and_timing() {
     assert_eq!(back.skeleton.len(), clip.skeleton.len());
     let metres = clip.scaled(0.01);
     let height = mps_model::units::standing_height(&metres);
-    let diff = max_world_difference(&metres, &back);
+    assert_eq!(metres.frames(), back.frames());
+    let diff = metres.max_world_distance(&back);
     assert!(diff < 1e-4 * height, "{diff} m");
     assert_eq!(meta.source_metres_per_unit, Some(0.01));
     assert_eq!(meta.source_unit.as_deref(), Some("cm"));
@@ -139,7 +129,8 @@ fn single_frame_round_trips() {
     let clip = test_clip(1);
     let back = parse_ok(&write_glb(&clip, 1.0));
     assert_eq!(back.frames(), 1);
-    assert!(max_world_difference(&clip, &back) < 1e-4);
+    assert_eq!(clip.frames(), back.frames());
+    assert!(clip.max_world_distance(&back) < 1e-4);
 }
 
 // ---------------------------------------------------------------------------------------
