@@ -38,13 +38,87 @@ impl HeadingTable {
     /// The heading at arc position `s` (held constant beyond the ends).
     pub fn at(&self, s_m: f64) -> f64 {
         let last = self.heading_rad.len() - 1;
-        let u = (s_m / TABLE_STEP_M).clamp(0.0, last as f64);
-        let i = (u.floor() as usize).min(last.saturating_sub(1));
-        let w = u - i as f64;
         if last == 0 {
             return self.heading_rad[0];
         }
+        // `u` is clamped to ≥ 0, so truncation is the floor (and much cheaper than a call).
+        let u = (s_m / TABLE_STEP_M).clamp(0.0, last as f64);
+        let i = (u as usize).min(last - 1);
+        let w = u - i as f64;
         self.heading_rad[i] * (1.0 - w) + self.heading_rad[i + 1] * w
+    }
+
+    /// The curvature cells indexed for range queries.
+    pub fn curvature_index(&self) -> CurvatureIndex {
+        let cells: Vec<f64> = self.heading_rad.windows(2).map(|w| (w[1] - w[0]) / TABLE_STEP_M).collect();
+        let (mut lo, mut hi) = (vec![cells.clone()], vec![cells]);
+        let mut span = 1;
+        while 2 * span <= lo[0].len() {
+            let (l, h) = (lo.last().unwrap_or(&Vec::new()).clone(), hi.last().unwrap_or(&Vec::new()).clone());
+            let count = l.len() - span;
+            lo.push((0..count).map(|i| l[i].min(l[i + span])).collect());
+            hi.push((0..count).map(|i| h[i].max(h[i + span])).collect());
+            span *= 2;
+        }
+        CurvatureIndex { lo, hi, length_m: (self.heading_rad.len() - 1) as f64 * TABLE_STEP_M }
+    }
+
+    /// The least and greatest curvature (heading change per metre) of the tabulated
+    /// heading over arc positions `[from_m, to_m]`, including the straight (κ = 0)
+    /// continuation beyond either end when the interval reaches past it.
+    pub fn curvature_range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
+        let last = self.heading_rad.len() - 1;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        if from_m < 0.0 || to_m > last as f64 * TABLE_STEP_M || last == 0 {
+            lo = 0.0;
+            hi = 0.0;
+        }
+        let first = (from_m / TABLE_STEP_M).floor().clamp(0.0, last as f64) as usize;
+        let end = (to_m / TABLE_STEP_M).ceil().clamp(0.0, last as f64) as usize;
+        for i in first..end {
+            let k = (self.heading_rad[i + 1] - self.heading_rad[i]) / TABLE_STEP_M;
+            lo = lo.min(k);
+            hi = hi.max(k);
+        }
+        if lo > hi {
+            (0.0, 0.0)
+        } else {
+            (lo, hi)
+        }
+    }
+}
+
+/// Range-min/max queries over a heading table's curvature cells (a sparse table: each
+/// query costs two lookups per bound).
+#[derive(Debug, Clone)]
+pub struct CurvatureIndex {
+    /// `lo[j][i]`, `hi[j][i]`: least and greatest curvature of cells `i..i + 2^j`.
+    lo: Vec<Vec<f64>>,
+    hi: Vec<Vec<f64>>,
+    /// Arc length the table covers, metres.
+    length_m: f64,
+}
+
+impl CurvatureIndex {
+    /// The least and greatest curvature over arc positions `[from_m, to_m]`, as
+    /// [`HeadingTable::curvature_range`].
+    pub fn range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
+        let cells = self.lo.first().map_or(0, Vec::len);
+        let outside = from_m < 0.0 || to_m > self.length_m || cells == 0;
+        let first = (from_m / TABLE_STEP_M).floor().clamp(0.0, cells as f64) as usize;
+        let end = (to_m / TABLE_STEP_M).ceil().clamp(0.0, cells as f64) as usize;
+        let (mut lo, mut hi) = if outside { (0.0, 0.0) } else { (f64::INFINITY, f64::NEG_INFINITY) };
+        if first < end {
+            let j = (usize::BITS - 1 - (end - first).leading_zeros()) as usize;
+            let other = end - (1 << j);
+            lo = lo.min(self.lo[j][first]).min(self.lo[j][other]);
+            hi = hi.max(self.hi[j][first]).max(self.hi[j][other]);
+        }
+        if lo > hi {
+            (0.0, 0.0)
+        } else {
+            (lo, hi)
+        }
     }
 }
 
@@ -83,6 +157,24 @@ mod tests {
         let c = forced_yaw(&table, 1.0, straight.iter().copied());
         assert!((c - 0.4 / 3.0).abs() < 1e-3, "{c}");
         assert!((fitness_cost(c, 0.1) - c / (0.1 * std::f64::consts::LN_10)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn curvature_ranges() {
+        let circle = HeadingTable::new(&Route::parse("circle:radius=2").unwrap());
+        let (lo, hi) = circle.curvature_range(1.0, 3.0);
+        assert!((lo - 0.5).abs() < 1e-6 && (hi - 0.5).abs() < 1e-6, "{lo} {hi}");
+        // Reaching past the end adds the held heading (κ = 0).
+        let (lo, _) = circle.curvature_range(12.0, 20.0);
+        assert_eq!(lo, 0.0);
+        let line = HeadingTable::new(&Route::parse("line:length=5").unwrap());
+        assert_eq!(line.curvature_range(-1.0, 9.0), (0.0, 0.0));
+        // The index answers as the scan does.
+        let sine = HeadingTable::new(&Route::parse("sine:amplitude=1,wavelength=8,length=40").unwrap());
+        let index = sine.curvature_index();
+        for (a, b) in [(0.0, 0.3), (1.0, 1.01), (2.5, 9.75), (-0.5, 0.5), (39.0, 50.0), (3.3, 3.3), (0.0, 45.0)] {
+            assert_eq!(index.range(a, b), sine.curvature_range(a, b), "{a}..{b}");
+        }
     }
 
     #[test]

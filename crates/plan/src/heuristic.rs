@@ -1,69 +1,247 @@
-//! A*'s heuristic: a table of the least transition cost needed to advance a given
-//! distance from each vertex.
+//! A*'s heuristic: a lower bound on the cost (transition and fitness) of finishing the
+//! route from a vertex with a given remaining length r (to the goal, `L − tol`).
 //!
-//! `H[v][k]` is a lower bound on the transition cost of any sequence that starts right
-//! after vertex v and advances at least `k·Δ` metres. It is computed by a backward dynamic
-//! programme over k: `H[v][0] = 0` and
+//! It has two parts.
 //!
-//! `H[v][k] = min over edges v → w of cost(v, w) + H[w][⌊(k·Δ − advance(w)) / Δ⌋]`
+//! 1. **Cost per metre** ([`crate::ratio`]): the least ratio λ of cost to forward progress
+//!    over the graph's cycles, and potentials x with reduced edge costs
+//!    `ĉ(v, w) = c(v, w) + F_w − λ·a_w + x(w) − x(v) ≥ 0` (`a_w` the advance of w, `F_w`
+//!    a fitness bound valid on the whole route). A sequence v → u₁ → … → u_m covering
+//!    r then costs exactly `λ·r + x(v) + [λ·(Σa − r) + Σĉ − x(u_m)]`.
+//! 2. **A table J over distance levels** for the bracket: `J[v][k]` bounds it from below
+//!    for `r ∈ [kΔ, (k+1)Δ)`, by a backward dynamic programme
 //!
-//! (an index ≤ 0 meaning 0). Rounding the remaining distance *down* only lowers the bound,
-//! and fitness costs (≥ 0) are left out, so `h(v, s) = H[v][⌊(L − tol − s)/Δ⌋]` never
-//! overestimates the true cost to go: A* with it stays optimal. Vertices that do not move
-//! forward are left out, as in the searches. The table has `vertices × (K + 1)` entries with
-//! `Δ = max(MIN_STEP_M, reach / MAX_LEVELS)`; building it costs `edges × K` steps.
+//!    `J[v][k] = min over edges v → w of ĉ_k(v, w) + min(J[w][j], J[w][j + 1])`,
+//!    `j = k − ⌈a_w/Δ⌉`, and `J[w][j < 0] = −x(w)` (the goal reached),
+//!
+//!    where ĉ_k uses w's fitness bound for level k. After w the remaining length lies in
+//!    `[kΔ − a_w, (k+1)Δ − a_w)`, which touches at most levels j and j + 1, so taking the
+//!    smaller never overestimates. Because λ·r is computed exactly at query time, the
+//!    table's rounding of distances costs only the small bracket, not λ per step: on a
+//!    10k-primitive graph this cut A*'s expansions on a 40 m line from 4.1M (a table of
+//!    transition costs alone) to 16k.
+//!
+//! `h(v, r) = max(0, λ·r + x(v) + J[v][⌊r/Δ⌋])` never overestimates, so A* stays optimal.
+//!
+//! **Fitness bounds.** A frame of w with forward step `d_f` and own turning `Δh_f` is
+//! forced through `|Δθ_route − Δh_f|`, and the route turns on that step by `d_f·κ` for a
+//! curvature κ in the range of the route's curvature over the stretch the frame can
+//! cover (the heading table is piecewise linear, so this holds exactly for it). So
+//! `F ≥ Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi]) / (σ ln 10)`. For the table the stretch of each
+//! frame is known to within Δ (range queries on [`crate::fitness::CurvatureIndex`]); for
+//! λ it is the whole route. On a line or a circle the range is a point and the bound is
+//! w's exact fitness; near a polyline's corner it is wide and the bound falls towards 0.
+//!
+//! Vertices that do not move forward are left out, as in the searches. The table has
+//! `vertices × (K + 1)` entries with `Δ = max(MIN_STEP_M, reach / MAX_LEVELS)`; building it
+//! costs `edges × K` steps (levels in parallel over vertices) plus, on routes whose
+//! curvature varies, one fitness bound per vertex and level.
 
+use crate::fitness::{HeadingTable, TABLE_STEP_M};
 use crate::motion::PlanGraph;
+use crate::ratio::RatioBound;
+use rayon::prelude::*;
 
 /// Finest distance step of the table, metres.
-pub const MIN_STEP_M: f64 = 0.25;
+pub const MIN_STEP_M: f64 = 0.1;
 /// Most distance levels of the table.
-pub const MAX_LEVELS: usize = 256;
+pub const MAX_LEVELS: usize = 1024;
+/// Most relaxation passes over one level before its in-level term is bounded by J's least
+/// possible value.
+const LEVEL_PASSES: usize = 12;
 
-/// The cost-to-go table.
+/// The heuristic: λ, the potentials and the table J.
 #[derive(Debug, Clone)]
 pub struct CostToGo {
     step_m: f64,
     levels: usize,
+    n: usize,
     table: Vec<f32>,
+    /// Least cost per metre λ.
+    lambda: f64,
+    /// Potentials x per vertex.
+    potential: Vec<f64>,
+}
+
+/// The least and greatest prefix sums of each vertex's forward steps (how far behind and
+/// ahead of its start position its frames can be), over all vertices.
+fn reach_extent(g: &PlanGraph) -> (f64, f64) {
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for v in 0..g.len() {
+        let mut s = 0.0;
+        for (d, _) in g.steps(v) {
+            s += d;
+            lo = lo.min(s);
+            hi = hi.max(s);
+        }
+    }
+    (lo, hi)
+}
+
+/// `Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi])`: the least forced yaw of vertex v on any route whose
+/// curvature stays in `[κ_lo, κ_hi]`.
+fn least_forced_yaw(g: &PlanGraph, v: usize, kappa: (f64, f64)) -> f64 {
+    g.steps(v).map(|(d, turn)| outside(turn, d * kappa.0, d * kappa.1)).sum()
+}
+
+/// How far `x` lies outside the interval spanned by `a` and `b`.
+fn outside(x: f64, a: f64, b: f64) -> f64 {
+    let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+    if x < lo {
+        lo - x
+    } else if x > hi {
+        x - hi
+    } else {
+        0.0
+    }
 }
 
 impl CostToGo {
-    /// The table for advancing up to `reach_m` metres.
-    pub fn new(g: &PlanGraph, reach_m: f64) -> CostToGo {
+    /// The table for a route of these headings whose goal lies `goal_m` metres along it;
+    /// fitness costs use the scale `sigma_rad` (see [`crate::fitness`]).
+    pub fn new(g: &PlanGraph, table: &HeadingTable, goal_m: f64, sigma_rad: f64) -> CostToGo {
         let n = g.len();
-        let reach = reach_m.max(0.0);
+        let reach = goal_m.max(0.0);
         let step_m = (reach / MAX_LEVELS as f64).max(MIN_STEP_M);
         let levels = (reach / step_m).ceil() as usize;
-        let mut table = vec![0.0f32; n * (levels + 1)];
-        // Per edge, how many whole levels its target's advance is worth (rounded up, so the
-        // remaining requirement is rounded down).
-        for k in 1..=levels {
-            for v in 0..n {
-                let mut best = f32::INFINITY;
-                for (w, c) in g.successors(v) {
-                    if !g.moves_forward(w) {
-                        continue;
-                    }
-                    let covered = (g.advance_m[w] / step_m).ceil() as usize;
-                    let rest = k.saturating_sub(covered);
-                    let h = c as f32 + table[w * (levels + 1) + rest];
-                    if h < best {
-                        best = h;
-                    }
-                }
-                table[v * (levels + 1) + k] = best;
+        let width = levels + 1;
+        let (behind, ahead) = reach_extent(g);
+        let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
+        // Fitness bounds. The frames of a vertex w placed at level k (starting somewhere
+        // in (goal − (k+1)Δ, goal − kΔ]) each cover a stretch known to within Δ; the route
+        // turns on it by the frame's forward step times a curvature in that stretch's range.
+        let curvature = table.curvature_index();
+        let whole_kappa = curvature.range(behind - TABLE_STEP_M, goal_m + ahead + TABLE_STEP_M);
+        let whole: Vec<f32> = (0..n)
+            .map(|v| if g.moves_forward(v) { (least_forced_yaw(g, v, whole_kappa) * scale) as f32 } else { 0.0 })
+            .collect();
+        // On a line or a circle one bound holds everywhere.
+        let constant = whole_kappa.0 == whole_kappa.1;
+        let per_level: Vec<f32> = if constant {
+            Vec::new()
+        } else {
+            (0..=levels)
+                .into_par_iter()
+                .flat_map_iter(|k| {
+                    let (lo, hi) = (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
+                    let curvature = &curvature;
+                    (0..n).map(move |w| {
+                        if !g.moves_forward(w) {
+                            return 0.0;
+                        }
+                        let mut at = 0.0;
+                        let mut yaw = 0.0;
+                        for (d, turn) in g.steps(w) {
+                            let next = at + d;
+                            let (a, b) = if at <= next { (at, next) } else { (next, at) };
+                            let kappa = curvature.range(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
+                            yaw += outside(turn, d * kappa.0, d * kappa.1);
+                            at = next;
+                        }
+                        (yaw * scale) as f32
+                    })
+                })
+                .collect()
+        };
+        let fit_at = |k: usize| -> &[f32] {
+            if constant {
+                &whole
+            } else {
+                &per_level[k * n..(k + 1) * n]
+            }
+        };
+        // The rounding-free part: the least cost per metre λ and potentials x
+        // (crate::ratio), with the fitness bounds that hold on the whole route.
+        let ratio = RatioBound::new(g, &whole);
+        let (lambda, x) = (ratio.per_metre(), ratio.potentials());
+        // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
+        // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
+        let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
+        // Each vertex's edges to moving successors, flattened for the inner loop: target,
+        // reduced cost without the level's fitness (c − λ·a_w + x(w) − x(v)) and ⌈a_w/Δ⌉.
+        let mut edge_start = Vec::with_capacity(n + 1);
+        let mut edges: Vec<(u32, f32, i32)> = Vec::with_capacity(g.targets.len());
+        for v in 0..n {
+            edge_start.push(edges.len());
+            for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
+                edges.push((w as u32, (c - lambda * g.advance_m[w] + x[w] - x[v]) as f32, covers[w] as i32));
             }
         }
-        CostToGo { step_m, levels, table }
+        edge_start.push(edges.len());
+        // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
+        let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
+        let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
+        // Vertices with a successor that may leave the remaining length on the same level.
+        let in_level: Vec<usize> =
+            (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
+        // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
+        // cache.
+        let mut h = vec![0.0f32; n * width];
+        for k in 0..=levels {
+            let fit = fit_at(k);
+            let (done, row) = h.split_at_mut(k * n);
+            let row = &mut row[..n];
+            let below = |j: i64, w: usize| -> f32 {
+                if j >= 0 {
+                    done[j as usize * n + w]
+                } else {
+                    floor[w]
+                }
+            };
+            // Levels below k are final; level-k terms start at +∞.
+            let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
+                let mut best = f32::INFINITY;
+                for &(w, reduced, covers) in &edges[edge_start[v]..edge_start[v + 1]] {
+                    let w = w as usize;
+                    let j = k as i64 - covers as i64;
+                    let first = below(j, w);
+                    let second = if j + 1 < k as i64 {
+                        below(j + 1, w)
+                    } else if give_up {
+                        least
+                    } else {
+                        row[w]
+                    };
+                    let total = reduced + fit[w] + first.min(second);
+                    if total < best {
+                        best = total;
+                    }
+                }
+                best
+            };
+            let inf = vec![f32::INFINITY; n];
+            let first: Vec<f32> = (0..n).into_par_iter().map(|v| relax(v, &inf, false)).collect();
+            row.copy_from_slice(&first);
+            // A vertex advancing at most Δ can leave the remaining length on level k
+            // itself: those rows are relaxed until they stop changing (Bellman-Ford from
+            // +∞; reduced costs are ≥ 0). If that takes too long, the level-k term is
+            // bounded by the least J can be instead, which is weaker but still admissible.
+            for pass in 1..=LEVEL_PASSES {
+                let give_up = pass == LEVEL_PASSES;
+                let mut changed = false;
+                for &v in &in_level {
+                    let best = relax(v, row, give_up);
+                    if best < row[v] || give_up {
+                        changed |= best != row[v];
+                        row[v] = best;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+        }
+        CostToGo { step_m, levels, n, table: h, lambda, potential: x.to_vec() }
     }
 
-    /// The lower bound on the cost of advancing `remaining_m` metres after vertex `v`.
+    /// The lower bound on the cost of finishing a route whose goal lies `remaining_m`
+    /// metres ahead, right after vertex `v` (0 once the goal is reached).
     pub fn at(&self, v: usize, remaining_m: f64) -> f64 {
         if remaining_m <= 0.0 {
             return 0.0;
         }
-        let k = ((remaining_m / self.step_m).floor() as usize).min(self.levels);
-        self.table[v * (self.levels + 1) + k] as f64
+        // Positive, so truncation is the floor.
+        let k = ((remaining_m / self.step_m) as usize).min(self.levels);
+        (self.lambda * remaining_m + self.potential[v] + self.table[k * self.n + v] as f64).max(0.0)
     }
 }

@@ -20,6 +20,7 @@
 pub mod fitness;
 pub mod heuristic;
 pub mod motion;
+pub mod ratio;
 pub mod search;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
@@ -188,8 +189,7 @@ pub fn plan_on(
                 Start::Auto => (0..pg.len()).collect(),
                 Start::Vertex(v) => vec![v as usize],
             };
-            let incumbent = paper().ok();
-            search::astar(&problem, &starts, cfg.position_step_m, incumbent.as_ref())
+            search::astar_checked(&problem, &starts, cfg.position_step_m, paper_start)
         }
     }
     .map_err(PlanError::NoPlan)?;

@@ -7,13 +7,14 @@
 //! not overshoot by more than the tolerance). The first primitive pays its fitness too.
 //!
 //! - [`astar`]: optimal search over states (primitive, route position discretised to
-//!   `position_step_m`) with the heuristic of [`crate::heuristic`]: a table of the least
-//!   transition cost any sequence needs to cover the remaining route length from a vertex.
-//!   It never overestimates, so the first goal state expanded is optimal (states reached
-//!   again more cheaply are reopened). Merging positions within a bin could still lose a
-//!   plan the paper's search finds, so A* is given that plan as an incumbent (branch and
-//!   bound): it never returns anything more expensive, and it falls back to it when its
-//!   own budget runs out.
+//!   `position_step_m`) with the heuristic of [`crate::heuristic`] (least cost per metre
+//!   plus a table of what the route's remaining stretch adds, fitness included). It never
+//!   overestimates, so the first goal state expanded is optimal over these states (states
+//!   reached again more cheaply are reopened). Merging positions within a bin could still
+//!   lose a plan the paper's search finds, so [`astar_checked`] then runs the paper's
+//!   search for a plan cheaper than A*'s ([`paper_below`]), queueing only states whose
+//!   cost plus heuristic stays below it: the result is never more expensive than the
+//!   paper's, and the check usually costs a handful of states.
 //! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
 //!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
 //!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
@@ -26,9 +27,44 @@
 //!   only if position did not matter, which is why A* can find cheaper plans.
 
 use crate::fitness::{fitness_cost, forced_yaw, HeadingTable};
+use crate::heuristic::CostToGo;
 use crate::motion::PlanGraph;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Node index of each search state, hashed with [`StateHasher`].
+type StateMap<K> = HashMap<K, u32, BuildHasherDefault<StateHasher>>;
+
+/// A multiplicative hasher for the searches' small integer keys (the default SipHash
+/// costs more than the rest of a relaxation). Not for untrusted keys: these come from
+/// vertex indices and position bins.
+#[derive(Default)]
+struct StateHasher(u64);
+
+impl Hasher for StateHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(x as u64);
+    }
+
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
 
 /// What a search needs besides the graph.
 pub struct Problem<'a> {
@@ -96,14 +132,30 @@ pub enum NoPlan {
     NoUsableVertex,
 }
 
+impl NoPlan {
+    /// States the failed search expanded.
+    pub fn expanded(&self) -> u64 {
+        match self {
+            NoPlan::Budget(n) => *n,
+            NoPlan::Unreachable { expanded, .. } => *expanded,
+            NoPlan::NoUsableVertex => 0,
+        }
+    }
+}
+
 impl Problem<'_> {
     /// Fitness cost of vertex `v` placed from `s`.
     fn fitness(&self, v: usize, s_m: f64) -> f64 {
         fitness_cost(forced_yaw(self.table, s_m, self.graph.steps(v)), self.fitness_scale_rad)
     }
 
+    /// Where the goal begins: the route's end less the tolerance.
+    fn goal_m(&self) -> f64 {
+        self.length_m - self.tolerance_m
+    }
+
     fn is_goal(&self, s_m: f64) -> bool {
-        s_m >= self.length_m - self.tolerance_m
+        s_m >= self.goal_m()
     }
 
     fn overshoots(&self, s_m: f64) -> bool {
@@ -170,7 +222,7 @@ fn trace(nodes: &[Node], mut at: u32, expanded: u64) -> Found {
 
 /// Stores `n` as search state `key` when the state is new or `n` reaches it more cheaply,
 /// and returns the node index to queue; `None` when `n` is no better than what is there.
-fn relax<K: std::hash::Hash + Eq>(nodes: &mut Vec<Node>, index: &mut HashMap<K, u32>, key: K, n: Node) -> Option<u32> {
+fn relax<K: std::hash::Hash + Eq>(nodes: &mut Vec<Node>, index: &mut StateMap<K>, key: K, n: Node) -> Option<u32> {
     match index.get(&key) {
         Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => None,
         Some(&i) => {
@@ -186,26 +238,42 @@ fn relax<K: std::hash::Hash + Eq>(nodes: &mut Vec<Node>, index: &mut HashMap<K, 
     }
 }
 
-/// Optimal search from any of `starts` (see the module docs).
-pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64, incumbent: Option<&Found>) -> Result<Found, NoPlan> {
-    // Branch and bound: with a known plan (the paper search's), states that cannot beat it
-    // are never queued, and if nothing beats it, it is the answer. So A* is never more
-    // expensive than the paper's search, even though it merges positions within a bin.
-    let bound = incumbent.map_or(f64::INFINITY, Found::cost);
-    let fallback = |expanded: u64| incumbent.map(|f| Found { expanded: f.expanded + expanded, ..f.clone() });
+/// A* from any of `starts`, then the paper's search from `paper_start` as a check (see
+/// the module docs): the cheaper of the two, with both searches' expansions counted.
+pub fn astar_checked(
+    p: &Problem,
+    starts: &[usize],
+    position_step_m: f64,
+    paper_start: Option<usize>,
+) -> Result<Found, NoPlan> {
+    let cost_to_go = CostToGo::new(p.graph, p.table, p.goal_m(), p.fitness_scale_rad);
+    let found = astar(p, &cost_to_go, starts, position_step_m);
+    let bound = found.as_ref().map_or(f64::INFINITY, Found::cost);
+    let spent = found.as_ref().map_or_else(|e| e.expanded(), |f| f.expanded);
+    let check = match paper_start {
+        Some(v) => paper_below(p, v, bound, Some(&cost_to_go)),
+        None => Err(NoPlan::NoUsableVertex),
+    };
+    match (found, check) {
+        (_, Ok(Some(cheaper))) => Ok(Found { expanded: cheaper.expanded + spent, ..cheaper }),
+        (Ok(f), Ok(None)) => Ok(f),
+        (Ok(f), Err(e)) => Ok(Found { expanded: f.expanded + e.expanded(), ..f }),
+        (Err(e), _) => Err(e),
+    }
+}
+
+/// Optimal search over (vertex, position bin) from any of `starts` with the heuristic
+/// `cost_to_go` (see the module docs).
+pub fn astar(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
     let g = p.graph;
-    let cost_to_go = crate::heuristic::CostToGo::new(g, p.length_m - p.tolerance_m);
-    let h = |v: u32, s: f64| cost_to_go.at(v as usize, p.length_m - p.tolerance_m - s);
+    let h = |v: u32, s: f64| cost_to_go.at(v as usize, p.goal_m() - s);
     let bin = |s: f64| (s / position_step_m).round() as i64;
     let mut nodes: Vec<Node> = Vec::new();
-    let mut index: HashMap<(u32, i64), u32> = HashMap::new();
+    let mut index: StateMap<(u32, i64)> = StateMap::default();
     let mut heap = BinaryHeap::new();
     // A state is reopened when reached more cheaply (the rounded heuristic is admissible
     // but not always consistent).
     let mut push = |nodes: &mut Vec<Node>, heap: &mut BinaryHeap<Entry>, n: Node| {
-        if n.g + h(n.vertex, n.s_end) > bound + 1e-9 {
-            return;
-        }
         if let Some(i) = relax(nodes, &mut index, (n.vertex, bin(n.s_end)), n) {
             heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
         }
@@ -230,7 +298,7 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64, incumbent: Opt
         push(&mut nodes, &mut heap, n);
     }
     if nodes.is_empty() {
-        return fallback(0).ok_or(NoPlan::NoUsableVertex);
+        return Err(NoPlan::NoUsableVertex);
     }
     let mut expanded = 0u64;
     while let Some(Entry { key, node }) = heap.pop() {
@@ -244,7 +312,7 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64, incumbent: Opt
             return Ok(trace(&nodes, node, expanded));
         }
         if expanded >= p.max_expansions {
-            return fallback(expanded).ok_or(NoPlan::Budget(expanded));
+            return Err(NoPlan::Budget(expanded));
         }
         for (t, ct) in g.successors(cur.vertex as usize) {
             if !g.moves_forward(t) {
@@ -269,18 +337,33 @@ pub fn astar(p: &Problem, starts: &[usize], position_step_m: f64, incumbent: Opt
             push(&mut nodes, &mut heap, n);
         }
     }
-    fallback(expanded).ok_or(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
 }
 
 /// The paper's adapted Dijkstra from `start` (see the module docs).
 pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
+    paper_below(p, start, f64::INFINITY, None).map(|f| f.expect("an infinite bound never stops the search"))
+}
+
+/// The paper's search, but only for a plan cheaper than `bound`: `Ok(None)` if it has
+/// none. With a heuristic, states that cannot finish below the bound (`d + h ≥ bound`)
+/// are not queued. That cannot hide a paper plan cheaper than the bound: every state on
+/// it has `d + h` below its cost, and a state's survivor is the cheapest of its
+/// candidates, which dropping others does not change (ties aside), so by induction the
+/// whole plan survives; and anything else it finds is a real plan cheaper than the bound.
+pub fn paper_below(
+    p: &Problem,
+    start: usize,
+    bound: f64,
+    cost_to_go: Option<&CostToGo>,
+) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
     if !g.moves_forward(start) {
         return Err(NoPlan::NoUsableVertex);
     }
     let mut nodes: Vec<Node> = Vec::new();
     // Q and S: the node of each (level, primitive), open or closed.
-    let mut index: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut index: StateMap<(u32, u32)> = StateMap::default();
     let mut heap = BinaryHeap::new();
     let cf = p.fitness(start, 0.0);
     nodes.push(Node {
@@ -302,10 +385,13 @@ pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
         if vc.closed || key > vc.g {
             continue;
         }
+        if vc.g >= bound {
+            return Ok(None);
+        }
         nodes[node as usize].closed = true; // Add(Vc, S); Remove(Vc, Q)
         expanded += 1;
         if p.is_goal(vc.s_end) {
-            return Ok(trace(&nodes, node, expanded));
+            return Ok(Some(trace(&nodes, node, expanded)));
         }
         if expanded >= p.max_expansions {
             return Err(NoPlan::Budget(expanded));
@@ -332,6 +418,11 @@ pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
                 closed: false,
                 level,
             };
+            if let Some(h) = cost_to_go {
+                if d + h.at(t, p.goal_m() - p_end) >= bound {
+                    continue;
+                }
+            }
             // A closed vertex is never improved: Dijkstra extracts in increasing d.
             if let Some(i) = relax(&mut nodes, &mut index, (level, t as u32), n) {
                 heap.push(Entry { key: d, node: i });

@@ -180,3 +180,59 @@ fn astar_not_worse_than_paper_on_a_polyline_where_bins_merged_its_plan() {
     let p = run(&g, &route, Search::Paper).unwrap().plan;
     assert!(a.cost <= p.cost + 1e-9, "astar {} > paper {}", a.cost, p.cost);
 }
+
+/// The exact least cost of finishing the route from vertex `v` ending at `s` (every
+/// sequence, no merging; positions memoised to 1e-7 m), or +∞ if none.
+fn exact_cost_to_go(
+    pg: &mps_plan::motion::PlanGraph,
+    table: &mps_plan::fitness::HeadingTable,
+    (length, tol, sigma): (f64, f64, f64),
+    v: usize,
+    s: f64,
+    memo: &mut std::collections::HashMap<(usize, i64), f64>,
+) -> f64 {
+    if s >= length - tol {
+        return 0.0;
+    }
+    let key = (v, (s * 1e7).round() as i64);
+    if let Some(&c) = memo.get(&key) {
+        return c;
+    }
+    let mut best = f64::INFINITY;
+    for (w, c) in pg.successors(v) {
+        let next = s + pg.advance_m[w];
+        if !pg.moves_forward(w) || next > length + tol {
+            continue;
+        }
+        let fit = mps_plan::fitness::fitness_cost(mps_plan::fitness::forced_yaw(table, s, pg.steps(w)), sigma);
+        best = best.min(c + fit + exact_cost_to_go(pg, table, (length, tol, sigma), w, next, memo));
+    }
+    memo.insert(key, best);
+    best
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    // A*'s heuristic never overestimates the exact cost to go, from any vertex at any of
+    // the positions a plan can reach.
+    #[test]
+    fn the_heuristic_never_overestimates(spec in route_strategy(), at in 0.0f64..1.0) {
+        let g = graph();
+        let pg = mps_plan::motion::PlanGraph::new(&g);
+        let route = Route::parse(&spec).unwrap();
+        let table = mps_plan::fitness::HeadingTable::new(&route);
+        let (length, tol, sigma) = (route.length_m(), 0.25, Config::default().fitness_scale_rad);
+        let h = mps_plan::heuristic::CostToGo::new(&pg, &table, length - tol, sigma);
+        let mut memo = std::collections::HashMap::new();
+        // Positions up to about ten steps short of the end (where the exact search stays
+        // small).
+        for s in [length - tol - 3.5 * at, length - tol - 1.2, length - tol - 0.3] {
+            let s = s.max(0.0);
+            for v in 0..pg.len() {
+                let exact = exact_cost_to_go(&pg, &table, (length, tol, sigma), v, s, &mut memo);
+                let bound = h.at(v, length - tol - s);
+                prop_assert!(bound <= exact + 1e-4, "{spec}: v{v} at {s:.2}: h {bound} > exact {exact}");
+            }
+        }
+    }
+}

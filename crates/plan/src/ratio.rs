@@ -1,0 +1,232 @@
+//! A second admissible heuristic, free of rounding: the least cost per metre of any long
+//! walk through the graph.
+//!
+//! Give each edge v → w the cost `c(v, w) + F_w` (transition plus a lower bound on w's
+//! fitness that holds anywhere on the route) and the length `advance(w)`. Let λ be the
+//! least ratio cost / length over the graph's cycles, and x potentials with
+//! `x(v) ≤ c(v, w) + F_w − λ·advance(w) + x(w)` on every edge. Summing along any sequence
+//! v → u₁ → … → u_m that covers the remaining length r:
+//!
+//! `cost ≥ λ·Σ advance + x(v) − x(u_m) ≥ λ·r + x(v) − max x`,
+//!
+//! so `h(v, r) = max(0, λ·r + x(v) − max x)` never overestimates ([`RatioBound::at`]);
+//! [`crate::heuristic`] uses λ and x to factor the distance out of its table. λ and x come from
+//! Howard's policy iteration for the minimum cycle ratio (Cochet-Terrasson et al., 1998),
+//! which converges in a few passes over the edges; the potentials are then checked edge
+//! by edge, and if the check fails (it should not) the bound is switched off rather than
+//! risk overestimating. Unlike a table over distance levels it does not round
+//! distances, which on long routes loses a little at every step.
+
+use crate::motion::PlanGraph;
+
+/// Most policy-iteration rounds before giving up (the bound is then switched off).
+const MAX_ROUNDS: usize = 200;
+
+/// The cost-per-metre bound: λ and the potentials x.
+#[derive(Debug, Clone)]
+pub struct RatioBound {
+    /// Least cost per metre λ (0 when switched off).
+    lambda: f64,
+    /// x(v) per vertex.
+    potential: Vec<f64>,
+}
+
+impl RatioBound {
+    /// The bound with per-vertex fitness lower bounds `fit` (transition costs from `g`).
+    pub fn new(g: &PlanGraph, fit: &[f32]) -> RatioBound {
+        match howard(g, fit) {
+            Some((lambda, potential)) if lambda > 0.0 => RatioBound { lambda, potential },
+            _ => RatioBound { lambda: 0.0, potential: vec![0.0; g.len()] },
+        }
+    }
+
+    /// The bound on the cost of covering `remaining_m` metres after vertex `v`.
+    pub fn at(&self, v: usize, remaining_m: f64) -> f64 {
+        if remaining_m <= 0.0 {
+            return 0.0;
+        }
+        let max = self.potential.iter().copied().fold(0.0, f64::max);
+        (self.lambda * remaining_m + self.potential[v] - max).max(0.0)
+    }
+
+    /// The potentials x.
+    pub fn potentials(&self) -> &[f64] {
+        &self.potential
+    }
+
+    /// λ, cost per metre.
+    pub fn per_metre(&self) -> f64 {
+        self.lambda
+    }
+}
+
+/// Edge cost and length of v → w.
+fn edge(g: &PlanGraph, fit: &[f32], w: usize, c: f64) -> (f64, f64) {
+    (c + fit[w] as f64, g.advance_m[w])
+}
+
+/// Howard's policy iteration on the vertices that can walk on forever; returns λ and
+/// feasible potentials for every vertex (dead-end parts included), or `None`.
+fn howard(g: &PlanGraph, fit: &[f32]) -> Option<(f64, Vec<f64>)> {
+    let n = g.len();
+    // The vertices with an infinite forward walk: repeatedly drop those without a
+    // successor that is kept.
+    let mut alive: Vec<bool> = (0..n).map(|v| g.moves_forward(v)).collect();
+    loop {
+        let mut changed = false;
+        for v in 0..n {
+            if alive[v] && !g.successors(v).any(|(w, _)| alive[w]) {
+                alive[v] = false;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    if !alive.iter().any(|&a| a) {
+        return None;
+    }
+    // Initial policy: each vertex's cheapest kept successor per metre.
+    let mut policy = vec![usize::MAX; n];
+    for v in (0..n).filter(|&v| alive[v]) {
+        let mut best = (f64::INFINITY, usize::MAX);
+        for (w, c) in g.successors(v).filter(|&(w, _)| alive[w]) {
+            let (cost, len) = edge(g, fit, w, c);
+            if cost / len < best.0 {
+                best = (cost / len, w);
+            }
+        }
+        policy[v] = best.1;
+    }
+    let mut eta = vec![0.0; n];
+    let mut x = vec![0.0; n];
+    let eps = 1e-10;
+    let mut converged = false;
+    for _ in 0..MAX_ROUNDS {
+        evaluate(g, fit, &alive, &policy, &mut eta, &mut x);
+        // Improve the reachable cycle ratio first, then the potentials.
+        let mut changed = false;
+        for v in (0..n).filter(|&v| alive[v]) {
+            let best = g
+                .successors(v)
+                .filter(|&(w, _)| alive[w])
+                .map(|(w, _)| (eta[w], w))
+                .fold((f64::INFINITY, usize::MAX), |a, b| if b.0 < a.0 { b } else { a });
+            if best.0 < eta[v] - eps {
+                policy[v] = best.1;
+                changed = true;
+            }
+        }
+        if !changed {
+            for v in (0..n).filter(|&v| alive[v]) {
+                let mut best = (x[v] - eps * (1.0 + x[v].abs()), usize::MAX);
+                for (w, c) in g.successors(v).filter(|&(w, _)| alive[w] && (eta[w] - eta[v]).abs() <= eps) {
+                    let (cost, len) = edge(g, fit, w, c);
+                    let value = cost - eta[v] * len + x[w];
+                    if value < best.0 {
+                        best = (value, w);
+                    }
+                }
+                if best.1 != usize::MAX {
+                    policy[v] = best.1;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    // λ: the least cycle ratio; slightly lowered so rounding cannot make it too large.
+    let lambda = (0..n).filter(|&v| alive[v]).map(|v| eta[v]).fold(f64::INFINITY, f64::min) * (1.0 - 1e-9);
+    // Potentials for every vertex under λ: start from the policy's and relax to a fixed
+    // point (vertices outside the walkable part form no cycles, so this ends).
+    let start: Vec<f64> = (0..n).map(|v| if alive[v] { x[v] } else { 0.0 }).collect();
+    relax(g, fit, lambda, start).map(|pot| (lambda, pot))
+}
+
+/// Lowers potentials until `x(v) ≤ c(v, w) + F_w − λ·advance(w) + x(w)` holds on every
+/// edge between moving vertices; `None` if that does not settle (a cycle cheaper than λ
+/// per metre, which policy iteration rules out).
+fn relax(g: &PlanGraph, fit: &[f32], lambda: f64, mut pot: Vec<f64>) -> Option<Vec<f64>> {
+    let n = g.len();
+    for _ in 0..=n.min(1000) {
+        let mut changed = false;
+        for v in (0..n).filter(|&v| g.moves_forward(v)) {
+            for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
+                let (cost, len) = edge(g, fit, w, c);
+                let value = cost - lambda * len + pot[w];
+                if value < pot[v] {
+                    pot[v] = value;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return Some(pot);
+        }
+    }
+    None
+}
+
+/// Howard's value determination: for the policy graph (one successor per vertex), the
+/// ratio η of the cycle each vertex reaches and potentials x along the way.
+fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[usize], eta: &mut [f64], x: &mut [f64]) {
+    let n = g.len();
+    // 0: unvisited, 1: on the current walk, 2: done.
+    let mut state = vec![0u8; n];
+    let mut walk: Vec<usize> = Vec::new();
+    let cost_of = |v: usize| {
+        let w = policy[v];
+        let c = g.successors(v).find(|&(t, _)| t == w).map_or(0.0, |(_, c)| c);
+        edge(g, fit, w, c)
+    };
+    for s in (0..n).filter(|&v| alive[v]) {
+        if state[s] != 0 {
+            continue;
+        }
+        walk.clear();
+        let mut v = s;
+        while state[v] == 0 {
+            state[v] = 1;
+            walk.push(v);
+            v = policy[v];
+        }
+        if state[v] == 1 {
+            // A new cycle, from v round to v.
+            let at = walk.iter().position(|&u| u == v).unwrap_or(0);
+            let (mut cost, mut len) = (0.0, 0.0);
+            for &u in &walk[at..] {
+                let (c, l) = cost_of(u);
+                cost += c;
+                len += l;
+            }
+            let ratio = cost / len;
+            // x(v) = 0 on the cycle's entry; the others backwards from it.
+            eta[v] = ratio;
+            x[v] = 0.0;
+            for &u in walk[at + 1..].iter().rev() {
+                let (c, l) = cost_of(u);
+                eta[u] = ratio;
+                x[u] = c - ratio * l + x[policy[u]];
+            }
+            for &u in &walk[at..] {
+                state[u] = 2;
+            }
+            walk.truncate(at);
+        }
+        // The walk's remaining vertices lead into a finished part.
+        for &u in walk.iter().rev() {
+            let (c, l) = cost_of(u);
+            let w = policy[u];
+            eta[u] = eta[w];
+            x[u] = c - eta[w] * l + x[w];
+            state[u] = 2;
+        }
+    }
+}
