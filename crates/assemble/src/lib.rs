@@ -172,6 +172,37 @@ fn carry_ground_motion_on_root(
     }
 }
 
+/// Puts a static root under the body ([`carry_ground_motion_on_root`]), then smooths the
+/// junctions ([`smooth::smooth_junctions`]) on every joint's rotation and on the heights
+/// from the root down to the hips.
+///
+/// The order matters: before the root is carried, a static root's child (Bandai's hips)
+/// holds the source clip's own world heading, which differs from clip to clip, so blending
+/// it across a junction mixes two unrelated headings (measured: 1.6 rad hips jumps on a
+/// library of 31 Bandai walks). Afterwards every joint below the root is in the body's
+/// frame on both sides, and the root itself holds the placed facing.
+fn smooth_in_body_frame(
+    sk: &mps_model::Skeleton,
+    hips: usize,
+    translations: &mut [DVec3],
+    rotations: &mut [DQuat],
+    facing: &[DVec3],
+    junctions: &[usize],
+    cfg: &Config,
+) {
+    carry_ground_motion_on_root(sk, hips, translations, rotations, facing);
+    let height_joints: Vec<usize> = (0..=hips).filter(|&j| sk.is_in_subtree(hips, j)).collect();
+    smooth::smooth_junctions(
+        rotations,
+        translations,
+        sk.len(),
+        junctions,
+        cfg.smooth_frames,
+        cfg.smooth_sigma,
+        &height_joints,
+    );
+}
+
 /// Assembles `plan` on `graph` (whose artifact fingerprint is `graph_fingerprint`).
 pub fn assemble(
     graph: &GraphFile,
@@ -240,17 +271,7 @@ pub fn assemble(
         contacts.push(clip.contacts[src.frame]);
     }
     let junctions: Vec<usize> = (1..sources.len()).filter(|&i| sources[i].step != sources[i - 1].step).collect();
-    let height_joints: Vec<usize> = (0..=hips).filter(|&j| sk.is_in_subtree(hips, j)).collect();
-    smooth::smooth_junctions(
-        &mut rotations,
-        &mut translations,
-        nj,
-        &junctions,
-        cfg.smooth_frames,
-        cfg.smooth_sigma,
-        &height_joints,
-        hips,
-    );
+    smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &facing, &junctions, cfg);
     if cfg.foot_lock {
         if let Some(feet) = graph.feet {
             let legs: Vec<_> = [(feet[0], CONTACT_LEFT), (feet[1], CONTACT_RIGHT)]
@@ -262,8 +283,56 @@ pub fn assemble(
             footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, cfg.lock_blend);
         }
     }
-    carry_ground_motion_on_root(&sk, hips, &mut translations, &mut rotations, &facing);
     let clip = Clip::new("synthesized", sk, 1.0 / graph.fps, translations, rotations)
         .map_err(|e| AssembleError::Invalid(e.to_string()))?;
     Ok(Assembled { clip, sources, contacts, route })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mps_model::rotation::{angle_between, Axis};
+    use mps_model::skeleton::{Channel, Joint};
+
+    /// A static root above hips with position channels, and one leg bone.
+    fn static_root_skeleton() -> mps_model::Skeleton {
+        let rot = || vec![Channel::Rotation(Axis::Z), Channel::Rotation(Axis::X), Channel::Rotation(Axis::Y)];
+        let pos = || vec![Channel::Position(Axis::X), Channel::Position(Axis::Y), Channel::Position(Axis::Z)];
+        let joint = |name: &str, parent, offset, channels| Joint {
+            name: String::from(name),
+            parent,
+            offset,
+            channels,
+            end_site: None,
+        };
+        mps_model::Skeleton::new(vec![
+            joint("Root", None, DVec3::ZERO, [pos(), rot()].concat()),
+            joint("Hips", Some(0), DVec3::ZERO, [pos(), rot()].concat()),
+            joint("Leg", Some(1), DVec3::new(0.1, -0.5, 0.0), rot()),
+        ])
+        .unwrap()
+    }
+
+    #[test]
+    fn regression_smoothing_a_static_roots_hips_does_not_blend_two_clips_headings() {
+        // Two clips whose hips face +z and +x in their own worlds, each placed (the root
+        // turned) so the body faces +z: the same world pose on both sides of the junction.
+        let sk = static_root_skeleton();
+        let (mut t, mut r, mut facing) = (Vec::new(), Vec::new(), Vec::new());
+        for f in 0..20 {
+            let own_heading = if f < 10 { 0.0 } else { std::f64::consts::FRAC_PI_2 };
+            let turn = DQuat::from_rotation_y(-own_heading);
+            let hips_p = DVec3::new(0.0, 0.9, 0.05 * f as f64);
+            t.extend([DVec3::ZERO, turn.inverse() * hips_p, sk.joints()[2].offset]);
+            r.extend([turn, DQuat::from_rotation_y(own_heading), DQuat::IDENTITY]);
+            facing.push(DVec3::Z);
+        }
+        smooth_in_body_frame(&sk, 1, &mut t, &mut r, &facing, &[10], &Config::default());
+        let mut world = Vec::new();
+        for f in 0..20 {
+            mps_model::clip::forward_kinematics(&sk, &t[f * 3..f * 3 + 3], &r[f * 3..f * 3 + 3], &mut world);
+            assert!(angle_between(world[1].0, DQuat::IDENTITY) < 1e-9, "frame {f}: hips turned");
+            assert!((world[1].1 - DVec3::new(0.0, 0.9, 0.05 * f as f64)).length() < 1e-9, "frame {f}");
+        }
+    }
 }

@@ -21,10 +21,8 @@ use mps_model::{DQuat, DVec3};
 
 /// Smooths `rotations` / `translations` (frames × joints, frame-major) around each
 /// junction in place. `height_joints` are the joints whose translation height is smoothed;
-/// rotations are smoothed from joint `first_rotated` on (joints above the hips are
-/// skipped: they carry the rigid placement onto the route, and blending them would swing
-/// the whole body about a far-away origin).
-#[allow(clippy::too_many_arguments)]
+/// every joint's rotation is smoothed, so every local rotation must be in one frame on
+/// both sides of a junction (the caller first puts a static root under the body).
 pub fn smooth_junctions(
     rotations: &mut [DQuat],
     translations: &mut [DVec3],
@@ -33,7 +31,6 @@ pub fn smooth_junctions(
     half_width: usize,
     sigma_frames: f64,
     height_joints: &[usize],
-    first_rotated: usize,
 ) {
     if half_width == 0 || joints == 0 {
         return;
@@ -48,7 +45,7 @@ pub fn smooth_junctions(
         for i in lo..=hi {
             let weights: Vec<f64> = (lo..=hi).map(|j| p(j as isize - i as isize)).collect();
             let total: f64 = weights.iter().sum();
-            for joint in first_rotated..joints {
+            for joint in 0..joints {
                 let reference = src_r[i * joints + joint];
                 let mut acc = DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0);
                 for (w, j) in weights.iter().zip(lo..=hi) {
@@ -73,7 +70,7 @@ mod tests {
         let joints = 1;
         let mut r: Vec<DQuat> = (0..20).map(|f| DQuat::from_rotation_y(if f < 10 { 0.0 } else { 0.4 })).collect();
         let mut t = vec![DVec3::new(0.0, 1.0, 0.0); 20];
-        smooth_junctions(&mut r, &mut t, joints, &[10], 3, 1.0, &[0], 0);
+        smooth_junctions(&mut r, &mut t, joints, &[10], 3, 1.0, &[0]);
         let angles: Vec<f64> = r.iter().map(|q| mps_model::rotation::yaw_of(*q)).collect();
         assert!(angles.windows(2).all(|w| w[1] >= w[0] - 1e-12), "{angles:?}");
         assert!(angles[9] > 0.05 && angles[10] < 0.35, "{angles:?}");
