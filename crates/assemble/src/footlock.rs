@@ -1,23 +1,35 @@
 //! Foot locking: planted feet stay put (beyond the paper).
 //!
 //! Bending a primitive onto a route and smoothing its junctions make planted feet slide.
-//! The source clips say when each foot is planted (the library's contact bits, SPEC §5's
-//! rule applied to each captured clip). For each run of consecutive output frames in
-//! which a foot is planted, its contact point (toe, else foot joint) is held at the
-//! ground position it had on the run's first frame; `blend` frames before and after the
-//! run ease in and out of the lock (weights rising and falling linearly), so the foot
-//! never pops. The leg is then bent to put the foot there by analytic two-bone IK:
+//! A foot is planted where the source clip says so (the library's contact bits, SPEC §5's
+//! rule applied to each captured clip) or where that rule, applied to the assembled motion
+//! itself, finds it in contact. [`locked_path`] turns each foot's contact point
+//! (toe, else foot joint) into a ground path that is continuous by construction:
 //!
-//! With hip H, knee K, ankle A and the ankle's target T (the ankle moved by the same
+//! - when a run of planted frames begins, the foot is *anchored* where it is shown at that
+//!   moment, and held there while the run lasts, whatever the source does under it (a
+//!   junction that moves the source foot a few centimetres is absorbed);
+//! - if holding would pull the foot further than `hold` from where the source puts it
+//!   (the plan repeats a stance, or a junction moves the foot a long way), the anchor is
+//!   *dragged* towards the source at a speed rising smoothly from zero at `hold` to its
+//!   cap at twice `hold`, instead of being let go at once;
+//! - when the run ends the foot is *released*: it moves as the source's foot does, and
+//!   the offset it had on its last planted frame fades out (cosine, as in
+//!   inertialization) over at least `blend` frames, more when it is larger, so its speed
+//!   relative to the source stays under a cap.
+//!
+//! The leg is then bent to put the foot there by analytic two-bone IK ([`solve_leg`]):
+//! with hip H, knee K, ankle A and the ankle's target T (the ankle moved by the same
 //! vector as the contact point, so the foot keeps its orientation), lengths l₁ = |K − H|
-//! and l₂ = |A − K|, and d = |T − H| clamped to what the leg can reach, the new knee is
-//! K' = H + a·u + b·n with u = (T − H)/d, a = (l₁² − l₂² + d²)/(2d), b = √(l₁² − a²),
-//! and n the unit part of (K − H) perpendicular to u: the knee stays in its current
-//! bending plane. The hip joint's world rotation turns (K − H) onto (K' − H), the knee's
-//! turns the ankle onto T, and the ankle's local rotation is recomputed so the foot's
-//! world orientation is unchanged.
+//! and l₂ = |A − K|, and d = |T − H| brought softly within reach ([`soft_reach`]), the new
+//! knee is K' = H + a·u + b·n with u = (T − H)/d, a = (l₁² − l₂² + d²)/(2d),
+//! b = √(l₁² − a²), and n the knee's direction off the source's hip-to-ankle axis, swung
+//! with that axis onto u: the knee keeps its bending plane relative to the leg. The hip joint's world rotation turns (K − H) onto (K' − H),
+//! the knee's turns the ankle onto T, and the ankle's local rotation is recomputed so the
+//! foot's world orientation is unchanged.
 
 use mps_model::clip::forward_kinematics;
+use mps_model::route::DVec2;
 use mps_model::{DQuat, DVec3, Skeleton};
 
 /// A leg: the joints from hip to the contact point.
@@ -33,8 +45,23 @@ pub struct Leg {
     pub contact: usize,
 }
 
-/// The most a lock may shift a foot, in leg lengths (thigh plus shin).
-pub const MAX_LOCK_SHIFT_LEGS: f64 = 0.25;
+/// How far a held foot may be from where the source puts it before its anchor is
+/// dragged, in leg lengths (thigh plus shin).
+pub const HOLD_LEGS: f64 = 0.25;
+
+/// The fastest a dragged anchor moves, leg lengths per second.
+pub const DRAG_SPEED_LEGS_PER_S: f64 = 2.0;
+
+/// The mean speed, relative to the source, of a foot being released, leg lengths per
+/// second at most (a release takes longer when the foot has further to go).
+pub const RELEASE_SPEED_LEGS_PER_S: f64 = 1.0;
+
+/// The fraction of the leg's length at which IK starts to soften its reach.
+pub const SOFT_REACH_FROM: f64 = 0.95;
+
+/// The fraction of the leg's length IK never reaches beyond (a fully straight knee has no
+/// bending plane and turns fast for tiny target moves).
+pub const MAX_REACH: f64 = 0.999;
 
 fn leg_length(world: &[(DQuat, DVec3)], leg: Leg) -> f64 {
     (world[leg.knee].1 - world[leg.hip].1).length() + (world[leg.ankle].1 - world[leg.knee].1).length()
@@ -51,37 +78,104 @@ pub fn leg_of(sk: &Skeleton, contact: usize) -> Option<Leg> {
     Some(Leg { hip, knee, ankle, contact })
 }
 
-/// The lock weight of each frame for one foot's contact flags, and the frame whose
-/// position anchors it (`None` where the weight is zero).
-pub fn lock_schedule(planted: &[bool], blend: usize) -> Vec<(f64, Option<usize>)> {
-    let n = planted.len();
-    let mut out = vec![(0.0, None); n];
-    let mut f = 0;
-    while f < n {
-        if !planted[f] {
-            f += 1;
-            continue;
+/// The knobs of [`locked_path`], in metres and frames.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LockParams {
+    /// Distance from the source's foot beyond which the anchor is dragged, metres.
+    pub hold_m: f64,
+    /// The fastest the anchor is dragged, metres per frame.
+    pub drag_m_per_frame: f64,
+    /// The mean speed of a release relative to the source, at most, metres per frame.
+    pub release_m_per_frame: f64,
+    /// The fewest frames a release takes.
+    pub min_release_frames: usize,
+}
+
+impl LockParams {
+    /// The defaults for a leg of `leg_m` at `fps`, with releases of at least `blend`
+    /// frames.
+    pub fn for_leg(leg_m: f64, fps: f64, blend: usize) -> LockParams {
+        LockParams {
+            hold_m: HOLD_LEGS * leg_m,
+            drag_m_per_frame: DRAG_SPEED_LEGS_PER_S * leg_m / fps,
+            release_m_per_frame: RELEASE_SPEED_LEGS_PER_S * leg_m / fps,
+            min_release_frames: blend.max(1),
         }
-        let start = f;
-        while f < n && planted[f] {
-            f += 1;
+    }
+}
+
+/// A release in progress: the offset `offset` from the source, held on the last planted
+/// frame, fades out (cosine) over `frames` frames from frame `start`.
+#[derive(Debug, Clone, Copy)]
+struct Release {
+    offset: DVec2,
+    start: usize,
+    frames: usize,
+}
+
+impl Release {
+    /// Where the foot is shown at frame `f` when the source has it at `source`, and whether
+    /// the release is over.
+    fn at(&self, f: usize, source: DVec2) -> (DVec2, bool) {
+        let k = f + 1 - self.start;
+        if k > self.frames {
+            return (source, true);
         }
-        let end = f; // exclusive
-        for slot in out.iter_mut().take(end).skip(start) {
-            *slot = (1.0, Some(start));
-        }
-        for k in 1..=blend {
-            // A smooth (cosine) ease: no sudden change of speed where the lock starts.
-            let w = 0.5 + 0.5 * (std::f64::consts::PI * k as f64 / (blend + 1) as f64).cos();
-            if start >= k && out[start - k].0 < w {
-                out[start - k] = (w, Some(start));
+        let e = 0.5 - 0.5 * (std::f64::consts::PI * k as f64 / (self.frames + 1) as f64).cos();
+        (source + self.offset * (1.0 - e), false)
+    }
+}
+
+/// The ground path of one foot's contact point with its planted runs held (see the module
+/// docs): `source[f]` is where the source motion puts it, `planted[f]` its contact bit.
+pub fn locked_path(source: &[DVec2], planted: &[bool], p: &LockParams) -> Vec<DVec2> {
+    let mut out = source.to_vec();
+    let mut anchor: Option<DVec2> = None;
+    let mut release: Option<Release> = None;
+    for (f, (&s, &down)) in source.iter().zip(planted).enumerate() {
+        if down {
+            // Anchored where the foot is shown now: at the source, or part-way through a
+            // release that this run interrupts.
+            let a = anchor.unwrap_or_else(|| release.take().map_or(s, |r| r.at(f, s).0));
+            let gap = s - a;
+            let d = gap.length();
+            let speed = p.drag_m_per_frame * ((d - p.hold_m) / p.hold_m.max(1e-9)).clamp(0.0, 1.0);
+            let a = if d > 1e-12 { a + gap * (speed.min(d) / d) } else { a };
+            anchor = Some(a);
+            out[f] = a;
+        } else {
+            if let Some(a) = anchor.take() {
+                // The foot leaves the ground moving as the source's does, displaced by the
+                // offset it had on its last planted frame, which then fades out.
+                let offset = a - source[f - 1];
+                let far = offset.length() / p.release_m_per_frame.max(1e-9);
+                let frames = p.min_release_frames.max(far.ceil().min(1e6) as usize);
+                release = Some(Release { offset, start: f, frames });
             }
-            if end + k - 1 < n && out[end + k - 1].0 < w {
-                out[end + k - 1] = (w, Some(start));
+            if let Some(r) = release {
+                let (at, done) = r.at(f, s);
+                out[f] = at;
+                if done {
+                    release = None;
+                }
             }
         }
     }
     out
+}
+
+/// A hip-to-ankle distance `d_m` brought within reach: unchanged up to `from_m`, then
+/// approaching `limit_m` exponentially with a continuous slope, so a target moving past
+/// the reach limit moves the leg smoothly instead of snapping it straight.
+pub fn soft_reach(d_m: f64, from_m: f64, limit_m: f64) -> f64 {
+    if d_m <= from_m {
+        return d_m;
+    }
+    let width = limit_m - from_m;
+    if width <= 1e-12 {
+        return from_m;
+    }
+    from_m + width * (1.0 - (-(d_m - from_m) / width).exp())
 }
 
 /// The rotation taking direction `from` onto direction `to` (shortest arc).
@@ -98,8 +192,8 @@ fn arc(from: DVec3, to: DVec3) -> DQuat {
 /// is left stale.
 ///
 /// `forward` is the body's facing on the ground: a nearly straight leg has no bending
-/// plane of its own, so then the knee bends towards it (knees bend forward), which keeps
-/// the plane from spinning from one frame to the next.
+/// plane of its own, so then the knee is pulled towards it (knees bend forward), which
+/// keeps the plane from spinning from one frame to the next.
 pub fn solve_leg(
     sk: &Skeleton,
     leg: Leg,
@@ -114,25 +208,35 @@ pub fn solve_leg(
         return;
     }
     let to_target = target - h;
-    let d = to_target.length().clamp((l1 - l2).abs() + 1e-6, l1 + l2 - 1e-6);
+    // Softened where the source leg is not already straighter than that: a target at the
+    // source's own ankle leaves the leg as it is.
+    let own = (a - h).length();
+    let limit = (MAX_REACH * (l1 + l2)).max(own);
+    let from = (SOFT_REACH_FROM * (l1 + l2)).max(own);
+    let d = soft_reach(to_target.length(), from, limit).max((l1 - l2).abs() + 1e-6);
     let u = to_target.normalize_or_zero();
     if u == DVec3::ZERO {
         return;
     }
-    let perpendicular = |v: DVec3| v - u * v.dot(u);
+    // The bending plane is the source leg's own: the knee's offset from the source's
+    // hip-to-ankle axis, carried rigidly as that axis swings onto the target. (Measured
+    // against the new axis instead, a knee behind a target moved far forward lands on the
+    // other side of it, and the knee flips backwards.)
+    let own_u = (a - h).normalize_or_zero();
+    let swing = arc(own_u, u);
+    let perpendicular = |v: DVec3| v - own_u * v.dot(own_u);
     let bend = perpendicular(k - h);
     let ahead = perpendicular(forward);
-    let n = if bend.length() > 0.05 * l1 {
-        bend.normalize()
-    } else if ahead.length() > 1e-6 {
-        // Nearly straight: blend the weak bend with the forward direction.
-        (bend + ahead.normalize() * (0.05 * l1 - bend.length())).normalize_or_zero()
-    } else {
-        u.any_orthonormal_vector()
-    };
-    if n == DVec3::ZERO {
-        return;
-    }
+    // A nearly straight source leg has hardly a bending plane of its own: its knee is
+    // pulled towards the facing (knees bend forward), the more the further IK moves the
+    // ankle, so the plane cannot spin from one frame to the next and a target at the
+    // source's own ankle still leaves the leg exactly as it is.
+    let moved = ((target - a).length() / (0.05 * (l1 + l2))).min(1.0);
+    let pull = (0.05 * l1 - bend.length()).max(0.0) * moved;
+    let n = if ahead.length() > 1e-6 { bend + ahead.normalize() * pull } else { bend };
+    let n = swing * n;
+    let n = n - u * n.dot(u);
+    let n = if n.length() > 1e-9 { n.normalize() } else { u.any_orthonormal_vector() };
     let along = (l1 * l1 - l2 * l2 + d * d) / (2.0 * d);
     let up = (l1 * l1 - along * along).max(0.0).sqrt();
     let k_new = h + u * along + n * up;
@@ -151,50 +255,57 @@ pub fn solve_leg(
     rotations[leg.ankle] = (q_knee.inverse() * world[leg.ankle].0).normalize();
 }
 
-/// Locks both feet over a whole motion (frames × joints arrays, frame-major).
+/// Locks both feet over a whole motion (frames × joints arrays, frame-major) at `fps`.
 ///
-/// `forward[f]` is the body's facing at frame f, on the ground.
+/// `forward[f]` is the body's facing at frame f, on the ground; releases take at least
+/// `blend` frames.
 pub fn lock_feet(
     sk: &Skeleton,
     legs: &[(Leg, Vec<bool>)],
     translations: &[DVec3],
     rotations: &mut [DQuat],
     forward: &[DVec3],
+    fps: f64,
     blend: usize,
 ) {
     let nj = sk.len();
     let frames = rotations.len() / nj;
     let mut world = Vec::with_capacity(nj);
-    // The anchor of each run: the contact point's ground position on its first frame,
-    // before any locking.
-    let mut anchors: Vec<Vec<Option<DVec3>>> = vec![vec![None; frames]; legs.len()];
+    // Each contact point's ground path before any locking, and the leg's length.
+    let mut paths: Vec<Vec<DVec2>> = vec![Vec::with_capacity(frames); legs.len()];
+    let mut heights: Vec<Vec<f64>> = vec![Vec::with_capacity(frames); legs.len()];
+    let mut leg_m = vec![0.0_f64; legs.len()];
     for f in 0..frames {
         forward_kinematics(sk, &translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
         for (li, (leg, _)) in legs.iter().enumerate() {
-            anchors[li][f] = Some(world[leg.contact].1);
+            let c = world[leg.contact].1;
+            paths[li].push(DVec2::new(c.x, c.z));
+            heights[li].push(c.y);
+            leg_m[li] = leg_m[li].max(leg_length(&world, *leg));
         }
     }
-    let schedules: Vec<_> = legs.iter().map(|(_, planted)| lock_schedule(planted, blend)).collect();
+    let locked: Vec<Vec<DVec2>> = legs
+        .iter()
+        .enumerate()
+        .map(|(li, (_, source_planted))| {
+            // Planted where the source clip says so, and where the foot is in contact by
+            // SPEC §5's rule over this motion itself: clips whose floors lie at different
+            // heights (CMU's rise by centimetres per step) put this motion's ground level
+            // elsewhere than each clip's own, and a low foot that slides is skating.
+            let own = mps_model::contact::planted(&heights[li]);
+            let planted: Vec<bool> = source_planted.iter().zip(&own).map(|(a, b)| *a || *b).collect();
+            locked_path(&paths[li], &planted, &LockParams::for_leg(leg_m[li], fps, blend))
+        })
+        .collect();
     for f in 0..frames {
         for (li, (leg, _)) in legs.iter().enumerate() {
-            let (w, anchor_frame) = schedules[li][f];
-            let Some(af) = anchor_frame else { continue };
-            let Some(anchor) = anchors[li][af] else { continue };
-            forward_kinematics(sk, &translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
-            let contact = world[leg.contact].1;
-            // Hold the ground position; the height stays the frame's own (the foot rolls).
-            let locked = DVec3::new(anchor.x, contact.y, anchor.z);
-            let mut delta = (locked - contact) * w;
-            // A foot that would have to be dragged further than a fraction of the leg is
-            // let go gradually instead (the lock must not tear the leg to full stretch).
-            let reach = MAX_LOCK_SHIFT_LEGS * leg_length(&world, *leg);
-            if delta.length() > reach {
-                delta *= reach / delta.length();
-            }
-            if delta.length() < 1e-6 {
+            let shift = locked[li][f] - paths[li][f];
+            if shift.length() < 1e-6 {
                 continue;
             }
-            let target = world[leg.ankle].1 + delta;
+            forward_kinematics(sk, &translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
+            // The ankle moves with the contact point; its height stays the frame's own.
+            let target = world[leg.ankle].1 + DVec3::new(shift.x, 0.0, shift.y);
             solve_leg(sk, *leg, &world, &mut rotations[f * nj..(f + 1) * nj], target, forward[f]);
         }
     }
@@ -242,14 +353,149 @@ mod tests {
         assert!(mps_model::rotation::angle_between(world[3].0, foot_q) < 1e-9);
     }
 
+    fn params() -> LockParams {
+        LockParams { hold_m: 0.2, drag_m_per_frame: 0.05, release_m_per_frame: 0.02, min_release_frames: 3 }
+    }
+
     #[test]
-    fn schedule_ramps_in_and_out() {
-        let planted = [false, false, false, true, true, true, false, false, false, false];
-        let s = lock_schedule(&planted, 2);
-        let w: Vec<f64> = s.iter().map(|x| x.0).collect();
-        assert_eq!(&w[3..6], &[1.0, 1.0, 1.0]);
-        assert!(w[2] > w[1] && w[1] > 0.0 && w[0] == 0.0);
-        assert!(w[6] > w[7] && w[8] == 0.0);
-        assert!(s.iter().filter(|x| x.0 > 0.0).all(|x| x.1 == Some(3)));
+    fn a_held_foot_absorbs_a_small_junction_jump() {
+        let source: Vec<DVec2> = (0..20).map(|f| DVec2::new(if f < 10 { 0.0 } else { 0.1 }, 0.0)).collect();
+        let out = locked_path(&source, &[true; 20], &params());
+        assert!(out.iter().all(|p| *p == DVec2::ZERO), "{out:?}");
+    }
+
+    #[test]
+    fn regression_a_stance_repeated_while_the_body_walks_on_never_makes_the_foot_jump() {
+        // A plan that loops a stance primitive: the source foot stands still for 9 frames,
+        // then jumps 0.25 m ahead, six times over, planted throughout; then it swings.
+        let mut source = Vec::new();
+        for lap in 0..6 {
+            source.extend((0..9).map(|_| DVec2::new(0.0, 0.25 * lap as f64)));
+        }
+        let last = source[source.len() - 1];
+        source.extend((1..=20).map(|k| last + DVec2::new(0.0, 0.1 * k as f64)));
+        let planted: Vec<bool> = (0..source.len()).map(|f| f < 54).collect();
+        let p = params();
+        let out = locked_path(&source, &planted, &p);
+        for f in 1..54 {
+            let step = (out[f] - out[f - 1]).length();
+            assert!(step <= p.drag_m_per_frame + 1e-12, "frame {f}: planted foot moved {step} m");
+        }
+        // The release: the offset from the source shrinks no faster than the cosine ease
+        // at its cap allows, and ends on the source.
+        let peak = std::f64::consts::FRAC_PI_2 * p.release_m_per_frame;
+        for f in 54..source.len() {
+            let change = ((out[f] - source[f]) - (out[f - 1] - source[f - 1])).length();
+            assert!(change <= peak + 1e-9, "frame {f}: offset changed by {change}");
+        }
+        assert_eq!(out[source.len() - 1], source[source.len() - 1]);
+        assert!((out[53] - source[53]).length() > p.hold_m, "the anchor lags behind the walking body");
+    }
+
+    #[test]
+    fn release_takes_at_least_blend_frames_and_longer_from_further() {
+        // Frames after the run in which the foot is off the source.
+        let run = |gap: f64| {
+            let source: Vec<DVec2> =
+                (0..40).map(|f| DVec2::new(0.0, if f < 10 { 0.0 } else { gap + 0.01 * (f as f64 - 10.0) })).collect();
+            let planted: Vec<bool> = (0..40).map(|f| f < 11).collect();
+            let out = locked_path(&source, &planted, &params());
+            assert!(out[..11].iter().all(|p| *p == DVec2::ZERO));
+            (11..40).filter(|&f| out[f] != source[f]).count()
+        };
+        assert_eq!(run(0.01), 3, "min_release_frames");
+        assert_eq!(run(0.15), 8, "15 cm at 2 cm per frame");
+    }
+
+    #[test]
+    fn a_new_run_starts_where_the_released_foot_is_shown() {
+        let source: Vec<DVec2> = (0..30).map(|f| DVec2::new(0.0, if f < 5 { 0.0 } else { 0.15 })).collect();
+        let planted: Vec<bool> = (0..30).map(|f| !(8..11).contains(&f)).collect();
+        let out = locked_path(&source, &planted, &params());
+        for f in 1..30 {
+            assert!((out[f] - out[f - 1]).length() < 0.05, "frame {f}: {:?} → {:?}", out[f - 1], out[f]);
+        }
+    }
+
+    #[test]
+    fn soft_reach_is_continuous_monotonic_and_bounded() {
+        let (from, limit) = (0.9, 0.95);
+        let mut last = 0.0;
+        for k in 0..=2000 {
+            let d = k as f64 * 0.001;
+            let r = soft_reach(d, from, limit);
+            assert!(r >= last && r < limit + 1e-12 && r - last <= 0.001 + 1e-12, "{d}: {r}");
+            last = r;
+        }
+        assert_eq!(soft_reach(0.5, from, limit), 0.5);
+    }
+
+    #[test]
+    fn ik_never_jumps_when_the_target_crosses_the_reach_limit() {
+        // The target walks from well within reach to 1.3 leg lengths away in 5 mm steps;
+        // the hip and knee rotations must follow smoothly (a hard clamp snaps the knee
+        // straight over the last centimetre: 0.28 rad in two steps).
+        let sk = leg_skeleton();
+        let t: Vec<DVec3> = sk.joints().iter().map(|j| j.offset).collect();
+        let leg = leg_of(&sk, 4).unwrap();
+        let mut source = vec![DQuat::IDENTITY; 5];
+        source[1] = DQuat::from_rotation_x(0.3);
+        source[2] = DQuat::from_rotation_x(-0.6);
+        let mut world = Vec::new();
+        forward_kinematics(&sk, &t, &source, &mut world);
+        let hip = world[1].1;
+        let dir = DVec3::new(0.0, -0.9, 0.45).normalize();
+        let mut last: Option<Vec<DQuat>> = None;
+        let mut worst: f64 = 0.0;
+        for k in 0..240 {
+            let target = hip + dir * (0.6 + 0.005 * k as f64);
+            let mut r = source.clone();
+            solve_leg(&sk, leg, &world, &mut r, target, DVec3::Z);
+            assert!(r.iter().all(|q| q.is_finite()));
+            if let Some(prev) = &last {
+                for j in 1..4 {
+                    worst = worst.max(mps_model::rotation::angle_between(prev[j], r[j]));
+                }
+            }
+            last = Some(r);
+        }
+        assert!(worst < 0.05, "largest change between steps {worst} rad");
+    }
+
+    #[test]
+    fn regression_a_target_far_ahead_of_the_ankle_does_not_flip_the_knee() {
+        // The knee bends forward; a target 0.3 m ahead of the ankle puts the new hip-to-
+        // target axis in front of the old knee. The knee must still point forward.
+        let sk = leg_skeleton();
+        let t: Vec<DVec3> = sk.joints().iter().map(|j| j.offset).collect();
+        let mut r = vec![DQuat::IDENTITY; 5];
+        r[1] = DQuat::from_rotation_x(-0.3); // thigh forward
+        r[2] = DQuat::from_rotation_x(0.6); // shin back
+        let mut world = Vec::new();
+        forward_kinematics(&sk, &t, &r, &mut world);
+        assert!(world[2].1.z > world[1].1.z + 0.1, "the knee starts ahead");
+        let target = world[3].1 + DVec3::new(0.0, 0.0, 0.3);
+        solve_leg(&sk, leg_of(&sk, 4).unwrap(), &world, &mut r, target, DVec3::Z);
+        forward_kinematics(&sk, &t, &r, &mut world);
+        let (h, k, a) = (world[1].1, world[2].1, world[3].1);
+        let axis = (a - h).normalize();
+        let off = (k - h) - axis * (k - h).dot(axis);
+        assert!(off.z > 0.02, "the knee bends backwards: {off:?}");
+        assert!((a - target).length() < 0.03, "softly within reach: {a:?} vs {target:?}");
+    }
+
+    #[test]
+    fn ik_to_the_source_ankle_leaves_a_straight_leg_as_it_is() {
+        let sk = leg_skeleton();
+        let t: Vec<DVec3> = sk.joints().iter().map(|j| j.offset).collect();
+        let mut r = vec![DQuat::IDENTITY; 5];
+        r[2] = DQuat::from_rotation_x(0.03); // straighter than SOFT_REACH_FROM
+        let before = r.clone();
+        let mut world = Vec::new();
+        forward_kinematics(&sk, &t, &r, &mut world);
+        solve_leg(&sk, leg_of(&sk, 4).unwrap(), &world, &mut r, world[3].1, DVec3::Z);
+        for j in 1..4 {
+            assert!(mps_model::rotation::angle_between(before[j], r[j]) < 1e-6, "joint {j}");
+        }
     }
 }

@@ -42,7 +42,7 @@ pub struct Config {
     pub smooth_frames: usize,
     /// σ of the smoothing Gaussian, frames (the paper's standard normal: 1).
     pub smooth_sigma: f64,
-    /// Frames over which a foot lock eases in and out.
+    /// The fewest frames over which a released foot lock eases onto the source motion.
     pub lock_blend: usize,
 }
 
@@ -280,7 +280,7 @@ pub fn assemble(
                     footlock::leg_of(&sk, j as usize).map(|leg| (leg, contacts.iter().map(|c| c & bit != 0).collect()))
                 })
                 .collect();
-            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, cfg.lock_blend);
+            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, graph.fps, cfg.lock_blend);
         }
     }
     let clip = Clip::new("synthesized", sk, 1.0 / graph.fps, translations, rotations)
