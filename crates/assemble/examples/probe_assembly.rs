@@ -65,6 +65,19 @@ fn main() {
         }
     }
     jumps.sort_by(|x, y| y.0.total_cmp(&x.0));
+    // `--joint NAME`: that joint's per-frame change around its largest jump, with the
+    // other setting of the foot lock beside it.
+    if let Some(name) = a.iter().position(|x| x == "--joint").and_then(|i| a.get(i + 1)) {
+        let other = Config { foot_lock: !cfg.foot_lock, ..cfg.clone() };
+        let alt = assemble(&graph, &gh.fingerprint, &plan, &other).expect("assemble").clip;
+        let jn = clip.skeleton.joints().iter().position(|j| &j.name == name).expect("joint");
+        let at = jumps.iter().find(|j| j.2 == jn).map_or(1, |j| j.1);
+        for f in at.saturating_sub(6).max(1)..(at + 6).min(clip.frames()) {
+            let d = |c: &mps_model::Clip| angle_between(c.rotations(f - 1)[jn], c.rotations(f)[jn]);
+            let (fl, c) = (clip.world_points(f)[feet[0] as usize], out.contacts[f]);
+            println!("{name} f{f}: {:.3} rad (other {:.3}) contacts {c:02b} left toe y {:.3}", d(clip), d(&alt), fl.y);
+        }
+    }
     for (rad, f, jn) in jumps.iter().take(12) {
         let s = out.sources[*f];
         println!(

@@ -39,7 +39,7 @@ pub struct AssembleKnobs {
     /// σ of the smoothing Gaussian, frames (the paper's standard normal is 1).
     #[arg(long, default_value_t = Config::default().smooth_sigma)]
     pub smooth_sigma: f64,
-    /// Frames over which a foot lock eases in and out.
+    /// The fewest frames over which a released foot lock eases back onto the source motion.
     #[arg(long, default_value_t = Config::default().lock_blend)]
     pub lock_blend: usize,
 }
