@@ -36,6 +36,12 @@ fn main() {
         hs.sort_by(f64::total_cmp);
         let level = hs[hs.len() / 20] + 0.02;
         let (mut n, mut sum) = (0, 0.0);
+        // Contact steps inside a primitive that follows itself (a self-loop in the plan).
+        let (mut n_loop, mut sum_loop) = (0, 0.0);
+        let looped = |f: usize| {
+            let k = out.sources[f].step;
+            k > 0 && plan.steps[k].vertex == plan.steps[k - 1].vertex
+        };
         for f in 1..pts.len() {
             let d = pts[f] - pts[f - 1];
             let v = d.x.hypot(d.z) * fps;
@@ -43,6 +49,10 @@ fn main() {
             if low {
                 n += 1;
                 sum += v;
+                if looped(f) {
+                    n_loop += 1;
+                    sum_loop += v;
+                }
             }
             if low && v > limit {
                 let s = out.sources[f];
@@ -56,7 +66,12 @@ fn main() {
                 );
             }
         }
-        println!("{side}: {n} contact steps, mean {:.3} m/s", sum / n.max(1) as f64);
+        println!(
+            "{side}: {n} contact steps, mean {:.3} m/s; {n_loop} of them in self-loops, mean {:.3} m/s; the rest {:.3} m/s",
+            sum / n.max(1) as f64,
+            sum_loop / n_loop.max(1) as f64,
+            (sum - sum_loop) / (n - n_loop).max(1) as f64
+        );
     }
     let mut jumps = Vec::new();
     for f in 1..clip.frames() {
