@@ -86,7 +86,7 @@ pub const SWAY_FADE_FRAMES: usize = 12;
 ///
 /// Each source frame has its own sway (the pelvis' offset and yaw from its smoothed
 /// track). At a junction the new primitive's first frame replaces a frame whose sway may
-/// differ; the difference is carried as a correction that fades out linearly over
+/// differ; the difference is carried as a correction that fades out smoothly over
 /// [`SWAY_FADE_FRAMES`] frames, so the pelvis never jumps sideways (offset blending, as in
 /// inertialization).
 pub fn continuous_sway(
@@ -114,12 +114,14 @@ pub fn continuous_sway(
     out
 }
 
+/// What is left of a sway correction `since` frames after its junction: 1 − smoothstep,
+/// so the fade adds no kink to the pelvis' sideways speed where it starts or ends.
 fn fade_weight(since: usize) -> f64 {
     if since >= SWAY_FADE_FRAMES {
-        0.0
-    } else {
-        1.0 - since as f64 / SWAY_FADE_FRAMES as f64
+        return 0.0;
     }
+    let x = since as f64 / SWAY_FADE_FRAMES as f64;
+    1.0 - x * x * (3.0 - 2.0 * x)
 }
 
 /// The rigid ground move (yaw about y, then a shift on the ground) that places a source
@@ -149,4 +151,29 @@ pub fn ground_move(
 /// The locomotion of every clip of a graph.
 pub fn clip_locomotion(graph: &GraphFile) -> Vec<Locomotion> {
     graph.clips.iter().map(|c| locomotion(&c.ground, graph.fps)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_jump_in_sway_at_a_junction_fades_out_smoothly() {
+        // Clip 0 sways 0, clip 1 sways 5 cm and 0.1 rad; frame 10 of the output is clip
+        // 1's first frame, replacing clip 0's frame 10.
+        let loco = |m: f64, rad: f64| Locomotion { sway_m: vec![m; 40], sway_rad: vec![rad; 40], ..Default::default() };
+        let locos = [loco(0.0, 0.0), loco(0.05, 0.1)];
+        let src = |clip: usize, frame: usize| FrameSource { clip, frame, step: clip, s_m: 0.0 };
+        let sources: Vec<FrameSource> = (0..40).map(|f| if f < 10 { src(0, f) } else { src(1, f) }).collect();
+        let mut replaced = vec![None; 40];
+        replaced[10] = Some(src(0, 10));
+        let sway = continuous_sway(&sources, &locos, &replaced);
+        assert_eq!(sway[10], (0.0, 0.0), "the junction frame keeps the replaced frame's sway");
+        assert_eq!(sway[10 + SWAY_FADE_FRAMES], (0.05, 0.1));
+        let steps: Vec<f64> = sway.windows(2).map(|w| w[1].0 - w[0].0).collect();
+        let peak = 1.5 * 0.05 / SWAY_FADE_FRAMES as f64;
+        assert!(steps.iter().all(|d| (0.0..=peak + 1e-12).contains(d)), "{steps:?}");
+        // No kink: the first and last steps of the fade are small.
+        assert!(steps[10] < 0.2 * peak && steps[9 + SWAY_FADE_FRAMES] < 0.2 * peak, "{steps:?}");
+    }
 }
