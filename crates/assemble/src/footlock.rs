@@ -16,7 +16,10 @@
 //! - when the run ends the foot is *released*: it moves as the source's foot does, and
 //!   the offset it had on its last planted frame fades out (cosine, as in
 //!   inertialization) over at least `blend` frames, more when it is larger, so its speed
-//!   relative to the source stays under a cap.
+//!   relative to the source stays under a cap;
+//! - a foot that is not held never moves faster than a cap (the fastest foot of the
+//!   source clips): a junction between ill-matched poses would otherwise flick it; held
+//!   back, it catches up with the source as soon as the source is slower than the cap.
 //!
 //! The leg is then bent to put the foot there by analytic two-bone IK ([`solve_leg`]):
 //! with hip H, knee K, ankle A and the ankle's target T (the ankle moved by the same
@@ -89,17 +92,22 @@ pub struct LockParams {
     pub release_m_per_frame: f64,
     /// The fewest frames a release takes.
     pub min_release_frames: usize,
+    /// The longest step of a foot that is not held, metres per frame (a junction between
+    /// ill-matched poses would otherwise flick the swinging foot faster than any foot
+    /// of the source clips moves).
+    pub max_step_m: f64,
 }
 
 impl LockParams {
     /// The defaults for a leg of `leg_m` at `fps`, with releases of at least `blend`
-    /// frames.
-    pub fn for_leg(leg_m: f64, fps: f64, blend: usize) -> LockParams {
+    /// frames and feet no faster than `max_speed_m_per_s`.
+    pub fn for_leg(leg_m: f64, fps: f64, blend: usize, max_speed_m_per_s: f64) -> LockParams {
         LockParams {
             hold_m: HOLD_LEGS * leg_m,
             drag_m_per_frame: DRAG_SPEED_LEGS_PER_S * leg_m / fps,
             release_m_per_frame: RELEASE_SPEED_LEGS_PER_S * leg_m / fps,
             min_release_frames: blend.max(1),
+            max_step_m: max_speed_m_per_s / fps,
         }
     }
 }
@@ -129,21 +137,11 @@ impl Release {
 /// The ground path of one foot's contact point with its planted runs held (see the module
 /// docs): `source[f]` is where the source motion puts it, `planted[f]` its contact bit.
 pub fn locked_path(source: &[DVec2], planted: &[bool], p: &LockParams) -> Vec<DVec2> {
-    let mut out = source.to_vec();
+    let mut out: Vec<DVec2> = Vec::with_capacity(source.len());
     let mut anchor: Option<DVec2> = None;
     let mut release: Option<Release> = None;
     for (f, (&s, &down)) in source.iter().zip(planted).enumerate() {
-        if down {
-            // Anchored where the foot is shown now: at the source, or part-way through a
-            // release that this run interrupts.
-            let a = anchor.unwrap_or_else(|| release.take().map_or(s, |r| r.at(f, s).0));
-            let gap = s - a;
-            let d = gap.length();
-            let speed = p.drag_m_per_frame * ((d - p.hold_m) / p.hold_m.max(1e-9)).clamp(0.0, 1.0);
-            let a = if d > 1e-12 { a + gap * (speed.min(d) / d) } else { a };
-            anchor = Some(a);
-            out[f] = a;
-        } else {
+        if !down {
             if let Some(a) = anchor.take() {
                 // The foot leaves the ground moving as the source's does, displaced by the
                 // offset it had on its last planted frame, which then fades out.
@@ -152,13 +150,39 @@ pub fn locked_path(source: &[DVec2], planted: &[bool], p: &LockParams) -> Vec<DV
                 let frames = p.min_release_frames.max(far.ceil().min(1e6) as usize);
                 release = Some(Release { offset, start: f, frames });
             }
-            if let Some(r) = release {
-                let (at, done) = r.at(f, s);
-                out[f] = at;
-                if done {
-                    release = None;
+        }
+        // Where the foot is shown when it is not held: on the source, or part-way through
+        // a release, and never further from the previous frame than the speed cap allows.
+        let (wanted, released) = release.map_or((s, true), |r| r.at(f, s));
+        let free = match out.last() {
+            Some(&last) => {
+                let step = wanted - last;
+                let len = step.length();
+                if len > p.max_step_m {
+                    last + step * (p.max_step_m / len)
+                } else {
+                    wanted
                 }
             }
+            None => wanted,
+        };
+        if released {
+            release = None;
+        }
+        if down {
+            // Anchored where the foot is shown when the run begins.
+            let a = anchor.unwrap_or_else(|| {
+                release = None;
+                free
+            });
+            let gap = s - a;
+            let d = gap.length();
+            let speed = p.drag_m_per_frame * ((d - p.hold_m) / p.hold_m.max(1e-9)).clamp(0.0, 1.0);
+            let a = if d > 1e-12 { a + gap * (speed.min(d) / d) } else { a };
+            anchor = Some(a);
+            out.push(a);
+        } else {
+            out.push(free);
         }
     }
     out
@@ -258,7 +282,9 @@ pub fn solve_leg(
 /// Locks both feet over a whole motion (frames × joints arrays, frame-major) at `fps`.
 ///
 /// `forward[f]` is the body's facing at frame f, on the ground; releases take at least
-/// `blend` frames.
+/// `blend` frames; a foot that is not held never moves faster than `max_speed_m_per_s`
+/// on the ground.
+#[allow(clippy::too_many_arguments)]
 pub fn lock_feet(
     sk: &Skeleton,
     legs: &[(Leg, Vec<bool>)],
@@ -267,6 +293,7 @@ pub fn lock_feet(
     forward: &[DVec3],
     fps: f64,
     blend: usize,
+    max_speed_m_per_s: f64,
 ) {
     let nj = sk.len();
     let frames = rotations.len() / nj;
@@ -294,7 +321,7 @@ pub fn lock_feet(
             // elsewhere than each clip's own, and a low foot that slides is skating.
             let own = mps_model::contact::planted(&heights[li]);
             let planted: Vec<bool> = source_planted.iter().zip(&own).map(|(a, b)| *a || *b).collect();
-            locked_path(&paths[li], &planted, &LockParams::for_leg(leg_m[li], fps, blend))
+            locked_path(&paths[li], &planted, &LockParams::for_leg(leg_m[li], fps, blend, max_speed_m_per_s))
         })
         .collect();
     for f in 0..frames {
@@ -354,7 +381,13 @@ mod tests {
     }
 
     fn params() -> LockParams {
-        LockParams { hold_m: 0.2, drag_m_per_frame: 0.05, release_m_per_frame: 0.02, min_release_frames: 3 }
+        LockParams {
+            hold_m: 0.2,
+            drag_m_per_frame: 0.05,
+            release_m_per_frame: 0.02,
+            min_release_frames: 3,
+            max_step_m: f64::INFINITY,
+        }
     }
 
     #[test]
@@ -415,6 +448,20 @@ mod tests {
         for f in 1..30 {
             assert!((out[f] - out[f - 1]).length() < 0.05, "frame {f}: {:?} → {:?}", out[f - 1], out[f]);
         }
+    }
+
+    #[test]
+    fn a_swinging_foot_flicked_by_a_junction_moves_no_faster_than_the_cap() {
+        // A swing at 0.1 m per frame with a 0.3 m jump at frame 10, never planted: the
+        // foot is held to the cap (0.12 m per frame), falls behind, and catches up.
+        let source: Vec<DVec2> =
+            (0..40).map(|f| DVec2::new(0.0, 0.1 * f.min(20) as f64 + if f >= 10 { 0.3 } else { 0.0 })).collect();
+        let p = LockParams { max_step_m: 0.12, ..params() };
+        let out = locked_path(&source, &[false; 40], &p);
+        assert!(out.windows(2).all(|w| (w[1] - w[0]).length() <= 0.12 + 1e-12), "{out:?}");
+        assert_eq!(&out[..10], &source[..10]);
+        assert!(out[10] != source[10]);
+        assert_eq!(out[39], source[39], "caught up");
     }
 
     #[test]

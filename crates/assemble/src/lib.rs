@@ -172,6 +172,53 @@ fn carry_ground_motion_on_root(
     }
 }
 
+/// How much faster than the fastest source foot an assembled foot may move: bending a
+/// clip onto a curved route adds the turn's speed at the foot.
+pub const FOOT_SPEED_MARGIN: f64 = 1.15;
+
+/// The fastest horizontal speed of either foot's contact point in the clips that `sources`
+/// uses, each clip in its own world (infinite if unknown).
+fn source_foot_speed(
+    graph: &GraphFile,
+    sk: &mps_model::Skeleton,
+    sources: &[place::FrameSource],
+    feet: [usize; 2],
+) -> f64 {
+    let nj = sk.len();
+    let mut used: Vec<usize> = sources.iter().map(|s| s.clip).collect();
+    used.sort_unstable();
+    used.dedup();
+    let mut fastest: f64 = 0.0;
+    let mut world = Vec::with_capacity(nj);
+    for c in used {
+        let clip = &graph.clips[c];
+        let mut last: Option<[DVec3; 2]> = None;
+        for f in 0..clip.frames as usize {
+            let t: Vec<DVec3> = clip.translations[f * nj..(f + 1) * nj]
+                .iter()
+                .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+                .collect();
+            let r: Vec<DQuat> = clip.rotations[f * nj..(f + 1) * nj]
+                .iter()
+                .map(|q| DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize())
+                .collect();
+            mps_model::clip::forward_kinematics(sk, &t, &r, &mut world);
+            let now = [world[feet[0]].1, world[feet[1]].1];
+            if let Some(before) = last {
+                for (a, b) in before.iter().zip(&now) {
+                    fastest = fastest.max((b.x - a.x).hypot(b.z - a.z) * graph.fps);
+                }
+            }
+            last = Some(now);
+        }
+    }
+    if fastest > 0.0 {
+        fastest
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Puts a static root under the body ([`carry_ground_motion_on_root`]), then smooths the
 /// junctions ([`smooth::smooth_junctions`]) on every joint's rotation and on the heights
 /// from the root down to the hips.
@@ -280,7 +327,8 @@ pub fn assemble(
                     footlock::leg_of(&sk, j as usize).map(|leg| (leg, contacts.iter().map(|c| c & bit != 0).collect()))
                 })
                 .collect();
-            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, graph.fps, cfg.lock_blend);
+            let cap = FOOT_SPEED_MARGIN * source_foot_speed(graph, &sk, &sources, [feet[0] as usize, feet[1] as usize]);
+            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, graph.fps, cfg.lock_blend, cap);
         }
     }
     let clip = Clip::new("synthesized", sk, 1.0 / graph.fps, translations, rotations)
