@@ -21,6 +21,26 @@ fn main() {
         *used.entry(graph.clips[s.clip].name.as_str()).or_default() += 1;
     }
     println!("frames {}; clips used: {used:?}", clip.frames());
+    // `--csv FILE`: per frame, both contact points (x, y, z), with and without the lock.
+    if let Some(path) = a.iter().position(|x| x == "--csv").and_then(|i| a.get(i + 1)) {
+        let other = Config { foot_lock: !cfg.foot_lock, ..cfg.clone() };
+        let alt = assemble(&graph, &gh.fingerprint, &plan, &other).expect("assemble").clip;
+        let feet = graph.feet.expect("feet");
+        let mut csv = String::from("frame,junction,contacts,lx,ly,lz,rx,ry,rz,alx,aly,alz,arx,ary,arz\n");
+        for f in 0..clip.frames() {
+            let (p, q) = (clip.world_points(f), alt.world_points(f));
+            let j = f > 0 && out.sources[f].step != out.sources[f - 1].step;
+            csv += &format!("{f},{},{}", j as u8, out.contacts[f]);
+            for w in [&p, &q] {
+                for &k in &feet {
+                    let v = w[k as usize];
+                    csv += &format!(",{:.4},{:.4},{:.4}", v.x, v.y, v.z);
+                }
+            }
+            csv += "\n";
+        }
+        std::fs::write(path, csv).expect("write csv");
+    }
     let junction = |f: usize| {
         let near = (f.saturating_sub(6)..(f + 6).min(out.sources.len()))
             .filter(|&i| i > 0 && out.sources[i].step != out.sources[i - 1].step)

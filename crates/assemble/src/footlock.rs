@@ -3,7 +3,7 @@
 //! Bending a primitive onto a route and smoothing its junctions make planted feet slide.
 //! A foot is planted where the source clip says so (the library's contact bits, SPEC §5's
 //! rule applied to each captured clip) or where that rule, applied to the assembled motion
-//! itself, finds it in contact. [`locked_path`] turns each foot's contact point
+//! itself, finds it in contact, in runs of at least [`MIN_CONTACT_S`]. [`locked_path`] turns each foot's contact point
 //! (toe, else foot joint) into a ground path that is continuous by construction:
 //!
 //! - when a run of planted frames begins, the foot is *anchored* where it is shown at that
@@ -79,6 +79,29 @@ pub fn leg_of(sk: &Skeleton, contact: usize) -> Option<Leg> {
     let knee = parent(ankle)?;
     let hip = parent(knee)?;
     Some(Leg { hip, knee, ankle, contact })
+}
+
+/// The shortest run of planted frames that is held, seconds. Shorter runs are not
+/// contacts but a junction's mismatch: a new primitive that starts on a planted frame
+/// while the foot shown is still swinging (held, the foot stopped dead mid-swing for a
+/// frame and then raced on).
+pub const MIN_CONTACT_S: f64 = 0.1;
+
+/// `planted` without its runs shorter than `min_frames`.
+pub fn without_short_runs(planted: &[bool], min_frames: usize) -> Vec<bool> {
+    let mut out = planted.to_vec();
+    let mut f = 0;
+    while f < out.len() {
+        let start = f;
+        while f < out.len() && planted[f] {
+            f += 1;
+        }
+        if f - start < min_frames {
+            out[start..f].fill(false);
+        }
+        f = f.max(start + 1);
+    }
+    out
 }
 
 /// The knobs of [`locked_path`], in metres and frames.
@@ -321,6 +344,8 @@ pub fn lock_feet(
             // elsewhere than each clip's own, and a low foot that slides is skating.
             let own = mps_model::contact::planted(&heights[li]);
             let planted: Vec<bool> = source_planted.iter().zip(&own).map(|(a, b)| *a || *b).collect();
+            let min_frames = ((MIN_CONTACT_S * fps).ceil() as usize).max(2);
+            let planted = without_short_runs(&planted, min_frames);
             locked_path(&paths[li], &planted, &LockParams::for_leg(leg_m[li], fps, blend, max_speed_m_per_s))
         })
         .collect();
@@ -462,6 +487,13 @@ mod tests {
         assert_eq!(&out[..10], &source[..10]);
         assert!(out[10] != source[10]);
         assert_eq!(out[39], source[39], "caught up");
+    }
+
+    #[test]
+    fn runs_too_short_to_be_contacts_are_not_held() {
+        let planted = [true, true, false, true, false, false, true, true, true, false, true, true];
+        let kept = without_short_runs(&planted, 3);
+        assert_eq!(kept, [false, false, false, false, false, false, true, true, true, false, false, false]);
     }
 
     #[test]
