@@ -88,7 +88,8 @@ pub const SWAY_FADE_FRAMES: usize = 12;
 /// track). At a junction the new primitive's first frame replaces a frame whose sway may
 /// differ; the difference is carried as a correction that fades out smoothly over
 /// [`SWAY_FADE_FRAMES`] frames, so the pelvis never jumps sideways (offset blending, as in
-/// inertialization).
+/// inertialization). The first frame's sway is faded in the same way, so the motion starts
+/// exactly on the route, facing along it.
 pub fn continuous_sway(
     sources: &[FrameSource],
     locos: &[Locomotion],
@@ -96,8 +97,11 @@ pub fn continuous_sway(
 ) -> Vec<(f64, f64)> {
     let raw = |s: &FrameSource| (locos[s.clip].sway_m[s.frame], locos[s.clip].sway_rad[s.frame]);
     let mut out: Vec<(f64, f64)> = sources.iter().map(raw).collect();
-    let mut correction = (0.0, 0.0);
-    let mut since = usize::MAX;
+    // The motion starts on the route, facing along it (SPEC §3): the first frame's own
+    // sway is faded in like a junction's.
+    let first = sources.first().map_or((0.0, 0.0), raw);
+    let mut correction = (-first.0, -first.1);
+    let mut since = 0;
     for (i, slot) in out.iter_mut().enumerate() {
         if let Some(old) = replaced.get(i).copied().flatten() {
             // The frame that would have been shown had sway a, plus what was left of the
@@ -169,6 +173,10 @@ mod tests {
         replaced[10] = Some(src(0, 10));
         let sway = continuous_sway(&sources, &locos, &replaced);
         assert_eq!(sway[10], (0.0, 0.0), "the junction frame keeps the replaced frame's sway");
+        // Starting with a sway of its own, the motion still starts on the route.
+        let started = continuous_sway(&sources[10..], &locos, &[None; 30]);
+        assert_eq!(started[0], (0.0, 0.0));
+        assert_eq!(started[SWAY_FADE_FRAMES], (0.05, 0.1));
         assert_eq!(sway[10 + SWAY_FADE_FRAMES], (0.05, 0.1));
         let steps: Vec<f64> = sway.windows(2).map(|w| w[1].0 - w[0].0).collect();
         let peak = 1.5 * 0.05 / SWAY_FADE_FRAMES as f64;
