@@ -105,6 +105,11 @@ pub struct Config {
     /// The connectivity to a primitive that starts its clip (no precedent), before
     /// normalisation. The paper uses 0.5; see [`DEFAULT_NO_PRECEDENT`] for ours.
     pub no_precedent: f64,
+    /// Shortest loop within one clip, seconds: a transition from i back to a j of the
+    /// same clip is kept only if it replays at least this much (i's end − j's start), so
+    /// the planner cannot repeat a quarter step or a half cycle (a moonwalk or the wrong
+    /// foot forward). 0 keeps every loop, self-loops included.
+    pub min_loop_s: f64,
 }
 
 impl Default for Config {
@@ -120,9 +125,14 @@ impl Default for Config {
             search: Search::Nearest { per_k: 4 },
             prune: Prune::Scc,
             no_precedent: DEFAULT_NO_PRECEDENT,
+            min_loop_s: DEFAULT_MIN_LOOP_S,
         }
     }
 }
+
+/// Default shortest loop within a clip, seconds: about one walking gait cycle (two steps),
+/// the shortest replay that puts the same foot forward again.
+pub const DEFAULT_MIN_LOOP_S: f64 = 1.0;
 
 /// Default σ_t (see the crate docs for the measurements behind it).
 pub const DEFAULT_SIGMA_T: f64 = 0.1;
@@ -161,6 +171,9 @@ impl Config {
                 return bad(format!("{flag} must be a positive finite number, got {v}"));
             }
         }
+        if !(self.min_loop_s.is_finite() && self.min_loop_s >= 0.0) {
+            return bad(format!("--min-loop must be a non-negative number of seconds, got {}", self.min_loop_s));
+        }
         if self.top_k == 0 {
             return bad("--top-k must be at least 1".into());
         }
@@ -178,6 +191,11 @@ impl Config {
             }
         }
         Ok(())
+    }
+
+    /// The shortest loop within a clip, in frames at `fps`.
+    pub fn min_loop_frames(&self, fps: f64) -> u32 {
+        (self.min_loop_s * fps).round().min(u32::MAX as f64) as u32
     }
 
     /// The window length L at frame rate `fps`.

@@ -48,7 +48,11 @@
 //!   rotation of every joint below the hips, compared by geodesic angle, weighted by
 //!   [`JointWeights`] (default: the bone length each joint moves), normalised to sum 1.
 //! - **Rows**: the `top_k` best successors by similarity (ties to the lower index), plus
-//!   the natural successor; self-loops are kept when they rank (cyclic gaits); after
+//!   the natural successor; a jump back within the same clip that replays less than
+//!   `min_loop_s` (1 s, about a gait cycle) is no candidate, self-loops included, because
+//!   the planner used quarter-step self-loops to cover distance (a planted foot dragged
+//!   through six repeats of one stance primitive: foot skate 0.19 m/s on the paper
+//!   library's sine against 0.046 without them); after
 //!   pruning each row is normalised to sum 1. Similarities below 10⁻¹² are no edge.
 //!
 //! # Defaults, and how they were chosen
@@ -197,6 +201,7 @@ pub fn params(cfg: &Config, fps: f64) -> Vec<(String, String)> {
         kv("search", search),
         kv("prune", format!("{:?}", cfg.prune).to_lowercase()),
         kv("no_precedent", cfg.no_precedent.to_string()),
+        kv("min_loop_frames", cfg.min_loop_frames(fps).to_string()),
     ]
 }
 
@@ -241,6 +246,7 @@ pub fn build(
             },
             top_k: cfg.top_k,
             no_precedent: cfg.no_precedent,
+            min_loop_frames: cfg.min_loop_frames(library.fps),
         };
         (rows.all(cfg.search, progress)?, rows.natural())
     };
@@ -375,6 +381,7 @@ mod tests {
                 params: similarity::SimParams { alpha: 0.5, beta, sigma_t: 0.1, sigma_p: 0.25 },
                 top_k: k,
                 no_precedent: 0.5,
+                min_loop_frames: 0,
             };
             let fast = rows.all(Search::Exact, &Silent).unwrap();
             let natural = rows.natural();

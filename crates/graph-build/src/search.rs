@@ -52,6 +52,8 @@ pub struct Rows<'a> {
     pub top_k: usize,
     /// The no-precedent connectivity.
     pub no_precedent: f64,
+    /// Shortest loop back within one clip, frames (0: any, self-loops included).
+    pub min_loop_frames: u32,
 }
 
 /// A kd-tree over the in-window descriptors, with the vertex of each tree item.
@@ -179,8 +181,15 @@ impl<'a> Rows<'a> {
     fn best(&self, i: usize, cands: Vec<u32>, natural: Option<u32>, by_bound: bool) -> Vec<Scored> {
         let a = Window::out_of(&self.primitives[i], self.window);
         let pose_max = 1.0 - self.params.beta;
+        let from = &self.primitives[i];
+        // A jump back within the clip that replays less than the shortest loop.
+        let short_loop = |j: u32| {
+            let to = &self.primitives[j as usize];
+            to.clip == from.clip && to.start <= from.end && from.end - to.start < self.min_loop_frames
+        };
         let mut parts: Vec<(f64, u32, Part)> = first_occurrences(cands)
             .into_iter()
+            .filter(|&j| Some(j) == natural || !short_loop(j))
             .map(|j| {
                 let part = self.first_part(a, j as usize);
                 let bound = match part {

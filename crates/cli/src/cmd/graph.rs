@@ -57,6 +57,9 @@ pub struct GraphKnobs {
     /// Connectivity to a primitive that starts its clip (it has no precedent), before normalisation.
     #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_NO_PRECEDENT, allow_hyphen_values = true)]
     pub no_precedent: f64,
+    /// Shortest loop back within one clip, seconds (0 allows any, self-loops included).
+    #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_MIN_LOOP_S, allow_hyphen_values = true)]
+    pub min_loop: f64,
     /// Dead-end pruning: scc keeps the largest strongly connected component, none keeps all.
     #[arg(long, default_value = "scc", value_parser = ["scc", "none"])]
     pub prune: String,
@@ -76,6 +79,7 @@ pub fn config(a: &GraphKnobs) -> Result<Config> {
         search: if a.exact { Search::Exact } else { Search::Nearest { per_k: a.candidates } },
         prune: if a.prune == "none" { Prune::None } else { Prune::Scc },
         no_precedent: a.no_precedent,
+        min_loop_s: a.min_loop,
     })
 }
 
