@@ -46,6 +46,12 @@ use rayon::prelude::*;
 pub const MIN_STEP_M: f64 = 0.1;
 /// Most distance levels of the table.
 pub const MAX_LEVELS: usize = 1024;
+/// Fewest distance levels the edge budget may leave.
+pub const MIN_LEVELS: usize = 64;
+/// Budget of the table's build, edges × levels (about a second of work): on very large
+/// graphs the levels get coarser, which costs little on straight and evenly curved
+/// routes because λ·r carries the distance exactly.
+pub const EDGE_LEVELS: usize = 200_000_000;
 /// Most relaxation passes over one level before its in-level term is bounded by J's least
 /// possible value.
 const LEVEL_PASSES: usize = 12;
@@ -102,7 +108,9 @@ impl CostToGo {
     pub fn new(g: &PlanGraph, table: &HeadingTable, goal_m: f64, sigma_rad: f64) -> CostToGo {
         let n = g.len();
         let reach = goal_m.max(0.0);
-        let step_m = (reach / MAX_LEVELS as f64).max(MIN_STEP_M);
+        // As fine as MIN_STEP_M allows, within MAX_LEVELS and an edges × levels budget.
+        let budget = (EDGE_LEVELS / g.targets.len().max(1)).clamp(MIN_LEVELS, MAX_LEVELS);
+        let step_m = (reach / budget as f64).max(MIN_STEP_M);
         let levels = (reach / step_m).ceil() as usize;
         let width = levels + 1;
         let (behind, ahead) = reach_extent(g);
