@@ -64,7 +64,26 @@ fn fixture_graph_is_valid_sparse_and_deterministic() {
         if g.natural[i] != NO_VERTEX {
             assert!(t.contains(&g.natural[i]), "vertex {i} lost its natural successor");
         }
+        // No jump back within a clip replays less than --min-loop (1 s at 30 fps).
+        let from = g.vertices[i];
+        for &j in t.iter().filter(|&&j| j != g.natural[i]) {
+            let to = g.vertices[j as usize];
+            if to.clip == from.clip && to.start <= from.end {
+                assert!(from.end - to.start >= 30, "edge {i} -> {j} loops back {} frames", from.end - to.start);
+            }
+        }
     }
+    // --min-loop 0 allows them again (the fixture's periodic walks have such loops).
+    mps(d, &["graph", "lib.mpslib", "-o", "loops.mpsgraph", "--min-loop", "0", "-q"]);
+    let loops = load(&d.join("loops.mpsgraph"));
+    let short = (0..loops.vertices.len())
+        .flat_map(|i| loops.successors(i).0.iter().map(move |&j| (i, j as usize)).collect::<Vec<_>>())
+        .filter(|&(i, j)| {
+            let (a, b) = (loops.vertices[i], loops.vertices[j]);
+            loops.natural[i] != j as u32 && a.clip == b.clip && b.start <= a.end && a.end - b.start < 30
+        })
+        .count();
+    assert!(short > 0, "--min-loop 0 should keep some short loops");
     // Another parameter, another fingerprint; the library's is recorded.
     json_of(&mps(d, &["graph", "lib.mpslib", "-o", "c.mpsgraph", "--top-k", "10", "--json"]));
     let c = json_of(&mps(d, &["inspect", "c.mpsgraph", "--json"]));
