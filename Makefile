@@ -10,7 +10,7 @@ WALKGEN := target/release/walkgen
 OUT     ?= out
 FIXTURE_LIB := fixtures/walks
 
-.PHONY: all build test test-lapack check fmt clippy demo demo-real validate-gltf fixtures clean
+.PHONY: all build test test-lapack check fmt clippy demo demo-real validate-gltf fixtures clean bench bench-data
 # Keep the intermediate artifacts (plans) so a second `make` redoes nothing.
 .SECONDARY:
 
@@ -95,6 +95,29 @@ validate-gltf: build
 	cd scripts/gltf-validate && npm ci --no-audit --no-fund --silent
 	$(MPS) convert $(FIXTURE_LIB)/walk_normal.bvh -o $(OUT)/fixture.glb
 	node scripts/gltf-validate/validate.mjs $(OUT)/fixture.glb
+
+# Benchmarks (SPEC §6, docs/BENCHMARKS.md): criterion for the kernels, then mps-bench runs
+# the release mps on the real clips and on synthetic libraries of BENCH_SIZES primitives
+# (made once by bench-data with walkgen, cached under bench/cache, which git ignores) and
+# prints one report, kept under bench/. `make bench BENCH_SIZES="1000 10000 100000"` adds
+# the 100k library (about 10 min more); BENCH_PLAN_TIMEOUT caps each plan run (seconds);
+# BENCH_README=README.md also puts the report into the README's Benchmarks section.
+BENCH_SIZES        ?= 1000 10000
+BENCH_RUNS         ?= 3
+BENCH_PLAN_TIMEOUT ?= 20
+BENCH_README       ?=
+BENCH_DATA         := bench/cache
+BENCH_TARGET       := $(or $(CARGO_TARGET_DIR),target)
+
+$(BENCH_DATA)/synthetic-%/lib.mpslib: | build
+	scripts/make-synthetic-library.sh $* 1 $(BENCH_DATA)/synthetic-$*
+
+bench-data: $(foreach n,$(BENCH_SIZES),$(BENCH_DATA)/synthetic-$(n)/lib.mpslib)
+
+bench: build bench-data
+	$(CARGO) bench -p mps-bench --bench kernels
+	$(BENCH_TARGET)/release/mps-bench --data $(BENCH_DATA) --sizes "$(BENCH_SIZES)" --runs $(BENCH_RUNS) \
+		--plan-timeout $(BENCH_PLAN_TIMEOUT) --criterion $(BENCH_TARGET)/criterion $(if $(BENCH_README),--readme $(BENCH_README))
 
 clean:
 	rm -rf $(OUT)
