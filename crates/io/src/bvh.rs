@@ -531,7 +531,63 @@ fn depth_first(skeleton: &Skeleton) -> Vec<usize> {
 }
 
 /// Formats a number with at most 6 decimals, trailing zeros removed (`-0` as `0`).
+///
+/// Fast path (the BVH writer's hot loop, docs/BENCHMARKS.md): `x·10⁶` rounded to an
+/// integer and printed with integer arithmetic. It gives exactly what `{x:.6}` gives
+/// whenever the rounding cannot go the other way: |x·10⁶| < 2³³, where the product is
+/// within 2⁻¹⁹ of the exact decimal value, and a fraction at least 10⁻³ away from ½.
+/// Everything else takes `{x:.6}`.
 fn push_num(out: &mut String, x: f64) {
+    let m = x * 1e6;
+    let r = m.round();
+    if m.abs() < 8.0e9 && ((m - m.trunc()).abs() - 0.5).abs() > 1e-3 {
+        push_micros(out, r as i64);
+        return;
+    }
+    push_num_fmt(out, x)
+}
+
+/// Writes `micros`·10⁻⁶ with trailing zeros removed, `0` for zero.
+fn push_micros(out: &mut String, micros: i64) {
+    if micros < 0 {
+        out.push('-');
+    }
+    let u = micros.unsigned_abs();
+    let (int, mut frac) = (u / 1_000_000, u % 1_000_000);
+    push_u64(out, int);
+    if frac == 0 {
+        return;
+    }
+    let mut digits = 6;
+    while frac % 10 == 0 {
+        frac /= 10;
+        digits -= 1;
+    }
+    out.push('.');
+    let mut buf = [b'0'; 6];
+    for i in (0..digits).rev() {
+        buf[i] = b'0' + (frac % 10) as u8;
+        frac /= 10;
+    }
+    out.push_str(std::str::from_utf8(&buf[..digits]).unwrap_or("0"));
+}
+
+fn push_u64(out: &mut String, mut n: u64) {
+    let mut buf = [0u8; 20];
+    let mut i = buf.len();
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or("0"));
+}
+
+/// The general form of [`push_num`].
+fn push_num_fmt(out: &mut String, x: f64) {
     let start = out.len();
     let _ = write!(out, "{x:.6}");
     if out[start..].contains('.') {
@@ -549,7 +605,7 @@ fn push_num(out: &mut String, x: f64) {
 pub fn write_bvh_string(clip: &Clip) -> String {
     let sk = &clip.skeleton;
     let order = depth_first(sk);
-    let mut out = String::with_capacity(64 * sk.len() + clip.frames() * sk.channel_count() * 10);
+    let mut out = String::with_capacity(64 * sk.len() + clip.frames() * sk.channel_count() * 12);
     out.push_str("HIERARCHY\n");
     write_hierarchy(sk, &order, &mut out);
     out.push_str("MOTION\n");
@@ -647,4 +703,50 @@ fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut String) {
 fn close_brace(out: &mut String, depth: usize) {
     out.push_str(&"\t".repeat(depth));
     out.push_str("}\n");
+}
+
+#[cfg(test)]
+mod number_tests {
+    use super::{push_num, push_num_fmt};
+    use proptest::prelude::*;
+
+    fn both(x: f64) -> (String, String) {
+        let (mut fast, mut slow) = (String::new(), String::new());
+        push_num(&mut fast, x);
+        push_num_fmt(&mut slow, x);
+        (fast, slow)
+    }
+
+    #[test]
+    fn the_fast_path_writes_what_fmt_writes() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            1e-7,
+            -4e-7,
+            5e-7,
+            0.0000015,
+            123.456789,
+            -179.9999996,
+            8000.25,
+            1e12,
+            0.1,
+            90.0,
+        ] {
+            let (fast, slow) = both(x);
+            assert_eq!(fast, slow, "{x}");
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_fast_path_agrees_everywhere(x in -20_000.0f64..20_000.0, scale in 0i32..8) {
+            let x = x / 10f64.powi(scale);
+            let (fast, slow) = both(x);
+            prop_assert_eq!(fast, slow);
+        }
+    }
 }
