@@ -209,11 +209,12 @@ fn synthesis(
 ) -> Vec<stages::Synthesis> {
     let mut out = Vec::new();
     for search in SEARCHES {
-        let (mut motion, mut compute) = (0.0, 0.0);
+        let (mut motion, mut compute, mut cpu) = (0.0, 0.0, 0.0);
         for p in plans.iter().filter(|p| p.graph == paper.case && p.search == search && p.status == Status::Ok) {
             if let Some(a) = assembled.iter().find(|a| a.graph == p.graph && a.route == p.route && a.search == search) {
                 motion += a.duration_s;
                 compute += p.wall_s + a.wall_s;
+                cpu += p.cpu_s + a.cpu_s;
             }
         }
         if compute > 0.0 {
@@ -223,17 +224,20 @@ fn synthesis(
                 search: search.into(),
                 motion_s: motion,
                 compute_s: compute,
+                cpu_s: cpu,
                 times_real_time: motion / compute,
+                times_real_time_cpu: motion / cpu,
             });
         }
     }
     for search in SEARCHES {
-        let (mut motion, mut compute) = (0.0, 0.0);
+        let (mut motion, mut compute, mut cpu) = (0.0, 0.0, 0.0);
         for route in ROUTES {
             say(&format!("run from clips {} {search}", route.0));
             if let Some(r) = stages::run_from_clips(s, clips, paper.fps, route, search) {
                 motion += r.motion_s;
                 compute += r.compute_s;
+                cpu += r.cpu_s;
             }
         }
         if compute > 0.0 {
@@ -243,7 +247,9 @@ fn synthesis(
                 search: search.into(),
                 motion_s: motion,
                 compute_s: compute,
+                cpu_s: cpu,
                 times_real_time: motion / compute,
+                times_real_time_cpu: motion / cpu,
             });
         }
     }

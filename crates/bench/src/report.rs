@@ -154,7 +154,15 @@ fn plan_cell(p: Option<&Plan>, limit_s: f64) -> String {
     match p {
         None => "–".into(),
         Some(p) => match &p.status {
-            Status::Ok => format!("{} / {} states / {:.1}", secs(p.wall_s), thousands(p.expanded), p.cost),
+            Status::Ok => {
+                format!(
+                    "{} (search {}) / {} states / {:.1}",
+                    secs(p.wall_s),
+                    secs(p.search_s),
+                    thousands(p.expanded),
+                    p.cost
+                )
+            }
             Status::BudgetHit => format!("budget hit (> {limit_s:.0} s)"),
             Status::NoPlan(why) => format!("no plan ({})", why.trim_start_matches("error: ")),
             Status::Failed(why) => format!("failed: {why}"),
@@ -265,13 +273,15 @@ impl Report {
         for s in &self.synthesis {
             let _ = writeln!(
                 md,
-                "| synthesis speed | {}, {}, {}: {} of motion in {} | **{:.0}× real time** |",
+                "| synthesis speed | {}, {}, `{}`: {} of motion in {} wall, {} CPU | **{:.0}× real time** (by CPU time {:.0}×) |",
                 s.case,
                 s.route,
                 s.search,
                 secs(s.motion_s),
                 secs(s.compute_s),
-                s.times_real_time
+                secs(s.cpu_s),
+                s.times_real_time,
+                s.times_real_time_cpu
             );
         }
         md.push('\n');
@@ -279,7 +289,10 @@ impl Report {
 
     fn plan_table(&self, md: &mut String) {
         let searches = unique(self.plan.iter().map(|p| p.search.clone()));
-        md.push_str("Plan: process wall time / expanded states / plan cost, per graph and route.\n\n| graph | route |");
+        md.push_str(
+            "Plan: process wall time (the search alone, as `mps plan` reports it) / expanded states / plan cost, \
+             per graph and route; frames of the plans found.\n\n| graph | route |",
+        );
         for s in &searches {
             let _ = write!(md, " `{s}` |");
         }

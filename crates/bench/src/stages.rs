@@ -208,6 +208,8 @@ pub struct Plan {
     pub runs: usize,
     /// Process wall time (load the graph, search, write the plan).
     pub wall_s: f64,
+    /// User + system CPU seconds of the process.
+    pub cpu_s: f64,
     /// The search alone, as `mps plan` reports it.
     pub search_s: f64,
     pub expanded: u64,
@@ -244,6 +246,7 @@ pub fn plan(s: &Setup, g: &Graph, route: (&str, &str), search: &str) -> Plan {
         status,
         runs: n,
         wall_s: m.wall_s,
+        cpu_s: m.cpu_s,
         search_s: num(&j, "search_time_s"),
         expanded: num(&j, "expanded").max(0.0) as u64,
         cost: num(&j, "cost"),
@@ -262,6 +265,7 @@ pub struct Assemble {
     pub duration_s: f64,
     pub runs: usize,
     pub wall_s: f64,
+    pub cpu_s: f64,
     pub ms_per_1k_frames: f64,
 }
 
@@ -280,6 +284,7 @@ pub fn assemble(s: &Setup, g: &Graph, p: &Plan) -> Assemble {
         duration_s: num(&j, "duration_s"),
         runs: s.runs,
         wall_s: m.wall_s,
+        cpu_s: m.cpu_s,
         ms_per_1k_frames: m.wall_s * 1e3 / (frames as f64 / 1e3),
     }
 }
@@ -291,8 +296,14 @@ pub struct Synthesis {
     pub route: String,
     pub search: String,
     pub motion_s: f64,
+    /// Wall-clock seconds.
     pub compute_s: f64,
+    /// User + system CPU seconds (less sensitive to other work on a shared machine).
+    pub cpu_s: f64,
+    /// `motion_s / compute_s`.
     pub times_real_time: f64,
+    /// `motion_s / cpu_s`.
+    pub times_real_time_cpu: f64,
 }
 
 /// `mps run` from the clips with no cache: every stage, in one process.
@@ -313,6 +324,8 @@ pub fn run_from_clips(s: &Setup, clips: &[String], fps: f64, route: (&str, &str)
         search: search.into(),
         motion_s,
         compute_s: m.wall_s,
+        cpu_s: m.cpu_s,
         times_real_time: motion_s / m.wall_s,
+        times_real_time_cpu: motion_s / m.cpu_s,
     })
 }
