@@ -199,12 +199,13 @@ impl Report {
         md.push_str("| stage | case | figure |\n| --- | --- | --- |\n");
         let _ = writeln!(
             md,
-            "| BVH parse (in process, from memory) | all of `mocap/`: {} files, {:.1} MB, {} frames | **{:.0} MB/s, {} frames/s** |",
+            "| BVH parse (in process, from memory, one core) | all of `mocap/`: {} files, {:.1} MB, {} frames | **{:.0} MB/s, {} frames/s** (by CPU time {:.0} MB/s) |",
             p.files,
             p.bytes as f64 / 1e6,
             thousands(p.frames as u64),
             p.mb_per_s,
-            thousands(p.frames_per_s as u64)
+            thousands(p.frames_per_s as u64),
+            p.mb_per_cpu_s
         );
         for e in &self.extract {
             let _ = writeln!(

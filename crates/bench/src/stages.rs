@@ -76,6 +76,20 @@ pub struct Parse {
     pub median_s: f64,
     pub mb_per_s: f64,
     pub frames_per_s: f64,
+    /// The median round's CPU time (this thread's), and the throughput by it: on a
+    /// machine shared with other work it shows what the parser does when it has a core.
+    pub median_cpu_s: f64,
+    pub mb_per_cpu_s: f64,
+}
+
+/// This thread's user + system CPU seconds so far (Linux `RUSAGE_THREAD`).
+fn thread_cpu_s() -> f64 {
+    // SAFETY: rusage is plain old data; getrusage fills it.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: a valid pointer to a local.
+    unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut u) };
+    let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    secs(u.ru_utime) + secs(u.ru_stime)
 }
 
 /// Parses every BVH file under `dir` `rounds` times; the median round counts.
@@ -91,15 +105,15 @@ pub fn parse(dir: &Path, rounds: usize) -> Parse {
     let mut frames = 0;
     let mut times = Vec::with_capacity(rounds);
     for _ in 0..rounds.max(1) {
-        let t = Instant::now();
+        let (t, cpu) = (Instant::now(), thread_cpu_s());
         frames = 0;
         for (p, b) in &files {
             frames += mps_io::bvh::parse_bvh(p, b).unwrap_or_else(|e| panic!("{e}")).frames();
         }
-        times.push(t.elapsed().as_secs_f64());
+        times.push((t.elapsed().as_secs_f64(), thread_cpu_s() - cpu));
     }
-    times.sort_by(f64::total_cmp);
-    let median_s = times[times.len() / 2];
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (median_s, median_cpu_s) = times[times.len() / 2];
     Parse {
         files: files.len(),
         bytes,
@@ -108,6 +122,8 @@ pub fn parse(dir: &Path, rounds: usize) -> Parse {
         median_s,
         mb_per_s: bytes as f64 / 1e6 / median_s,
         frames_per_s: frames as f64 / median_s,
+        median_cpu_s,
+        mb_per_cpu_s: bytes as f64 / 1e6 / median_cpu_s,
     }
 }
 
