@@ -37,3 +37,34 @@ pub fn files_in(dir: &Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// The files directly in `dir` whose extension is one of `exts`, sorted by path.
+pub fn fixtures_with_ext(dir: &Path, exts: &[&str]) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().and_then(|e| e.to_str()).is_some_and(|e| exts.contains(&e)))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Runs `mps args` in a fresh folder and asserts a clean refusal (exit 2, one `error:`
+/// line holding `needle`, no panic) that leaves the folder empty.
+pub fn assert_refused_leaving_nothing(args: &[&str], needle: &str) -> String {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = mps(tmp.path(), args);
+    assert_bad_input(&o, needle);
+    assert!(files_in(tmp.path()).is_empty(), "{args:?} left {:?}", files_in(tmp.path()));
+    stderr(&o)
+}
+
+/// True if `err` holds `name:<line>:`, a file name followed by a line number.
+pub fn names_a_line(err: &str, name: &str) -> bool {
+    err.match_indices(&format!("{name}:")).any(|(i, m)| {
+        let rest = &err[i + m.len()..];
+        let digits = rest.chars().take_while(char::is_ascii_digit).count();
+        digits > 0 && rest[digits..].starts_with(':')
+    })
+}

@@ -45,6 +45,7 @@ pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<(Clip, GltfMeta), Strin
     let gltf = ::gltf::Gltf::from_slice(bytes).map_err(|e| describe(e, bytes.starts_with(b"glTF")))?;
     let blob = gltf.blob;
     let root = gltf.document.into_json();
+    check_version(&root.asset)?;
     let animation = root
         .animations
         .first()
@@ -60,6 +61,18 @@ pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<(Clip, GltfMeta), Strin
     let name = path.file_stem().map_or("clip".into(), |s| s.to_string_lossy().into_owned());
     let clip = sample_clip(name, skeleton, &root, &rig, &motion, &base)?;
     Ok((clip, meta(&root, animation)))
+}
+
+/// Refuses a document whose `asset.version` (or `minVersion`) is not glTF 2.x: a 1.0
+/// document has another layout that the 2.0 parser would misread.
+fn check_version(asset: &json::Asset) -> Result<(), String> {
+    let major = |v: &str| v.split('.').next().map(str::trim).map(str::to_owned);
+    for v in std::iter::once(asset.version.as_str()).chain(asset.min_version.as_deref()) {
+        if major(v).as_deref() != Some("2") {
+            return Err(format!("is glTF version {v:?}: only glTF 2.0 is read"));
+        }
+    }
+    Ok(())
 }
 
 /// A `gltf` crate error in words; of a long list of validation errors, the first three.

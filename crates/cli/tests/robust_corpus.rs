@@ -1,0 +1,143 @@
+//! The malformed-input corpus of `fixtures/bad/` beyond the BVH files that `bad_input.rs`
+//! converts: every file, of every kind, is refused by the real binary with exit 2 and one
+//! `error:` line that names it (and, for BVH text, the line), never a panic, and no
+//! output left behind. The counts by kind are kept in `docs/ROBUSTNESS.md`.
+
+mod common;
+use common::*;
+use std::path::{Path, PathBuf};
+
+fn bad_dir() -> PathBuf {
+    repo().join("fixtures/bad")
+}
+
+fn name_of(p: &Path) -> String {
+    p.file_name().unwrap().to_string_lossy().into_owned()
+}
+
+#[test]
+fn every_bad_bvh_names_its_line_and_extract_writes_no_library() {
+    let files = fixtures_with_ext(&bad_dir(), &["bvh"]);
+    assert!(files.len() >= 50, "only {} BVH fixtures", files.len());
+    for f in &files {
+        let name = name_of(f);
+        let err = assert_refused_leaving_nothing(&["extract", f.to_str().unwrap(), "-o", "lib.mpslib"], &name);
+        if !f.is_dir() {
+            assert!(names_a_line(&err, &name), "{name}: no line number in {err}");
+        }
+    }
+}
+
+#[test]
+fn every_bad_gltf_and_glb_is_refused_by_convert_eval_and_extract() {
+    let files = fixtures_with_ext(&bad_dir(), &["gltf", "glb"]);
+    assert!(files.len() >= 30, "only {} glTF/GLB fixtures", files.len());
+    for f in &files {
+        let (name, path) = (name_of(f), f.to_str().unwrap());
+        for out in ["out.bvh", "out.glb"] {
+            assert_refused_leaving_nothing(&["convert", path, "-o", out], &name);
+        }
+        assert_refused_leaving_nothing(&["eval", path], &name);
+        assert_refused_leaving_nothing(&["extract", path, "-o", "lib.mpslib"], &name);
+    }
+}
+
+#[test]
+fn a_bad_file_in_an_input_folder_fails_the_whole_extract() {
+    let tmp = tempfile::tempdir().unwrap();
+    let clips = tmp.path().join("clips");
+    std::fs::create_dir(&clips).unwrap();
+    std::fs::copy(repo().join("fixtures/walks/walk_normal.bvh"), clips.join("a.bvh")).unwrap();
+    std::fs::copy(bad_dir().join("glb_truncated.glb"), clips.join("b.glb")).unwrap();
+    let o = mps(tmp.path(), &["extract", "clips", "-o", "lib.mpslib"]);
+    assert_bad_input(&o, "b.glb: truncated or corrupt GLB");
+    assert!(!tmp.path().join("lib.mpslib").exists());
+    // A directory named like a glTF file.
+    std::fs::create_dir(tmp.path().join("dir.glb")).unwrap();
+    assert_bad_input(&mps(tmp.path(), &["convert", "dir.glb", "-o", "x.bvh"]), "dir.glb: is a directory");
+}
+
+/// A skeleton of `n` joints, nested (`deep`) or all children of the root.
+fn many_joints_bvh(n: usize, deep: bool) -> String {
+    let mut s = String::from("HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n");
+    for i in 1..n {
+        s.push_str(&format!("JOINT j{i}\n{{\nOFFSET 0 1 0\n"));
+        if !deep {
+            s.push_str("}\n");
+        }
+    }
+    let closing = if deep { n } else { 1 };
+    s.push_str(&"}\n".repeat(closing));
+    s.push_str("MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0\n");
+    s
+}
+
+#[test]
+fn skeletons_beyond_the_joint_limit_are_refused_without_recursion() {
+    let tmp = tempfile::tempdir().unwrap();
+    let too_many = mps_io::bvh::MAX_JOINTS + 1;
+    for (name, deep) in [("deep.bvh", true), ("wide.bvh", false)] {
+        std::fs::write(tmp.path().join(name), many_joints_bvh(too_many, deep)).unwrap();
+        let o = mps(tmp.path(), &["convert", name, "-o", "x.glb"]);
+        assert_bad_input(&o, &format!("more than {} joints", mps_io::bvh::MAX_JOINTS));
+        assert!(names_a_line(&stderr(&o), name), "{}", stderr(&o));
+        assert!(!tmp.path().join("x.glb").exists());
+    }
+    // A deep chain just under the limit is valid and converts (no recursion anywhere).
+    std::fs::write(tmp.path().join("chain.bvh"), many_joints_bvh(3000, true)).unwrap();
+    let o = mps(tmp.path(), &["convert", "chain.bvh", "-o", "chain.glb"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = mps(tmp.path(), &["convert", "chain.glb", "-o", "chain2.bvh"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// A one-clip graph to plan on.
+fn small_graph(dir: &Path) {
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    assert_eq!(mps(dir, &["extract", walk.to_str().unwrap(), "-o", "l.mpslib", "-q"]).status.code(), Some(0));
+    assert_eq!(mps(dir, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]).status.code(), Some(0));
+}
+
+/// Degenerate, non-finite and malformed route specs.
+const BAD_ROUTE_SPECS: [(&str, &str); 16] = [
+    ("", "empty route"),
+    ("line:length=0", "length > 0"),
+    ("line:length=-3", "length > 0"),
+    ("line:length=nan", "finite length"),
+    ("line:length=inf", "finite length"),
+    ("line:length=1e400", "finite length"),
+    ("line:length=1e7", "at most"),
+    ("circle:radius=-1", "radius > 0"),
+    ("circle:radius=nan", "finite radius"),
+    ("circle:radius=3,turns=0", "turns > 0"),
+    ("circle:radius=3,direction=up", "ccw or cw"),
+    ("polyline:0,0", "two distinct points"),
+    ("polyline:0,0;0,0", "two distinct points"),
+    ("polyline:0,0;nan,1", "finite numbers"),
+    ("sine:amplitude=1,wavelength=0,length=10", "wavelength > 0"),
+    ("bogus:x=1", "unknown route shape"),
+];
+
+#[test]
+fn degenerate_and_non_finite_routes_are_refused_and_write_no_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    small_graph(d);
+    let before = files_in(d);
+    for (spec, needle) in BAD_ROUTE_SPECS {
+        let o = mps(d, &["plan", "g.mpsgraph", "--route", spec, "-o", "p.mpsplan"]);
+        assert_bad_input(&o, needle);
+        assert!(stderr(&o).starts_with("error: --route: "), "{spec}: {}", stderr(&o));
+    }
+    let routes = fixtures_with_ext(&bad_dir().join("routes"), &["json"]);
+    assert!(routes.len() >= 10, "only {} route files", routes.len());
+    for r in &routes {
+        let o = mps(d, &["plan", "g.mpsgraph", "--route", r.to_str().unwrap(), "-o", "p.mpsplan"]);
+        assert_bad_input(&o, &name_of(r));
+    }
+    // `mps run` refuses a bad route before it does any work.
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    let o = mps(d, &["run", walk.to_str().unwrap(), "--route", "line:length=nan", "-o", "m.bvh", "--cache", "c"]);
+    assert_bad_input(&o, "finite length");
+    assert_eq!(files_in(d), before);
+}
