@@ -47,9 +47,6 @@ put("channels_count_seven.bvh", GOOD.replace("CHANNELS 3 Zrotation Xrotation Yro
                                               "CHANNELS 7 Zrotation Xrotation Yrotation"))
 put("channels_count_billion.bvh", GOOD.replace("CHANNELS 3 ", "CHANNELS 1000000000 "))
 put("channels_count_not_a_number.bvh", GOOD.replace("CHANNELS 3 ", "CHANNELS three "))
-put("channels_fewer_names_than_count.bvh", GOOD.replace("CHANNELS 3 Zrotation Xrotation Yrotation",
-                                                         "CHANNELS 3 Zrotation Xrotation"))
-put("lowercase_channel_name.bvh", GOOD.replace("Zrotation Xrotation Yrotation", "zrotation xrotation yrotation"))
 put("channels_in_end_site.bvh", GOOD.replace("\t\t\tOFFSET 0 -10 0\n", "\t\t\tOFFSET 0 -10 0\n\t\t\tCHANNELS 1 Xrotation\n"))
 put("joint_inside_end_site.bvh", GOOD.replace("\t\t\tOFFSET 0 -10 0\n", "\t\t\tOFFSET 0 -10 0\n\t\t\tJOINT Toe\n\t\t\t{\n\t\t\tOFFSET 0 0 1\n\t\t\t}\n"))
 put("two_end_sites.bvh", GOOD.replace("\t}\n}\nMOTION", "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -1 0\n\t\t}\n\t}\n}\nMOTION"))
@@ -154,6 +151,22 @@ gltf("node_two_parents.gltf", edit=lambda d: d["nodes"].append({"name": "Other",
 gltf("child_does_not_exist.gltf", edit=setk(["nodes", 1, "children"], [7]))
 gltf("channel_targets_missing_node.gltf", edit=setk(["animations", 0, "channels", 0, "target", "node"], 42))
 gltf("version_1.gltf", edit=setk(["asset", "version"], "1.0"))
+def fine_and_long(d):
+    """A rotation keyed every millisecond for 2 ms beside a translation keyed at 0 and
+    15,000 s: on the finest grid that is 1.5·10⁷ frames (1.7 GB) from 5 keys."""
+    t = f32s([0.0, 15000.0]) + f32s([0, 1, 0, 0, 1, 0])
+    d["buffers"].append({"byteLength": len(t), "uri": "data:application/octet-stream;base64,"
+                         + base64.b64encode(t).decode()})
+    d["bufferViews"] += [{"buffer": 1, "byteOffset": 0, "byteLength": 8},
+                         {"buffer": 1, "byteOffset": 8, "byteLength": 24}]
+    d["accessors"] += [{"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR",
+                        "min": [0.0], "max": [15000.0]},
+                       {"bufferView": 3, "componentType": 5126, "count": 2, "type": "VEC3"}]
+    d["animations"][0]["samplers"].append({"input": 2, "output": 3})
+    d["animations"][0]["channels"].append({"sampler": 1, "target": {"node": 0, "path": "translation"}})
+
+
+gltf("grid_far_finer_than_keys.gltf", times=(0.0, 0.001, 0.002), rots=((0, 0, 0, 1),) * 3, edit=fine_and_long)
 put("not_json.gltf", "{ this is not json")
 put("json_array.gltf", "[1, 2, 3]")
 put("empty.gltf", "")

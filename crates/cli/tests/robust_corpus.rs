@@ -83,6 +83,18 @@ fn skeletons_beyond_the_joint_limit_are_refused_without_recursion() {
         assert!(names_a_line(&stderr(&o), name), "{}", stderr(&o));
         assert!(!tmp.path().join("x.glb").exists());
     }
+    // 9,999 joints without channels over 100,000 one-number frames: 490 kB of text that
+    // would be 56 GB of clip (regression: this aborted on a failed allocation).
+    let mut bomb = String::from("HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n");
+    for i in 0..9_999 {
+        bomb.push_str(&format!("JOINT j{i}\n{{\nOFFSET 0 1 0\n}}\n"));
+    }
+    bomb.push_str("}\nMOTION\nFrames: 100000\nFrame Time: 0.1\n");
+    bomb.push_str(&"0\n".repeat(100_000));
+    std::fs::write(tmp.path().join("bomb.bvh"), bomb).unwrap();
+    let o = mps(tmp.path(), &["convert", "bomb.bvh", "-o", "x.glb"]);
+    assert_bad_input(&o, "100000 frames of 10000 joints (1 with channels) are more than a");
+    assert!(!tmp.path().join("x.glb").exists());
     // A deep chain just under the limit is valid and converts (no recursion anywhere).
     std::fs::write(tmp.path().join("chain.bvh"), many_joints_bvh(3000, true)).unwrap();
     let o = mps(tmp.path(), &["convert", "chain.bvh", "-o", "chain.glb"]);

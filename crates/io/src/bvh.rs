@@ -45,7 +45,30 @@ pub fn parse_bvh(path: &Path, text: &[u8]) -> Result<Clip, Error> {
     let header = parse_hierarchy(&mut cur)?;
     let motion = parse_motion_header(&mut cur)?;
     let values = parse_frames(&mut cur, header.channel_count, motion.frames)?;
+    check_clip_size(&cur, &header, values.len(), text.len())?;
     build_clip(path, header, motion.frame_time_s, &values)
+}
+
+/// Joint-frames a file may describe beyond one per byte of its text (see
+/// [`check_clip_size`]).
+const FREE_JOINT_FRAMES: usize = 1 << 20;
+
+/// The clip stores a translation and a rotation (56 bytes) for every joint in every
+/// frame, channels or not, so a short file listing thousands of channel-less joints over
+/// many one-number frames would ask for gigabytes. A real frame spends several bytes of
+/// text per joint; refuse a file that would describe more joint-frames than it has bytes
+/// (beyond [`FREE_JOINT_FRAMES`]), before anything is allocated for them.
+fn check_clip_size(cur: &Cursor, h: &Hierarchy, values: usize, text_len: usize) -> Result<(), Error> {
+    let frames = values.checked_div(h.channel_count).unwrap_or(0);
+    let joint_frames = frames.saturating_mul(h.joints.len());
+    if joint_frames > text_len.saturating_add(FREE_JOINT_FRAMES) {
+        return Err(cur.err(format!(
+            "{frames} frames of {} joints ({} with channels) are more than a {text_len}-byte file can describe",
+            h.joints.len(),
+            h.joints.iter().filter(|j| !j.channels.is_empty()).count()
+        )));
+    }
+    Ok(())
 }
 
 /// The raw hierarchy: joints in file order and the line each was declared on.

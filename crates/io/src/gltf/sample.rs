@@ -143,9 +143,19 @@ impl Grid {
     }
 }
 
+/// Frames a grid may have beyond [`KEYS_PER_FRAME_LIMIT`] per keyframe.
+const FREE_FRAMES: usize = 1024;
+/// Most grid frames per keyframe in the file: samplers with shared regular keys give one
+/// frame per key of the finest sampler; a grid far finer than the keys (a short sampler
+/// with a tiny step beside one spanning hours) would allocate far more than the file holds.
+const KEYS_PER_FRAME_LIMIT: usize = 4;
+
 /// The grid for `tracks` (see the module docs), refusing one of more than `max_frames`
-/// frames before anything is allocated for it.
+/// frames, or of more than [`KEYS_PER_FRAME_LIMIT`] frames per keyframe (beyond
+/// [`FREE_FRAMES`]), before anything is allocated for it.
 pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String> {
+    let keys: usize = tracks.iter().map(|t| t.times.len()).sum();
+    let max_frames = max_frames.min(keys.saturating_mul(KEYS_PER_FRAME_LIMIT).saturating_add(FREE_FRAMES));
     let first = tracks.iter().map(|t| t.times[0]).fold(f64::INFINITY, f64::min);
     let last = tracks.iter().filter_map(|t| t.times.last().copied()).fold(f64::NEG_INFINITY, f64::max);
     if !first.is_finite() {
@@ -158,7 +168,7 @@ pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String>
     let intervals = ((last - first) / finest).round().max(1.0);
     if intervals >= max_frames as f64 {
         return Err(format!(
-            "the animation would take {intervals} frames ({:.3} s at a step of {finest} s): too many",
+            "the animation would take {intervals} frames ({:.3} s at a step of {finest} s) from {keys} keyframes: too many",
             last - first
         ));
     }
