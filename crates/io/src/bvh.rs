@@ -21,6 +21,7 @@
 //! Rotation channels `Za Xb Yc` mean `R = Rz(a)·Rx(b)·Ry(c)` in degrees (see
 //! [`mps_model::rotation`]). The writer emits each joint's own channel layout and Euler
 //! order, so reading, writing and reading again gives the same world positions.
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use crate::Error;
 use mps_model::rotation::{euler_to_quat, quat_to_euler};
@@ -51,7 +52,7 @@ pub fn parse_bvh(path: &Path, text: &[u8]) -> Result<Clip, Error> {
 
 /// Joint-frames a file may describe beyond one per byte of its text (see
 /// [`check_clip_size`]).
-const FREE_JOINT_FRAMES: usize = 1 << 20;
+const FREE_JOINT_FRAMES: usize = 1 << 16;
 
 /// The clip stores a translation and a rotation (56 bytes) for every joint in every
 /// frame, channels or not, so a short file listing thousands of channel-less joints over
@@ -117,7 +118,7 @@ impl<'a> Cursor<'a> {
             }
             self.pos += 1;
         }
-        (self.pos > start).then(|| &self.bytes[start..self.pos])
+        self.bytes.get(start..self.pos).filter(|t| !t.is_empty())
     }
 
     /// The next token, which must exist (`what` says what was expected).
@@ -134,7 +135,7 @@ impl<'a> Cursor<'a> {
             }
             self.pos += 1;
         }
-        self.bytes[start..self.pos].trim_ascii()
+        self.bytes.get(start..self.pos).unwrap_or_default().trim_ascii()
     }
 
     fn number(&mut self, what: &str) -> Result<f64, Error> {
@@ -218,10 +219,14 @@ fn parse_hierarchy(cur: &mut Cursor) -> Result<Hierarchy, Error> {
                 }
                 expect_open(cur)?;
                 let offset = parse_offset(cur)?;
-                if joints[j].end_site.is_some() {
-                    return Err(cur.err(format!("joint {:?} has two End Sites", joints[j].name)));
+                // `j` was pushed as the index of a joint that exists.
+                let Some(joint) = joints.get_mut(j) else {
+                    return Err(cur.err("End Site outside of a joint"));
+                };
+                if joint.end_site.is_some() {
+                    return Err(cur.err(format!("joint {:?} has two End Sites", joint.name)));
                 }
-                joints[j].end_site = Some(offset);
+                joint.end_site = Some(offset);
                 stack.push(Open::EndSite);
             }
             b"}" => {
@@ -341,7 +346,7 @@ fn parse_frames(cur: &mut Cursor, channels: usize, frames: u64) -> Result<Vec<f6
             return Err(cur.err("unexpected text after the frame time"));
         }
     }
-    let remaining = cur.bytes.len() - cur.pos;
+    let remaining = cur.bytes.len().saturating_sub(cur.pos);
     // Every number takes at least two bytes (a digit and a separator).
     let cap = (frames as usize).saturating_mul(channels).min(remaining / 2 + 1);
     let mut values = Vec::with_capacity(cap);
@@ -352,17 +357,17 @@ fn parse_frames(cur: &mut Cursor, channels: usize, frames: u64) -> Result<Vec<f6
         // One line: numbers separated by spaces or tabs.
         let line_start_len = values.len();
         loop {
-            while pos < bytes.len() && matches!(bytes[pos], b' ' | b'\t' | b'\r') {
+            while matches!(bytes.get(pos), Some(b' ' | b'\t' | b'\r')) {
                 pos += 1;
             }
-            if pos >= bytes.len() || bytes[pos] == b'\n' {
+            if matches!(bytes.get(pos), None | Some(b'\n')) {
                 break;
             }
             let start = pos;
-            while pos < bytes.len() && !matches!(bytes[pos], b' ' | b'\t' | b'\r' | b'\n') {
+            while !matches!(bytes.get(pos), None | Some(b' ' | b'\t' | b'\r' | b'\n')) {
                 pos += 1;
             }
-            let tok = &bytes[start..pos];
+            let tok = bytes.get(start..pos).unwrap_or_default();
             match parse_f64(tok) {
                 Some(x) if x.is_finite() => values.push(x),
                 Some(_) => {
@@ -498,7 +503,8 @@ fn fast_f64(tok: &[u8]) -> Option<f64> {
         return None;
     }
     let m = mantissa as f64;
-    let v = if exp >= 0 { m * POW10[exp as usize] } else { m / POW10[(-exp) as usize] };
+    let p = *POW10.get(exp.unsigned_abs() as usize)?;
+    let v = if exp >= 0 { m * p } else { m / p };
     Some(if neg { -v } else { v })
 }
 
@@ -511,25 +517,26 @@ fn build_clip(path: &Path, h: Hierarchy, frame_time_s: f64, values: &[f64]) -> R
     let mut rotations = Vec::with_capacity(frames * nj);
     // The Euler order of each joint, computed once.
     let orders: Vec<_> = skeleton.joints().iter().map(|j| j.rotation_order()).collect();
-    for f in 0..frames {
-        let mut k = f * h.channel_count;
-        for (j, joint) in skeleton.joints().iter().enumerate() {
+    // Each frame's numbers are the joints' channels in order (their counts sum to
+    // `channel_count`); a joint has at most three rotation channels (no axis twice).
+    for frame in values.chunks_exact(h.channel_count.max(1)).take(frames) {
+        let mut numbers = frame.iter().copied();
+        for (joint, order) in skeleton.joints().iter().zip(&orders) {
             let mut t = joint.offset;
             let mut angles = [0.0f64; 3];
-            let mut n_rot = 0;
-            for ch in &joint.channels {
-                let v = values[k];
-                k += 1;
+            let mut rotation_slots = angles.iter_mut();
+            for (ch, v) in joint.channels.iter().zip(numbers.by_ref()) {
                 match ch {
                     Channel::Position(a) => t[a.index()] = v,
                     Channel::Rotation(_) => {
-                        angles[n_rot] = v.to_radians();
-                        n_rot += 1;
+                        if let Some(slot) = rotation_slots.next() {
+                            *slot = v.to_radians();
+                        }
                     }
                 }
             }
             translations.push(t);
-            rotations.push(euler_to_quat(orders[j], angles));
+            rotations.push(euler_to_quat(*order, angles));
         }
     }
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
@@ -537,6 +544,8 @@ fn build_clip(path: &Path, h: Hierarchy, frame_time_s: f64, values: &[f64]) -> R
 }
 
 /// The joints in depth-first order (the order BVH lists them and their channels in).
+// Writer side: the indices are a validated skeleton's own (parents exist and come first).
+#[allow(clippy::indexing_slicing)]
 fn depth_first(skeleton: &Skeleton) -> Vec<usize> {
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); skeleton.len()];
     for (i, j) in skeleton.joints().iter().enumerate() {
@@ -569,6 +578,8 @@ fn push_num(out: &mut String, x: f64) {
 
 /// The BVH text of a clip, in the clip's units, with its skeleton's channel layout and
 /// Euler orders.
+// Writer side: joint indices of a validated clip; at most three rotation channels a joint.
+#[allow(clippy::indexing_slicing)]
 pub fn write_bvh_string(clip: &Clip) -> String {
     let sk = &clip.skeleton;
     let order = depth_first(sk);
@@ -613,6 +624,8 @@ fn push_num_precise(out: &mut String, x: f64) {
     let _ = write!(out, "{x}");
 }
 
+// Writer side: joint indices of a validated skeleton.
+#[allow(clippy::indexing_slicing)]
 fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut String) {
     // Depth of each joint, for indentation and for closing braces.
     let depth = |mut i: usize| {

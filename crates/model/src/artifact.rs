@@ -19,6 +19,7 @@
 //! checksum, the kind, the version, the length, the payload checksum; only then does it
 //! decode. Writes go to a temporary file in the target's folder, are flushed to disk and
 //! renamed over the target, so a crash never leaves a partial artifact under its name.
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use crate::fingerprint::Fingerprint;
 use std::fmt;
@@ -226,10 +227,8 @@ pub enum ArtifactError {
 }
 
 fn header_checksum(bytes: &[u8]) -> [u8; 8] {
-    let h = blake3::hash(bytes);
-    let mut out = [0u8; 8];
-    out.copy_from_slice(&h.as_bytes()[..8]);
-    out
+    let [a, b, c, d, e, f, g, h, ..] = *blake3::hash(bytes).as_bytes();
+    [a, b, c, d, e, f, g, h]
 }
 
 /// Lays out the full artifact bytes (header and payload).
@@ -239,57 +238,67 @@ pub fn encode_artifact(kind: ArtifactKind, version: u32, fingerprint: &Fingerpri
     out.extend_from_slice(&kind.tag());
     out.extend_from_slice(&version.to_le_bytes());
     let mut producer = [0u8; 32];
-    let p = PRODUCER.as_bytes();
-    let n = p.len().min(32);
-    producer[..n].copy_from_slice(&p[..n]);
+    for (d, s) in producer.iter_mut().zip(PRODUCER.as_bytes()) {
+        *d = *s;
+    }
     out.extend_from_slice(&producer);
     out.extend_from_slice(&fingerprint.0);
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(blake3::hash(payload).as_bytes());
-    let sum = header_checksum(&out[..120]);
+    // `out` now holds exactly the 120 checksummed header bytes.
+    let sum = header_checksum(&out);
     out.extend_from_slice(&sum);
     out.extend_from_slice(payload);
     out
+}
+
+/// The header's fields in order, each taken off the front of the remaining bytes.
+struct Fields<'a>(&'a [u8]);
+
+impl Fields<'_> {
+    fn take<const N: usize>(&mut self) -> Option<[u8; N]> {
+        let (field, rest) = self.0.split_first_chunk::<N>()?;
+        self.0 = rest;
+        Some(*field)
+    }
 }
 
 /// Decodes and checks the header at the start of `bytes` (magic, header checksum, kind),
 /// whatever the kind and version.
 pub fn decode_header(path: &Path, bytes: &[u8]) -> Result<Header, ArtifactError> {
     let path_buf = || path.to_path_buf();
-    let magic_len = bytes.len().min(MAGIC.len());
-    if bytes[..magic_len] != MAGIC[..magic_len] || bytes.is_empty() {
+    // A file shorter than the magic must at least start like it.
+    if bytes.is_empty() || bytes.iter().zip(MAGIC).any(|(a, b)| *a != b) {
         return Err(ArtifactError::NotAnArtifact { path: path_buf() });
     }
-    if bytes.len() < HEADER_LEN {
+    let Some(h) = bytes.first_chunk::<HEADER_LEN>() else {
         return Err(ArtifactError::TruncatedHeader { path: path_buf(), len: bytes.len() });
+    };
+    let damaged = || ArtifactError::HeaderDamaged { path: path_buf() };
+    let (checked, sum) = h.split_last_chunk::<8>().ok_or_else(damaged)?;
+    if header_checksum(checked) != *sum {
+        return Err(damaged());
     }
-    let h = &bytes[..HEADER_LEN];
-    if header_checksum(&h[..120]) != h[120..128] {
-        return Err(ArtifactError::HeaderDamaged { path: path_buf() });
-    }
-    let arr = |r: std::ops::Range<usize>| -> Vec<u8> { h[r].to_vec() };
-    let mut tag = [0u8; 4];
-    tag.copy_from_slice(&h[8..12]);
+    let mut f = Fields(checked);
+    let _magic = f.take::<8>().ok_or_else(damaged)?;
+    let tag = f.take::<4>().ok_or_else(damaged)?;
+    let version = f.take::<4>().ok_or_else(damaged)?;
+    let producer = f.take::<32>().ok_or_else(damaged)?;
+    let fingerprint = f.take::<32>().ok_or_else(damaged)?;
+    let payload_len = f.take::<8>().ok_or_else(damaged)?;
+    let payload_checksum = f.take::<32>().ok_or_else(damaged)?;
     let kind = ArtifactKind::from_tag(tag).ok_or_else(|| ArtifactError::UnknownKind {
         path: path_buf(),
         tag: String::from_utf8_lossy(&tag).into_owned(),
     })?;
-    let u32_at = |o: usize| u32::from_le_bytes([h[o], h[o + 1], h[o + 2], h[o + 3]]);
-    let mut len8 = [0u8; 8];
-    len8.copy_from_slice(&h[80..88]);
-    let producer_bytes = arr(16..48);
-    let end = producer_bytes.iter().position(|&b| b == 0).unwrap_or(32);
-    let mut fp = [0u8; 32];
-    fp.copy_from_slice(&h[48..80]);
-    let mut sum = [0u8; 32];
-    sum.copy_from_slice(&h[88..120]);
+    let producer: Vec<u8> = producer.into_iter().take_while(|&b| b != 0).collect();
     Ok(Header {
         kind,
-        format_version: u32_at(12),
-        producer: String::from_utf8_lossy(&producer_bytes[..end]).into_owned(),
-        fingerprint: Fingerprint(fp),
-        payload_len: u64::from_le_bytes(len8),
-        payload_checksum: sum,
+        format_version: u32::from_le_bytes(version),
+        producer: String::from_utf8_lossy(&producer).into_owned(),
+        fingerprint: Fingerprint(fingerprint),
+        payload_len: u64::from_le_bytes(payload_len),
+        payload_checksum,
     })
 }
 
@@ -309,14 +318,14 @@ pub fn check_artifact<'a>(
     if header.format_version != version {
         return Err(ArtifactError::Version { path: path_buf(), kind, found: header.format_version, expected: version });
     }
-    let found = (bytes.len() - HEADER_LEN) as u64;
+    let payload = bytes.get(HEADER_LEN..).unwrap_or_default();
+    let found = payload.len() as u64;
     if found < header.payload_len {
         return Err(ArtifactError::TruncatedPayload { path: path_buf(), kind, expected: header.payload_len, found });
     }
     if found > header.payload_len {
         return Err(ArtifactError::TrailingBytes { path: path_buf(), kind, extra: found - header.payload_len });
     }
-    let payload = &bytes[HEADER_LEN..];
     if blake3::hash(payload).as_bytes() != &header.payload_checksum {
         return Err(ArtifactError::PayloadDamaged { path: path_buf(), kind });
     }
@@ -378,6 +387,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::indexing_slicing)]
 mod tests {
     use super::*;
 

@@ -6,6 +6,7 @@
 //! a change of this file alone. Decoding is bounded: a length field claiming more than the
 //! payload holds fails at the end of the input instead of allocating (serde pre-allocates
 //! at most about a megabyte per collection, whatever the claimed length).
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use serde::{de::DeserializeOwned, Serialize};
 
@@ -15,6 +16,8 @@ use serde::{de::DeserializeOwned, Serialize};
 pub struct CodecError(String);
 
 /// Encodes a value.
+// The writer's side: no file input reaches this panic (see below).
+#[allow(clippy::panic)]
 pub fn encode<T: Serialize>(value: &T) -> Vec<u8> {
     // Encoding plain data into a Vec cannot fail for the types we use (no maps with
     // non-serializable keys, no custom errors); an error here is a bug in a format type.
@@ -33,6 +36,7 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::indexing_slicing)]
 mod tests {
     use super::*;
 

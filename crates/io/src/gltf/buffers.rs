@@ -4,6 +4,7 @@
 //! Every size a file claims (accessor counts, offsets, strides, buffer lengths) is
 //! checked against the bytes that are really there, in 64-bit arithmetic without
 //! overflow, before anything is allocated for it.
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use gltf_json as json;
 use json::accessor::{ComponentType, Type};
@@ -52,14 +53,16 @@ impl<'a> Buffers<'a> {
 
     /// The bytes of buffer `index`, at least as many as its `byteLength`.
     fn get(&mut self, index: usize) -> Result<&[u8], String> {
-        let Some(slot) = self.loaded.get(index) else {
-            return Err(format!("buffer {index} does not exist"));
-        };
-        if slot.is_none() {
+        if self.loaded.get(index).is_some_and(Option::is_none) {
             let data = self.load(index)?;
-            self.loaded[index] = Some(data);
+            if let Some(slot) = self.loaded.get_mut(index) {
+                *slot = Some(data);
+            }
         }
-        Ok(self.loaded[index].as_deref().unwrap_or_default())
+        match self.loaded.get(index) {
+            Some(Some(data)) => Ok(data),
+            _ => Err(format!("buffer {index} does not exist")),
+        }
     }
 
     /// Reads buffer `index` from wherever it lives and checks its length.
@@ -235,14 +238,19 @@ impl Layout {
     /// One component's value from its `size()` bytes; normalised integers map to
     /// [−1, 1] or [0, 1] as glTF 2.0 §3.11 says (`max(c / 127, −1)` for signed bytes,
     /// `c / 255` for unsigned ones, and the same with 32767 and 65535 for shorts).
+    /// (`b` holds `size()` bytes; a shorter slice reads as NaN, which the caller refuses.)
     fn component_value(&self, b: &[u8]) -> f64 {
-        match self.component {
-            ComponentType::I8 => (b[0] as i8 as f64 / 127.0).max(-1.0),
-            ComponentType::U8 => b[0] as f64 / 255.0,
-            ComponentType::I16 => (i16::from_le_bytes([b[0], b[1]]) as f64 / 32767.0).max(-1.0),
-            ComponentType::U16 => u16::from_le_bytes([b[0], b[1]]) as f64 / 65535.0,
-            _ => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-        }
+        let one = b.first().copied();
+        let two = b.first_chunk::<2>().copied();
+        let four = b.first_chunk::<4>().copied();
+        let value = match self.component {
+            ComponentType::I8 => one.map(|c| (c as i8 as f64 / 127.0).max(-1.0)),
+            ComponentType::U8 => one.map(|c| c as f64 / 255.0),
+            ComponentType::I16 => two.map(|c| (i16::from_le_bytes(c) as f64 / 32767.0).max(-1.0)),
+            ComponentType::U16 => two.map(|c| u16::from_le_bytes(c) as f64 / 65535.0),
+            _ => four.map(|c| f32::from_le_bytes(c) as f64),
+        };
+        value.unwrap_or(f64::NAN)
     }
 }
 
@@ -288,12 +296,12 @@ fn percent_decode(uri: &str) -> String {
     let bytes = uri.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
-    while i < bytes.len() {
+    while let Some(&byte) = bytes.get(i) {
         let hex = bytes
             .get(i + 1..i + 3)
             .and_then(|h| std::str::from_utf8(h).ok())
             .and_then(|h| u8::from_str_radix(h, 16).ok());
-        match (bytes[i], hex) {
+        match (byte, hex) {
             (b'%', Some(v)) => {
                 out.push(v);
                 i += 3;

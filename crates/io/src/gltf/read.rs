@@ -1,6 +1,7 @@
 //! Reading a glTF document into a clip: parse and validate the document (the `gltf`
 //! crate), find the skeleton ([`super::skeleton`]), read the animation's tracks from the
 //! buffers ([`super::buffers`]) and sample them on one time grid ([`super::sample`]).
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use super::buffers::{check_glb_header, Buffers};
 use super::sample::{grid, Interpolation, Track};
@@ -173,7 +174,10 @@ fn spline_vertices(values: &[f64], width: usize, keys: usize) -> Result<Vec<f64>
             values.len() / width
         ));
     }
-    Ok(values.chunks_exact(3 * width).flat_map(|triple| triple[width..2 * width].iter().copied()).collect())
+    Ok(values
+        .chunks_exact(3 * width)
+        .flat_map(|triple| triple.get(width..2 * width).unwrap_or_default().iter().copied())
+        .collect())
 }
 
 /// A node's rest translation and rotation, from its TRS fields or its matrix.
@@ -201,7 +205,7 @@ fn local_matrix(node: &json::Node) -> DMat4 {
 /// uniform scale: the cube root of the determinant, the volume scale, which is exact for
 /// the uniform scales that exporters put there (such as 0.01 for centimetres).
 fn base_transform(root: &json::Root, ancestors: &[usize]) -> Result<Base, String> {
-    let m = ancestors.iter().fold(DMat4::IDENTITY, |m, &a| m * local_matrix(&root.nodes[a]));
+    let m = ancestors.iter().filter_map(|&a| root.nodes.get(a)).fold(DMat4::IDENTITY, |m, n| m * local_matrix(n));
     let det = m.determinant();
     if !(det.is_finite() && det > 1e-12) {
         return Err(format!("the nodes above the skeleton's root mirror or collapse it (determinant {det})"));
@@ -222,19 +226,25 @@ fn build_skeleton(root: &json::Root, rig: &Rig, motion: &Motion, base: &Base) ->
     let mut used = HashSet::new();
     let mut joints = Vec::with_capacity(rig.nodes.len());
     for (j, &n) in rig.nodes.iter().enumerate() {
-        let node = &root.nodes[n];
+        let node = root.nodes.get(n).ok_or_else(|| format!("joint node {n} does not exist"))?;
         let (t, _) = rest(node);
         let offset = match j {
             0 => base.root(t, DQuat::IDENTITY).0,
             _ => t * base.scale,
         };
-        let animated = motion.translation[j].is_some();
+        let animated = motion.translation.get(j).is_some_and(Option::is_some);
         joints.push(Joint {
             name: unique_name(node, n, &mut used),
-            parent: rig.parents[j],
+            parent: rig.parents.get(j).copied().flatten(),
             offset,
             channels: channels(node, j == 0, animated),
-            end_site: rig.end_sites[j].map(|e| rest(&root.nodes[e]).0 * base.scale),
+            end_site: rig
+                .end_sites
+                .get(j)
+                .copied()
+                .flatten()
+                .and_then(|e| root.nodes.get(e))
+                .map(|e| rest(e).0 * base.scale),
         });
     }
     Skeleton::new(joints).map_err(|e| format!("its nodes do not make a skeleton: {e}"))
@@ -279,14 +289,14 @@ fn sample_clip(
     let joints = rig.nodes.len();
     let tracks: Vec<&Track> = motion.translation.iter().chain(&motion.rotation).flatten().collect();
     let grid = grid(&tracks, MAX_CLIP_VALUES / joints.max(1))?;
-    let rests: Vec<(DVec3, DQuat)> = rig.nodes.iter().map(|&n| rest(&root.nodes[n])).collect();
+    let rests: Vec<(DVec3, DQuat)> = rig.nodes.iter().filter_map(|&n| root.nodes.get(n)).map(rest).collect();
     let mut translations = Vec::with_capacity(grid.frames * joints);
     let mut rotations = Vec::with_capacity(grid.frames * joints);
     for k in 0..grid.frames {
         let time = grid.time(k);
         for (j, (rest_t, rest_r)) in rests.iter().enumerate() {
-            let t = motion.translation[j].as_ref().map_or(*rest_t, |tr| tr.vec3_at(time));
-            let r = motion.rotation[j].as_ref().map_or(*rest_r, |tr| tr.quat_at(time));
+            let t = motion.translation.get(j).and_then(Option::as_ref).map_or(*rest_t, |tr| tr.vec3_at(time));
+            let r = motion.rotation.get(j).and_then(Option::as_ref).map_or(*rest_r, |tr| tr.quat_at(time));
             let (t, r) = if j == 0 { base.root(t, r) } else { (t * base.scale, r) };
             translations.push(t);
             rotations.push(r);

@@ -14,6 +14,7 @@
 //! Before the first key and after the last the end values hold. A grid time within a
 //! millionth of an interval of a key counts as that key, so that rounding in the f32 key
 //! times never makes `STEP` pick the previous key.
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use mps_model::rotation::align_hemisphere;
 use mps_model::{DQuat, DVec3};
@@ -52,7 +53,7 @@ impl Track {
         if times.is_empty() {
             return Err("has no keyframes".into());
         }
-        if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+        if let Some(k) = times.windows(2).position(|w| matches!(w, [a, b] if b <= a)) {
             return Err(format!("key times do not increase at key {}", k + 1));
         }
         if values.len() != times.len() * width {
@@ -69,6 +70,9 @@ impl Track {
     }
 
     /// The key `i` and the fraction of the way to key `i + 1` at time `t`.
+    // In bounds: a track has at least one key (checked in `new`), and `i + 1 < n` where
+    // `i` is used with a fraction (`n ≥ 2`, `i ≤ n − 2`).
+    #[allow(clippy::indexing_slicing)]
     fn locate(&self, t: f64) -> (usize, f64) {
         let n = self.times.len();
         if n == 1 || t <= self.times[0] {
@@ -90,8 +94,11 @@ impl Track {
         }
     }
 
+    /// The values of key `i` (`width` of them; `new` checked there are `width` per key).
     fn key(&self, i: usize) -> &[f64] {
-        &self.values[i * self.width..(i + 1) * self.width]
+        const ZEROS: [f64; 4] = [0.0; 4];
+        let zeros = ZEROS.get(..self.width).unwrap_or(&ZEROS);
+        self.values.get(i * self.width..(i + 1) * self.width).unwrap_or(zeros)
     }
 
     /// A translation track's value at time `t`.
@@ -156,7 +163,7 @@ const KEYS_PER_FRAME_LIMIT: usize = 4;
 pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String> {
     let keys: usize = tracks.iter().map(|t| t.times.len()).sum();
     let max_frames = max_frames.min(keys.saturating_mul(KEYS_PER_FRAME_LIMIT).saturating_add(FREE_FRAMES));
-    let first = tracks.iter().map(|t| t.times[0]).fold(f64::INFINITY, f64::min);
+    let first = tracks.iter().filter_map(|t| t.times.first().copied()).fold(f64::INFINITY, f64::min);
     let last = tracks.iter().filter_map(|t| t.times.last().copied()).fold(f64::NEG_INFINITY, f64::max);
     if !first.is_finite() {
         return Err("the animation has no keyframes".into());
@@ -177,10 +184,7 @@ pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String>
 
 /// The lower median of the intervals between consecutive keys, if there are two keys.
 fn median_step(times: &[f64]) -> Option<f64> {
-    let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
-    if steps.is_empty() {
-        return None;
-    }
+    let mut steps: Vec<f64> = times.windows(2).filter_map(|w| Some(w.get(1)? - w.first()?)).collect();
     steps.sort_by(f64::total_cmp);
-    Some(steps[(steps.len() - 1) / 2])
+    steps.get(steps.len().checked_sub(1)? / 2).copied()
 }

@@ -6,6 +6,7 @@
 //! first from the root, children in the file's order, so that every parent comes before
 //! its children. Nodes marked as BVH end sites become their parent's end site; nodes that
 //! hold a mesh or a camera and are not animated are left out.
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use super::EXTRAS_END_SITE;
 use gltf_json as json;
@@ -30,20 +31,22 @@ pub(super) fn parents(root: &json::Root) -> Result<Vec<Option<usize>>, String> {
     for (i, node) in root.nodes.iter().enumerate() {
         for child in node.children.iter().flatten() {
             let c = child.value();
-            match parent.get(c) {
+            match parent.get_mut(c) {
                 None => return Err(format!("node {i} has a child {c} that does not exist")),
                 Some(Some(p)) => return Err(format!("node {c} is a child of both node {p} and node {i}")),
-                Some(None) => parent[c] = Some(i),
+                Some(slot) => *slot = Some(i),
             }
         }
     }
     // With at most one parent per node, a node is on (or below) a cycle exactly when it
     // cannot be reached from a node without a parent.
     let mut reached = vec![false; parent.len()];
-    let mut stack: Vec<usize> = (0..parent.len()).filter(|&n| parent[n].is_none()).collect();
+    let mut stack: Vec<usize> = parent.iter().enumerate().filter(|(_, p)| p.is_none()).map(|(n, _)| n).collect();
     while let Some(n) = stack.pop() {
-        reached[n] = true;
-        stack.extend(root.nodes[n].children.iter().flatten().map(|c| c.value()));
+        if let Some(r) = reached.get_mut(n) {
+            *r = true;
+        }
+        stack.extend(children(root, n));
     }
     if let Some(n) = reached.iter().position(|r| !r) {
         return Err(format!("the node hierarchy has a cycle through node {n}"));
@@ -51,10 +54,16 @@ pub(super) fn parents(root: &json::Root) -> Result<Vec<Option<usize>>, String> {
     Ok(parent)
 }
 
-/// Node `n` and its ancestors, from `n` up to the top.
+/// The children of node `n` (none for a node that does not exist).
+fn children(root: &json::Root, n: usize) -> impl Iterator<Item = usize> + '_ {
+    root.nodes.get(n).into_iter().flat_map(|node| node.children.iter().flatten().map(|c| c.value()))
+}
+
+/// Node `n` and its ancestors, from `n` up to the top (the hierarchy has no cycle:
+/// [`parents`] checked).
 fn chain(parent: &[Option<usize>], n: usize) -> Vec<usize> {
     let mut out = vec![n];
-    while let Some(p) = out.last().and_then(|&m| parent[m]) {
+    while let Some(p) = out.last().and_then(|&m| parent.get(m).copied().flatten()) {
         out.push(p);
     }
     out
@@ -66,7 +75,7 @@ fn chain(parent: &[Option<usize>], n: usize) -> Vec<usize> {
 fn common_ancestor(parent: &[Option<usize>], nodes: &[usize]) -> Option<usize> {
     let first = nodes.first()?;
     let mut common: Vec<usize> = chain(parent, *first).into_iter().rev().collect();
-    for &n in &nodes[1..] {
+    for &n in nodes.iter().skip(1) {
         let other: Vec<usize> = chain(parent, n).into_iter().rev().collect();
         let same = common.iter().zip(&other).take_while(|(a, b)| a == b).count();
         common.truncate(same);
@@ -91,10 +100,7 @@ pub(super) fn find(root: &json::Root, parent: &[Option<usize>], animated: &HashS
     let (nodes, parents) = depth_first(root, top, &members);
     let end_sites = nodes
         .iter()
-        .map(|&n| {
-            let children = root.nodes[n].children.iter().flatten();
-            children.map(|c| c.value()).find(|&c| !members.contains(&c) && root.nodes.get(c).is_some_and(is_end_site))
-        })
+        .map(|&n| children(root, n).find(|&c| !members.contains(&c) && root.nodes.get(c).is_some_and(is_end_site)))
         .collect();
     let mut ancestors = chain(parent, top);
     ancestors.remove(0);
@@ -160,7 +166,7 @@ fn tree_members(
     let mut members = HashSet::new();
     let mut stack = vec![top];
     while let Some(n) = stack.pop() {
-        let node = &root.nodes[n];
+        let Some(node) = root.nodes.get(n) else { continue };
         let prop = node.mesh.is_some() || node.camera.is_some();
         if n != top && (is_end_site(node) || (prop && !animated.contains(&n))) {
             continue;
@@ -181,8 +187,8 @@ fn depth_first(root: &json::Root, top: usize, members: &HashSet<usize>) -> (Vec<
         let joint = nodes.len();
         nodes.push(n);
         parents.push(p);
-        let children: Vec<usize> = root.nodes[n].children.iter().flatten().map(|c| c.value()).collect();
-        for &c in children.iter().rev() {
+        let kids: Vec<usize> = children(root, n).collect();
+        for &c in kids.iter().rev() {
             if members.contains(&c) {
                 stack.push((c, Some(joint)));
             }
