@@ -173,6 +173,18 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
         "v9.mpsplan: is plan format v9, this build reads v1: rebuild it with `mps plan`",
     );
     assert_bad_input(&mps(d, &assemble("good.mpsplan", "f.mpsgraph")), "f.mpsgraph: the payload is damaged");
+    // A forged plan (valid checksums) whose route string claims 1 GiB: refused by the
+    // decoder without allocating it (regression: bincode allocated the claimed length).
+    let mut forged = vec![0u8; 32];
+    forged.push(0xfd);
+    forged.extend_from_slice(&(1u64 << 30).to_le_bytes());
+    forged.extend_from_slice(b"line");
+    let fp = mps_model::fingerprint::Fingerprint::default();
+    std::fs::write(d.join("forged.mpsplan"), encode_artifact(ArtifactKind::Plan, plan::VERSION, &fp, &forged)).unwrap();
+    assert_bad_input(
+        &mps(d, &assemble("forged.mpsplan", "good.mpsgraph")),
+        "forged.mpsplan: the plan payload does not decode",
+    );
     for out in ["out.mpsplan", "out.bvh"] {
         assert!(!d.join(out).exists(), "{out} was written");
     }

@@ -5,7 +5,8 @@
 //! maintained; keeping it behind these two functions makes a later switch (postcard, say)
 //! a change of this file alone. Decoding is bounded: a length field claiming more than the
 //! payload holds fails at the end of the input instead of allocating (serde pre-allocates
-//! at most about a megabyte per collection, whatever the claimed length).
+//! at most about a megabyte per collection, whatever the claimed length; strings are
+//! bounded by a decode limit proportional to the payload, see [`decode`]).
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use serde::{de::DeserializeOwned, Serialize};
@@ -26,8 +27,30 @@ pub fn encode<T: Serialize>(value: &T) -> Vec<u8> {
 }
 
 /// Decodes a value from exactly these bytes (trailing bytes are an error).
+///
+/// bincode allocates a string or byte buffer at the length the input claims before it
+/// reads the bytes, up to the configured limit: with a fixed limit of 2⁴⁰ a 166-byte
+/// payload claiming a 1 GB string allocated 1 GB (found by `fuzz_readers`). The limit
+/// counts what each decoded value occupies in memory (a one-byte varint `u64` counts 8),
+/// so a whole payload never claims more than 8 bytes per byte. The limit therefore
+/// follows the payload: the smallest of a ladder of limits (a const parameter in
+/// bincode 2, hence the ladder) that is at least 8 times the payload plus 1 MiB.
 pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
-    let config = bincode::config::standard().with_limit::<{ 1 << 40 }>();
+    let need = (bytes.len() as u64).saturating_mul(8).saturating_add(1 << 20);
+    match need {
+        n if n <= 1 << 21 => decode_within::<T, { 1 << 21 }>(bytes),
+        n if n <= 1 << 24 => decode_within::<T, { 1 << 24 }>(bytes),
+        n if n <= 1 << 27 => decode_within::<T, { 1 << 27 }>(bytes),
+        n if n <= 1 << 30 => decode_within::<T, { 1 << 30 }>(bytes),
+        n if n <= 1 << 33 => decode_within::<T, { 1 << 33 }>(bytes),
+        n if n <= 1 << 36 => decode_within::<T, { 1 << 36 }>(bytes),
+        _ => decode_within::<T, { 1 << 40 }>(bytes),
+    }
+}
+
+/// [`decode`] with bincode's allocation limit set to `LIMIT` bytes.
+fn decode_within<T: DeserializeOwned, const LIMIT: usize>(bytes: &[u8]) -> Result<T, CodecError> {
+    let config = bincode::config::standard().with_limit::<LIMIT>();
     let (value, used) = bincode::serde::decode_from_slice(bytes, config).map_err(|e| CodecError(e.to_string()))?;
     if used != bytes.len() {
         return Err(CodecError(format!("{} bytes left over after the payload", bytes.len() - used)));
@@ -59,5 +82,11 @@ mod tests {
         // A vector claiming 2^60 elements must fail, not allocate.
         let huge = [7u8, 0xff, 0, 0, 0, 0, 0, 0, 0, 0x10];
         assert!(decode::<Sample>(&huge).is_err());
+        // A string claiming 2^39 bytes must fail, not allocate them (regression: this
+        // aborted on a failed 512 GB allocation).
+        let mut long_string = vec![7u8, 0, 0xfd];
+        long_string.extend_from_slice(&(1u64 << 39).to_le_bytes());
+        long_string.extend_from_slice(b"abc");
+        assert!(decode::<Sample>(&long_string).is_err());
     }
 }
