@@ -115,11 +115,16 @@ fn a_stage_killed_mid_write_leaves_the_old_or_the_new_artifact() {
     let old = std::fs::read(d.join("g.mpsgraph")).unwrap();
     let new = std::fs::read(d.join("new.mpsgraph")).unwrap();
     assert_ne!(old, new);
-    let mut hits = 0;
-    for i in 0..8 {
+    // Eight attempts, more (up to 32) until one kill has landed mid-write.
+    let (mut hits, mut attempts) = (0, 0);
+    for i in 0..32u64 {
+        if i >= 8 && hits > 0 {
+            break;
+        }
+        attempts += 1;
         std::fs::write(d.join("g.mpsgraph"), &old).unwrap();
         // Kill at once, or up to 2.1 ms later: while the bytes or the fsync are going out.
-        let delay = Duration::from_micros(300 * i);
+        let delay = Duration::from_micros(300 * (i % 8));
         if kill_while_writing(d, d, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"], delay, Duration::from_secs(20)) {
             hits += 1;
         }
@@ -127,7 +132,7 @@ fn a_stage_killed_mid_write_leaves_the_old_or_the_new_artifact() {
         assert!(now == old || now == new, "a torn graph of {} bytes", now.len());
         mps_model::formats::graph::GraphFile::load(&d.join("g.mpsgraph")).unwrap();
     }
-    eprintln!("{hits} of 8 kills landed while the temporary graph was being written");
+    eprintln!("{hits} of {attempts} kills landed while the temporary graph was being written");
     assert!(hits > 0, "no kill landed during the write; the test proved nothing");
     // A first write killed mid-way leaves no artifact at all.
     let mut first_hits = 0;
