@@ -52,6 +52,10 @@ fn a_bad_file_in_an_input_folder_fails_the_whole_extract() {
     let o = mps(tmp.path(), &["extract", "clips", "-o", "lib.mpslib"]);
     assert_bad_input(&o, "b.glb: truncated or corrupt GLB");
     assert!(!tmp.path().join("lib.mpslib").exists());
+    // `mps run` on the same folder leaves no output and no cache folder.
+    let o = mps(tmp.path(), &["run", "clips", "--route", "line:length=2", "-o", "m.bvh", "--cache", "cache"]);
+    assert_bad_input(&o, "b.glb: truncated or corrupt GLB");
+    assert_eq!(files_in(tmp.path()), ["clips"]);
     // A directory named like a glTF file.
     std::fs::create_dir(tmp.path().join("dir.glb")).unwrap();
     assert_bad_input(&mps(tmp.path(), &["convert", "dir.glb", "-o", "x.bvh"]), "dir.glb: is a directory");

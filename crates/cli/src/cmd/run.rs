@@ -66,11 +66,15 @@ fn cached<T>(path: Option<&Path>, want: &Fingerprint, load: impl Fn(&Path) -> Op
     }
 }
 
+/// Stores an artifact in the cache, making the cache folder when the first one is stored
+/// (so that a run refused for bad input leaves nothing behind, not even the folder).
 fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> Result<()> {
-    match path {
-        Some(p) => save(p).map_err(|e| bad(format!("{}: cannot write the cache: {e}", p.display()))),
-        None => Ok(()),
+    let Some(p) = path else { return Ok(()) };
+    if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| bad(format!("{}: cannot create the cache folder: {e}", dir.display())))?;
     }
+    save(p).map_err(|e| bad(format!("{}: cannot write the cache: {e}", p.display())))
 }
 
 /// Runs `mps run`.
@@ -82,10 +86,6 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     graph_cfg.validate().map_err(bad)?;
     let plan_cfg = crate::cmd::plan::config(&a.plan)?;
     let assemble_cfg = a.assemble.config();
-    if let Some(dir) = &a.cache {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| bad(format!("{}: cannot create the cache folder: {e}", dir.display())))?;
-    }
     let cache = a.cache.as_deref();
     let bar = Bar::new(out.quiet || out.json);
     let mut reused: Vec<&str> = Vec::new();
