@@ -157,3 +157,24 @@ fn degenerate_and_non_finite_routes_are_refused_and_write_no_plan() {
     assert_bad_input(&o, "finite length");
     assert_eq!(files_in(d), before);
 }
+
+#[cfg(unix)]
+#[test]
+fn an_output_that_is_a_pipe_or_a_folder_is_refused_not_replaced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    let walk = walk.to_str().unwrap();
+    std::fs::create_dir(d.join("folder.bvh")).unwrap();
+    assert_bad_input(&mps(d, &["convert", walk, "-o", "folder.bvh"]), "folder.bvh: cannot write");
+    assert_bad_input(&mps(d, &["convert", walk, "-o", "no/such/x.bvh"]), "x.bvh: cannot write");
+    let fifo = std::process::Command::new("mkfifo").arg(d.join("pipe.mpslib")).status().is_ok_and(|s| s.success());
+    if fifo {
+        let o = mps(d, &["extract", walk, "-o", "pipe.mpslib"]);
+        assert_bad_input(&o, "pipe.mpslib: cannot write: not a regular file");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::metadata(d.join("pipe.mpslib")).unwrap().file_type().is_fifo(), "the pipe was replaced");
+    }
+    let expected: &[&str] = if fifo { &["folder.bvh", "pipe.mpslib"] } else { &["folder.bvh"] };
+    assert_eq!(files_in(d), expected);
+}

@@ -367,8 +367,18 @@ pub fn save<T: serde::Serialize>(
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to
 /// disk, then renamed over `path`. On any failure the temporary file is removed and
-/// `path` is untouched.
+/// `path` is untouched. A `path` that exists and is not a regular file (a device, a
+/// pipe, `/dev/stdout`) is refused: the rename would replace it (as root, `-o /dev/null`
+/// would have replaced the device node).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Ok(meta) = std::fs::metadata(path) {
+        if !meta.is_file() && !meta.is_dir() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "not a regular file (a device or a pipe): outputs are written to a file, atomically",
+            ));
+        }
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
