@@ -178,3 +178,18 @@ fn an_output_that_is_a_pipe_or_a_folder_is_refused_not_replaced() {
     let expected: &[&str] = if fifo { &["folder.bvh", "pipe.mpslib"] } else { &["folder.bvh"] };
     assert_eq!(files_in(d), expected);
 }
+
+#[cfg(unix)]
+#[test]
+fn links_back_up_an_input_folder_do_not_make_the_search_endless() {
+    let tmp = tempfile::tempdir().unwrap();
+    let clips = tmp.path().join("clips");
+    std::fs::create_dir(&clips).unwrap();
+    std::fs::copy(repo().join("fixtures/walks/walk_normal.bvh"), clips.join("walk.bvh")).unwrap();
+    for link in ["a", "b"] {
+        std::os::unix::fs::symlink(".", clips.join(link)).unwrap();
+    }
+    let o = mps(tmp.path(), &["extract", "clips", "-o", "lib.mpslib", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains(r#""clips":1"#), "{}", String::from_utf8_lossy(&o.stdout));
+}

@@ -35,15 +35,26 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
+/// Every file below `dir`, following links to folders but entering each folder once
+/// (by its canonical path), so that a link back up the tree cannot make the walk endless
+/// (two links to `.` used to make it 2⁴⁰ paths long).
 fn walk(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
-    let entries = std::fs::read_dir(dir).map_err(|e| bad(format!("{}: cannot read folder: {e}", dir.display())))?;
-    for e in entries.flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            out.extend(walk(&p)?);
-        } else {
-            out.push(p);
+    let mut seen = std::collections::HashSet::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let canonical = d.canonicalize().map_err(|e| bad(format!("{}: cannot read folder: {e}", d.display())))?;
+        if !seen.insert(canonical) {
+            continue;
+        }
+        let entries = std::fs::read_dir(&d).map_err(|e| bad(format!("{}: cannot read folder: {e}", d.display())))?;
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p);
+            }
         }
     }
     Ok(out)
