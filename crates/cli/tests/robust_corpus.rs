@@ -193,3 +193,49 @@ fn links_back_up_an_input_folder_do_not_make_the_search_endless() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains(r#""clips":1"#), "{}", String::from_utf8_lossy(&o.stdout));
 }
+
+/// Knob values outside their range, per command: each must be a usage error (exit 2),
+/// never a panic, a hang or an output.
+const BAD_FLAGS: [(&str, &str, &str); 23] = [
+    ("extract", "--fps=0", "--fps must be in"),
+    ("extract", "--fps=nan", "--fps must be in"),
+    ("extract", "--tmin=0", "--tmin must be at least 3"),
+    ("extract", "--threshold=nan", "--threshold must be"),
+    ("extract", "--components=0", "--components must be at least 1"),
+    ("extract", "--variance=2", "--variance must be in"),
+    ("extract", "--feet=Nope,Nada", "no joint named \"Nope\""),
+    ("graph", "--window=0", "--window must be between"),
+    ("graph", "--alpha=nan", "--alpha must be in"),
+    ("graph", "--beta=-1", "--beta must be in"),
+    ("graph", "--sigma-t=0", "--sigma-t must be"),
+    ("graph", "--top-k=0", "--top-k must be at least 1"),
+    ("graph", "--no-precedent=nan", "--no-precedent must be in"),
+    ("graph", "--joint-weights=Hips=-1", "must be a non-negative number"),
+    ("graph", "--joint-weights=Nope=1", "which the skeleton lacks"),
+    ("plan", "--end-tolerance=nan", "--end-tolerance must be"),
+    ("plan", "--fitness-scale=0", "--fitness-scale must be"),
+    ("plan", "--position-step=0", "--position-step must be"),
+    ("plan", "--max-expansions=0", "--max-expansions must be at least 1"),
+    ("plan", "--start=99999", "the graph has"),
+    ("plan", "--start=x", "expected a vertex number"),
+    ("assemble", "--smooth-sigma=nan", "--smooth-sigma must be positive"),
+    ("assemble", "--smooth-sigma=-1", "--smooth-sigma must be positive"),
+];
+
+#[test]
+fn knob_values_out_of_range_are_usage_errors() {
+    let compat = repo().join("fixtures/compat");
+    let [lib, graph, plan] = ["walk.mpslib", "walk.mpsgraph", "walk.mpsplan"].map(|f| compat.join(f));
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    for (command, flag, needle) in BAD_FLAGS {
+        let mut args: Vec<&str> = vec![command];
+        match command {
+            "extract" => args.extend([walk.to_str().unwrap(), "-o", "x.mpslib"]),
+            "graph" => args.extend([lib.to_str().unwrap(), "-o", "x.mpsgraph"]),
+            "plan" => args.extend([graph.to_str().unwrap(), "--route", "line:length=2", "-o", "x.mpsplan"]),
+            _ => args.extend([plan.to_str().unwrap(), "--graph", graph.to_str().unwrap(), "-o", "x.bvh"]),
+        }
+        args.push(flag);
+        assert_refused_leaving_nothing(&args, needle);
+    }
+}
