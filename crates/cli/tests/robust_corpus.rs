@@ -16,11 +16,12 @@ fn name_of(p: &Path) -> String {
 }
 
 #[test]
-fn every_bad_bvh_names_its_line_and_extract_writes_no_library() {
+fn every_bad_bvh_is_refused_by_inspect_and_extract_naming_its_line() {
     let files = fixtures_with_ext(&bad_dir(), &["bvh"]);
     assert!(files.len() >= 50, "only {} BVH fixtures", files.len());
     for f in &files {
         let name = name_of(f);
+        assert_refused_leaving_nothing(&["inspect", f.to_str().unwrap()], &name);
         let err = assert_refused_leaving_nothing(&["extract", f.to_str().unwrap(), "-o", "lib.mpslib"], &name);
         if !f.is_dir() {
             assert!(names_a_line(&err, &name), "{name}: no line number in {err}");
@@ -29,7 +30,7 @@ fn every_bad_bvh_names_its_line_and_extract_writes_no_library() {
 }
 
 #[test]
-fn every_bad_gltf_and_glb_is_refused_by_convert_eval_and_extract() {
+fn every_bad_gltf_and_glb_is_refused_by_convert_eval_inspect_and_extract() {
     let files = fixtures_with_ext(&bad_dir(), &["gltf", "glb"]);
     assert!(files.len() >= 30, "only {} glTF/GLB fixtures", files.len());
     for f in &files {
@@ -38,6 +39,7 @@ fn every_bad_gltf_and_glb_is_refused_by_convert_eval_and_extract() {
             assert_refused_leaving_nothing(&["convert", path, "-o", out], &name);
         }
         assert_refused_leaving_nothing(&["eval", path], &name);
+        assert_refused_leaving_nothing(&["inspect", path], &name);
         assert_refused_leaving_nothing(&["extract", path, "-o", "lib.mpslib"], &name);
     }
 }
