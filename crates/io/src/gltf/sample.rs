@@ -14,6 +14,7 @@
 //! Before the first key and after the last the end values hold. A grid time within a
 //! millionth of an interval of a key counts as that key, so that rounding in the f32 key
 //! times never makes `STEP` pick the previous key.
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use mps_model::rotation::align_hemisphere;
 use mps_model::{DQuat, DVec3};
@@ -52,7 +53,7 @@ impl Track {
         if times.is_empty() {
             return Err("has no keyframes".into());
         }
-        if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+        if let Some(k) = times.windows(2).position(|w| matches!(w, [a, b] if b <= a)) {
             return Err(format!("key times do not increase at key {}", k + 1));
         }
         if values.len() != times.len() * width {
@@ -69,6 +70,9 @@ impl Track {
     }
 
     /// The key `i` and the fraction of the way to key `i + 1` at time `t`.
+    // In bounds: a track has at least one key (checked in `new`), and `i + 1 < n` where
+    // `i` is used with a fraction (`n ≥ 2`, `i ≤ n − 2`).
+    #[allow(clippy::indexing_slicing)]
     fn locate(&self, t: f64) -> (usize, f64) {
         let n = self.times.len();
         if n == 1 || t <= self.times[0] {
@@ -90,8 +94,11 @@ impl Track {
         }
     }
 
+    /// The values of key `i` (`width` of them; `new` checked there are `width` per key).
     fn key(&self, i: usize) -> &[f64] {
-        &self.values[i * self.width..(i + 1) * self.width]
+        const ZEROS: [f64; 4] = [0.0; 4];
+        let zeros = ZEROS.get(..self.width).unwrap_or(&ZEROS);
+        self.values.get(i * self.width..(i + 1) * self.width).unwrap_or(zeros)
     }
 
     /// A translation track's value at time `t`.
@@ -143,10 +150,20 @@ impl Grid {
     }
 }
 
+/// Frames a grid may have beyond [`KEYS_PER_FRAME_LIMIT`] per keyframe.
+const FREE_FRAMES: usize = 1024;
+/// Most grid frames per keyframe in the file: samplers with shared regular keys give one
+/// frame per key of the finest sampler; a grid far finer than the keys (a short sampler
+/// with a tiny step beside one spanning hours) would allocate far more than the file holds.
+const KEYS_PER_FRAME_LIMIT: usize = 4;
+
 /// The grid for `tracks` (see the module docs), refusing one of more than `max_frames`
-/// frames before anything is allocated for it.
+/// frames, or of more than [`KEYS_PER_FRAME_LIMIT`] frames per keyframe (beyond
+/// [`FREE_FRAMES`]), before anything is allocated for it.
 pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String> {
-    let first = tracks.iter().map(|t| t.times[0]).fold(f64::INFINITY, f64::min);
+    let keys: usize = tracks.iter().map(|t| t.times.len()).sum();
+    let max_frames = max_frames.min(keys.saturating_mul(KEYS_PER_FRAME_LIMIT).saturating_add(FREE_FRAMES));
+    let first = tracks.iter().filter_map(|t| t.times.first().copied()).fold(f64::INFINITY, f64::min);
     let last = tracks.iter().filter_map(|t| t.times.last().copied()).fold(f64::NEG_INFINITY, f64::max);
     if !first.is_finite() {
         return Err("the animation has no keyframes".into());
@@ -158,7 +175,7 @@ pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String>
     let intervals = ((last - first) / finest).round().max(1.0);
     if intervals >= max_frames as f64 {
         return Err(format!(
-            "the animation would take {intervals} frames ({:.3} s at a step of {finest} s): too many",
+            "the animation would take {intervals} frames ({:.3} s at a step of {finest} s) from {keys} keyframes: too many",
             last - first
         ));
     }
@@ -167,10 +184,7 @@ pub(super) fn grid(tracks: &[&Track], max_frames: usize) -> Result<Grid, String>
 
 /// The lower median of the intervals between consecutive keys, if there are two keys.
 fn median_step(times: &[f64]) -> Option<f64> {
-    let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
-    if steps.is_empty() {
-        return None;
-    }
+    let mut steps: Vec<f64> = times.windows(2).filter_map(|w| Some(w.get(1)? - w.first()?)).collect();
     steps.sort_by(f64::total_cmp);
-    Some(steps[(steps.len() - 1) / 2])
+    steps.get(steps.len().checked_sub(1)? / 2).copied()
 }
