@@ -119,7 +119,6 @@ fn smoothing(c: &mut Criterion) {
                     cfg.smooth_frames,
                     cfg.smooth_sigma,
                     &[0],
-                    1,
                 );
                 (r, t)
             },

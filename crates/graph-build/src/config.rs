@@ -108,7 +108,8 @@ pub struct Config {
     /// Shortest loop within one clip, seconds: a transition from i back to a j of the
     /// same clip is kept only if it replays at least this much (i's end − j's start), so
     /// the planner cannot repeat a quarter step or a half cycle (a moonwalk or the wrong
-    /// foot forward). 0 keeps every loop, self-loops included.
+    /// foot forward). Looping a whole clip is always allowed. 0 keeps every loop,
+    /// self-loops included.
     pub min_loop_s: f64,
 }
 

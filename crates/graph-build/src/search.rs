@@ -182,10 +182,13 @@ impl<'a> Rows<'a> {
         let a = Window::out_of(&self.primitives[i], self.window);
         let pose_max = 1.0 - self.params.beta;
         let from = &self.primitives[i];
-        // A jump back within the clip that replays less than the shortest loop.
+        // A jump back within the clip that replays less than the shortest loop; looping a
+        // whole clip (its last primitive back to its first, as with a one-cycle walk
+        // clip) is always allowed.
         let short_loop = |j: u32| {
             let to = &self.primitives[j as usize];
-            to.clip == from.clip && to.start <= from.end && from.end - to.start < self.min_loop_frames
+            let whole_clip = natural.is_none() && to.start == 0;
+            to.clip == from.clip && to.start <= from.end && from.end - to.start < self.min_loop_frames && !whole_clip
         };
         let mut parts: Vec<(f64, u32, Part)> = first_occurrences(cands)
             .into_iter()

@@ -580,6 +580,7 @@ fn push_num(out: &mut String, x: f64) {
 }
 
 /// Writes `micros`·10⁻⁶ with trailing zeros removed, `0` for zero.
+#[allow(clippy::indexing_slicing)] // Writer only: `digits` ≤ 6 = buf.len() by construction.
 fn push_micros(out: &mut String, micros: i64) {
     if micros < 0 {
         out.push('-');
@@ -604,6 +605,7 @@ fn push_micros(out: &mut String, micros: i64) {
     out.push_str(std::str::from_utf8(&buf[..digits]).unwrap_or("0"));
 }
 
+#[allow(clippy::indexing_slicing)] // Writer only: a u64 has at most 20 digits = buf.len().
 fn push_u64(out: &mut String, mut n: u64) {
     let mut buf = [0u8; 20];
     let mut i = buf.len();
