@@ -10,7 +10,7 @@ WALKGEN := target/release/walkgen
 OUT     ?= out
 FIXTURE_LIB := fixtures/walks
 
-.PHONY: all build test test-lapack check fmt clippy demo demo-real validate-gltf fixtures clean
+.PHONY: all build test test-lapack check fmt clippy demo demo-real validate-gltf fixtures clean results
 # Keep the intermediate artifacts (plans) so a second `make` redoes nothing.
 .SECONDARY:
 
@@ -88,6 +88,12 @@ $(OUT)/paper-%.bvh: $(OUT)/paper-%.mpsplan $(OUT)/paper.mpsgraph
 
 demo-real: build $(foreach r,$(ROUTES),$(OUT)/paper-$(r).bvh)
 	@echo "outputs in $(OUT)/: $(foreach r,$(ROUTES),paper-$(r).bvh paper-$(r).glb paper-$(r).svg)"
+
+# docs/RESULTS.md and its pictures (docs/results/) regenerated from scratch by
+# scripts/results.py (python3 standard library; rsvg-convert for the PNGs, skipped without
+# it); intermediates in $(OUT)/results/. Without $(MOCAP) only the fixture sections.
+results: build
+	python3 scripts/results.py --mps $(MPS) --mocap $(MOCAP) --out $(OUT)/results --docs docs
 
 # Runs the Khronos glTF validator on the GLB of a real clip and a fixture clip.
 validate-gltf: build
