@@ -19,13 +19,14 @@ import json
 import math
 import os
 import pickle
-import platform
 import re
 import shutil
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+sys.dont_write_bytecode = True  # results_page is imported from here; leave no __pycache__
 
 # ---------------------------------------------------------------------------------------
 # What is run
@@ -124,13 +125,6 @@ class Runner:
     def json(self, args, ok=(0,)):
         code, out, err = self.run(args + ["--json"], ok)
         return code, (json.loads(out) if code == 0 else None), err.strip()
-
-
-def rel(path, root):
-    try:
-        return str(Path(path).resolve().relative_to(root.resolve()))
-    except ValueError:
-        return str(path)
 
 
 class Study:
@@ -363,7 +357,6 @@ def main():
             page(pickle.load(f), args)
         return
 
-    root = Path.cwd()
     t0 = time.time()
     out = Path(args.out)
     shutil.rmtree(out, ignore_errors=True)
@@ -442,7 +435,6 @@ def main():
 
     # Generalisation.
     general = {}
-    gen_pics = []
     for lib, _ in gen_libs:
         if "error" in st.libs.get(lib, {}):
             continue
@@ -456,9 +448,8 @@ def main():
                 elif not have_mocap and (rn, m[0]) in (("figure8", "everything"),
                                                        ("figure8", "paper")):
                     svg = pics / f"{lib}-{rn}-{m[0]}.svg"
-                general[(lib, rn, m[0])] = st.motion(lib, m, rn, route, budget=GEN_BUDGET, svg=svg)
-                if svg and general[(lib, rn, m[0])]["ok"]:
-                    gen_pics.append(svg)
+                general[(lib, rn, m[0])] = st.motion(lib, m, rn, route, budget=GEN_BUDGET,
+                                                     svg=svg)
 
     # Close-ups of the sine's start (footprints are too small in the whole route), then
     # PNG renders of every SVG made.

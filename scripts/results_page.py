@@ -41,7 +41,7 @@ CAPTIONS = {
         "from the two previews above at one scale. Left: a junction tick about every 0.3 m, "
         "the two clips (blue, orange) alternating in short runs, and footprints bunched — "
         "in several places two prints overlap or sit side by side instead of alternating "
-        "along the path. Right: ticks roughly twice as far apart, nearly all one clip, "
+        "along the path. Right: fewer ticks (about 0.5 m apart), nearly all one clip, "
         "prints alternating left, right at even spacing."),
     "bandai-walks-figure8-paper": (
         "All Bandai walks, figure-eight, the paper's method: 99 segments from ten clips, 63 "
@@ -55,6 +55,31 @@ CAPTIONS = {
         "ends. Footprints are evenly spaced, but at the tight lobe ends (top left, lower "
         "right) a few prints lie outside the grey route band: the feet step wide of the "
         "turn while the pelvis stays within 0.11 m of it."),
+    # Made only without the mocap (the fixture library stands in for the paper's).
+    "fixture-circle-paper": (
+        "Fixture library, circle, the paper's method: 40 segments, all but the last from "
+        "`walk_arc_left`; the pelvis on the route, left and right prints alternating "
+        "evenly round the circle."),
+    "fixture-circle-everything": (
+        "Fixture library, circle, everything: 29 segments of `walk_arc_left`; the prints "
+        "come in left-right pairs side by side instead of alternating evenly — the loop "
+        "whose right foot slides unheld before each junction (see the findings above)."),
+    "fixture-sine-paper": "Fixture library, sine, the paper's method.",
+    "fixture-sine-everything": "Fixture library, sine, everything.",
+    "fixture-sine-closeup": (
+        "The sine's first 30 %, the paper's method (left) beside everything (right). Left: "
+        "bunches of six to nine junction ticks packed together where one short primitive of "
+        "the slow walk (brown) is repeated, with no footprints inside the bunches. Right: "
+        "ticks evenly spaced and prints alternating left, right all along."),
+    "fixture-figure8-paper": (
+        "Fixture library, figure-eight, the paper's method: 103 segments, 86 of them from "
+        "the slow walk (brown) with a junction tick every few centimetres round both "
+        "lobes, and no footprint at all along the lobes: the feet never settle into a "
+        "contact there."),
+    "fixture-figure8-everything": (
+        "Fixture library, figure-eight, everything: 32 segments, the arc walks and the "
+        "sharp turns on the lobes, the brisk walk on the straights; prints alternate all "
+        "the way round."),
     "cmu-walks-wander200-everything": (
         "CMU walks on the 200 m wandering path, everything: the root path follows the "
         "whole route; 249 segments from only two clips (08_01 ×225, 07_12 ×24); at this "
@@ -70,6 +95,19 @@ LOCK_NOTE = {
         "just before the loop's junction and slides at 1–1.5 m/s there, unheld — probably "
         "because a contact run cut to two frames by the junction is shorter than the lock's "
         "0.1 s minimum (`docs/DECISIONS.md`, foot lock: when). Not fixed here."),
+}
+
+
+# Observations from probe_assembly that explain a row (shown after the skate finding).
+SKATE_NOTE = {
+    ("paper", "circle"): (
+        " Why foot lock alone does not do it here: the paper's plan is one three-primitive "
+        "cycle whose junction jumps from the clip's last frames back to frame 9, and at "
+        "every pass both feet, in contact, jump at 3–9 m/s for a frame (`probe_assembly`); "
+        "a lock cannot hold a foot across a jump of that size and drags it instead. A* "
+        "picks a different, cheaper three-primitive cycle, again from the clip's end "
+        "back into it, whose junction moves the feet far less; everything adds the lock on top "
+        "of such a plan."),
 }
 
 
@@ -266,7 +304,8 @@ def findings(st, w, lib):
           f"{pr:.0%} of frames with a contact foot faster than 0.5 m/s (sources ≤ "
           f"{ratio_floor:.0%}). The single change that helps most is **{bs[0]}** "
           f"({fmt(bs[1])} m/s); everything together gives {fmt(es)} m/s, {er:.0%} of frames"
-          f"{' — within the sources’ own range' if es <= skate_floor else ''}.")
+          f"{' — within the sources’ own range' if es <= skate_floor else ''}."
+          f"{SKATE_NOTE.get((lib, rn), '')}")
         ins_p, ins_e = p["plan"]["inspect"], e["plan"]["inspect"]
         dp, rp = plan_shape(ins_p)
         de, re_ = plan_shape(ins_e)
@@ -281,7 +320,8 @@ def findings(st, w, lib):
           f"in a row); everything: {ins_e['primitives']} from {de} (up to {re_}). On the "
           f"same graph A* finds a cheaper plan than the paper's search ({fmt(a['cost'])} vs "
           f"{fmt(ins_p['cost'])}), expanding {more} states ({fmt(a.get('expanded'))} vs "
-          f"{fmt(ins_p.get('expanded'))}); fewer primitives mean fewer junctions.")
+          f"{fmt(ins_p.get('expanded'))})"
+          f"{'; its plan has fewer primitives, so fewer junctions' if a['primitives'] < ins_p['primitives'] else ''}.")
         pj, ej = p["eval"]["max_joint_jump_rad"], e["eval"]["max_joint_jump_rad"]
         w(f"- **Jumps, {rn}.** Largest per-frame joint rotation change: paper {fmt(pj)} rad, "
           f"everything {fmt(ej)} rad, sources up to {fmt(jump_floor)} rad; largest root "
