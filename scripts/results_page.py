@@ -433,6 +433,14 @@ def general_findings(st, w):
           f"{', '.join(hits)}; those rows use the paper's search. A long route whose "
           "curvature keeps changing on a library of hundreds of primitives is where A*'s "
           "heuristic is weakest (`docs/DECISIONS.md`, where A* is still slow).")
+    else:
+        slow = max(((r["plan"]["inspect"].get("expanded", 0), f"{lib} / {rn} / {m}")
+                    for (lib, rn, m), r in g.items() if r.get("ok")), default=None)
+        w(f"- **Search cost.** No search ran out of its {GEN_BUDGET:,}-state budget; the "
+          f"most expanded states were {fmt(slow[0])} ({slow[1]}, A* and its check against "
+          "the paper's search together). A long route whose curvature keeps changing on a "
+          "library of hundreds of primitives is where A*'s heuristic is weakest "
+          "(`docs/DECISIONS.md`, where A* is still slow).")
     if misses:
         w(f"- **No plan** for {', '.join(misses)}.")
     for lib in libs:
