@@ -111,6 +111,17 @@ SKATE_NOTE = {
 }
 
 
+# What probe_assembly showed about the largest joint jump of a generalisation run.
+JUMP_NOTE = {
+    "bandai-walks": (
+        " Looked at with `probe_assembly` (wander200, everything): 5,830 of the 6,434 "
+        "frames are the childish walk; in the last metres the plan switches to the musical "
+        "walk, and a junction inside that clip (its frame 141 to 175) turns the left upper "
+        "arm 1.03 rad in one frame — a theatrical arm pose that the transition does not "
+        "match. Long routes give more junctions, so more chances at one bad one."),
+}
+
+
 def write_page(st):
     cmp_lib = st["cmp_libs"][0]
     L = []
@@ -464,7 +475,8 @@ def general_findings(st, w):
           f"worst {fmt(sf)}. Largest joint jump with everything {fmt(jump_e[0])} rad "
           f"({jump_e[1]}, {je['max_joint_jump_joint']} at frame "
           f"{je['max_joint_jump_frame']:,} of {je['frames']:,}{same}; sources up to "
-          f"{fmt(jf)}); farthest from the route {fmt(fit_e[0])} m ({fit_e[1]}).")
+          f"{fmt(jf)}); farthest from the route {fmt(fit_e[0])} m ({fit_e[1]})."
+          f"{JUMP_NOTE.get(lib, '') if jump_e[1] == 'wander200' else ''}")
     if "cmu-walks" in libs and "cmu-walks-runs" in libs:
         sp = [(rn, g[("cmu-walks", rn, "everything")], g[("cmu-walks-runs", rn, "everything")])
               for rn, _, _ in st["gen_routes"]]
