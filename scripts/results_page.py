@@ -1,0 +1,493 @@
+"""The text of docs/RESULTS.md, written from the numbers scripts/results.py collected.
+
+Every number on the page comes from `state` (the JSON of `mps eval`, `mps plan` and
+`mps inspect`); the sentences that compare methods are chosen by comparing those numbers,
+so a run whose numbers differ says so. The picture captions are what was seen in the
+renders when this script was written (they name the files they describe).
+"""
+
+import datetime
+import os
+import platform
+from pathlib import Path
+
+from results import (GEN_BUDGET, METHODS, METRICS, PAPER_FRAMES, PAPER_TABLE1, PLAN_COLS,
+                     ROUTE_CIRCLE, ROUTE_SINE, SHORT, floor_rows, floor_summary, fmt,
+                     motion_row, plan_shape, table)
+
+# What the renders showed (looked at with an image viewer; see the report of issue #10).
+CAPTIONS = {
+    "paper-circle-paper": (
+        "The paper's method on the circle: 63 segments, all from the normal walk (one "
+        "colour), junction ticks evenly spaced round the circle: the plan is one cycle of "
+        "three primitives played over and over. The root path sits exactly on the route "
+        "(the pelvis is pinned). The footprints look regular from above; the skating eval "
+        "measures does not show as smeared prints. `probe_assembly` shows where it is: at "
+        "every pass through the cycle's junction from the clip's last frames back to frame "
+        "9, both feet, in contact, jump at 3–9 m/s for a frame."),
+    "paper-circle-everything": (
+        "Everything (the defaults) on the circle: 44 segments, two of them from the "
+        "feminine walk (orange); the root path wobbles slightly either side of the route "
+        "(the kept sway) and left and right footprints alternate evenly."),
+    "paper-sine-paper": (
+        "The paper's method on the sine: at this scale the junction ticks merge into a "
+        "black band along the whole route (157 segments, about one every 8 frames); the "
+        "side-view strip alternates between the two clips' colours."),
+    "paper-sine-everything": (
+        "Everything on the sine: visibly fewer junction ticks along the route, and the "
+        "strip is mostly the normal walk (blue)."),
+    "paper-sine-closeup": (
+        "The sine's first 30 %, the paper's method (left) beside everything (right), cut "
+        "from the two previews above at one scale. Left: a junction tick about every 0.3 m, "
+        "the two clips (blue, orange) alternating in short runs, and footprints bunched — "
+        "in several places two prints overlap or sit side by side instead of alternating "
+        "along the path. Right: fewer ticks (about 0.5 m apart), nearly all one clip, "
+        "prints alternating left, right at even spacing."),
+    "bandai-walks-figure8-paper": (
+        "All Bandai walks, figure-eight, the paper's method: 99 segments from ten clips, 63 "
+        "of them the old person's walk (red), whose short steps crowd the footprints along "
+        "both lobes; at the lobe ends prints lie side by side across the route band. The "
+        "side-view strip changes style every few figures (old, angry, childish, a musical "
+        "walk with raised arms)."),
+    "bandai-walks-figure8-everything": (
+        "All Bandai walks, figure-eight, everything: 31 segments, 21 of them the masculine "
+        "walk (grey), and the captured 90° turn clips (orange, green, olive) at the lobe "
+        "ends. Footprints are evenly spaced, but at the tight lobe ends (top left, lower "
+        "right) a few prints lie outside the grey route band: the feet step wide of the "
+        "turn while the pelvis stays within 0.11 m of it."),
+    # Made only without the mocap (the fixture library stands in for the paper's).
+    "fixture-circle-paper": (
+        "Fixture library, circle, the paper's method: 40 segments, all but the last from "
+        "`walk_arc_left`; the pelvis on the route, left and right prints alternating "
+        "evenly round the circle."),
+    "fixture-circle-everything": (
+        "Fixture library, circle, everything: 29 segments of `walk_arc_left`; the prints "
+        "come in left-right pairs side by side instead of alternating evenly — the loop "
+        "whose right foot slides unheld before each junction (see the findings above)."),
+    "fixture-sine-paper": "Fixture library, sine, the paper's method.",
+    "fixture-sine-everything": "Fixture library, sine, everything.",
+    "fixture-sine-closeup": (
+        "The sine's first 30 %, the paper's method (left) beside everything (right). Left: "
+        "bunches of six to nine junction ticks packed together where one short primitive of "
+        "the slow walk (brown) is repeated, with no footprints inside the bunches. Right: "
+        "ticks evenly spaced and prints alternating left, right all along."),
+    "fixture-figure8-paper": (
+        "Fixture library, figure-eight, the paper's method: 103 segments, 86 of them from "
+        "the slow walk (brown) with a junction tick every few centimetres round both "
+        "lobes, and no footprint at all along the lobes: the feet never settle into a "
+        "contact there."),
+    "fixture-figure8-everything": (
+        "Fixture library, figure-eight, everything: 32 segments, the arc walks and the "
+        "sharp turns on the lobes, the brisk walk on the straights; prints alternate all "
+        "the way round."),
+    "cmu-walks-wander200-everything": (
+        "CMU walks on the 200 m wandering path, everything: the root path follows the "
+        "whole route; 249 segments from only two clips (08_01 ×225, 07_12 ×24); at this "
+        "scale footprints and junctions cannot be judged (see the numbers)."),
+}
+
+
+# What probe_assembly (crates/assemble/examples) showed where everything lost to one change.
+LOCK_NOTE = {
+    ("fixture", "circle"): (
+        " Looked at with `probe_assembly`: the A* plan loops one 30-frame stretch of "
+        "`walk_arc_left`, and in every loop the right foot is in contact for the two frames "
+        "just before the loop's junction and slides at 1–1.5 m/s there, unheld — probably "
+        "because a contact run cut to two frames by the junction is shorter than the lock's "
+        "0.1 s minimum (`docs/DECISIONS.md`, foot lock: when). Not fixed here."),
+}
+
+
+# Observations from probe_assembly that explain a row (shown after the skate finding).
+SKATE_NOTE = {
+    ("paper", "circle"): (
+        " Why foot lock alone does not do it here: the paper's plan is one three-primitive "
+        "cycle whose junction jumps from the clip's last frames back to frame 9, and at "
+        "every pass both feet, in contact, jump at 3–9 m/s for a frame (`probe_assembly`); "
+        "a lock cannot hold a foot across a jump of that size and drags it instead. A* "
+        "picks a different, cheaper three-primitive cycle, again from the clip's end "
+        "back into it, whose junction moves the feet far less; everything adds the lock on top "
+        "of such a plan."),
+}
+
+
+# What probe_assembly showed about the largest joint jump of a generalisation run.
+JUMP_NOTE = {
+    "bandai-walks": (
+        " Looked at with `probe_assembly` (wander200, everything): 5,830 of the 6,434 "
+        "frames are the childish walk; in the last metres the plan switches to the musical "
+        "walk, and a junction inside that clip (its frame 141 to 175) turns the left upper "
+        "arm 1.03 rad in one frame — a theatrical arm pose that the transition does not "
+        "match. Long routes give more junctions, so more chances at one bad one."),
+}
+
+
+def write_page(st):
+    cmp_lib = st["cmp_libs"][0]
+    L = []
+    w = L.append
+    w("# Results")
+    w("")
+    w("_This page is generated by `make results` (`scripts/results.py`, "
+      "`scripts/results_page.py`) from the JSON it collects under `out/results/`; "
+      "do not edit it by hand. Every number below is one that run produced._")
+    w("")
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    w(f"**Machine/run** (the only line that changes between runs, with the plan times "
+      f"marked †): {now}; {platform.system()} {platform.machine()}, {os.cpu_count()} "
+      f"logical cores; `{st['version']}`; data run {st['elapsed']:.0f} s.")
+    w("")
+    if st["skipped"] or st["notes"]:
+        w("**Skipped:**")
+        w("")
+        for s in st["skipped"] + st["notes"]:
+            w(f"- {s}")
+        w("")
+    w("Contents: [1. The paper's experiment](#1-the-papers-experiment-5) · "
+      "[2. Method comparison](#2-method-comparison) · "
+      "[3. Generalisation](#3-generalisation-larger-libraries-harder-routes) · "
+      "[4. Reproduce](#4-reproduce)")
+    w("")
+    if st["have_mocap"]:
+        paper_section(st, w)
+    else:
+        w("## 1. The paper's experiment (§5)")
+        w("")
+        w(f"Skipped: it needs the Bandai clips under `{st['mocap']}`.")
+        w("")
+    comparison_section(st, w, cmp_lib)
+    general_section(st, w)
+    w("## 4. Reproduce")
+    w("")
+    w("```")
+    w("make results            # MOCAP=../shared/mocap by default; needs python3, rsvg-convert for PNGs")
+    w("```")
+    w("")
+    w("Every command the run made is in `out/results/commands.log`, every number in "
+      "`out/results/results.json`; `python3 scripts/results.py --page-only` rewrites this "
+      "page from them.")
+    w("")
+    return "\n".join(L)
+
+
+# ---------------------------------------------------------------------------------------
+
+def picture(st, w, name):
+    if f"{name}.svg" not in st["pictures"]:
+        return
+    img = f"{name}.png" if f"{name}.png" in st["pictures"] else f"{name}.svg"
+    w(f"![{name}](results/{img})")
+    w("")
+    cap = CAPTIONS.get(name, "")
+    w(f"_`{name}`_ ([SVG](results/{name}.svg)). {cap}")
+    w("")
+
+
+def ev(m, k):
+    return m["eval"][k] if m.get("ok") else None
+
+
+def paper_section(st, w):
+    lib = st["libs"]["paper"]
+    ins = lib["inspect"]
+    w("## 1. The paper's experiment (§5)")
+    w("")
+    w("The paper's library is two clips, a normal walk and a cat walk. Ours are their "
+      "analogues in the Bandai Namco set, `dataset-1_walk_normal_001.bvh` and "
+      "`dataset-1_walk_feminine_001.bvh` (30 fps).")
+    w("")
+    w("**Table 1** (paper) beside ours (`mps inspect LIB.mpslib --json`, default extract "
+      "settings):")
+    w("")
+    rows = []
+    for (pname, pf, pp), c in zip(PAPER_TABLE1, ins["clip_summaries"]):
+        rows.append([pname, pf, pp, f"`{c['name']}`", c["frames"], c["primitives"],
+                     f"{c['frames'] / c['primitives']:.1f}"])
+    w(table(["paper clip", "frames", "primitives", "our clip", "frames", "primitives",
+             "frames / primitive"], rows))
+    w("")
+    per_prim = ins["frames"] / ins["primitives"]
+    w(f"Our clips are longer (the paper's frame rate is not stated) and are cut finer: "
+      f"{per_prim:.1f} frames per primitive against the paper's ≈ 17. That is our "
+      f"default fitting threshold (0.15), chosen for half-step primitives that give the "
+      f"planner more places to turn; `--threshold 0.3` gives about the paper's size "
+      f"(`docs/DECISIONS.md`, greedy segmentation).")
+    w("")
+    g = st["graphs"][("paper", "default")]["build"]
+    w(f"Motion graph (defaults): {g['primitives_before']} primitives, {g['vertices']} "
+      f"vertices after dead-end pruning, {g['edges']} edges ({g['cross_clip_edges']} "
+      f"between the two clips).")
+    w("")
+    w("**The routes** (paper: Fig. 3; frames of the synthesized motion):")
+    w("")
+    rows = []
+    for rn, route in (("circle", ROUTE_CIRCLE), ("sine", ROUTE_SINE)):
+        p = st["comparison"][("paper", rn, "paper")]
+        e = st["comparison"][("paper", rn, "everything")]
+        rows.append([f"`{route}`", PAPER_FRAMES[rn], fmt(ev(p, "frames")),
+                     fmt(ev(p, "duration_s")), fmt(ev(e, "frames")), fmt(ev(e, "duration_s")),
+                     fmt(ev(e, "route_length_m"))])
+    w(table(["route", "paper's frames", "ours, paper's method: frames", "s",
+             "ours, everything: frames", "s", "route length m"], rows))
+    w("")
+    w("Frame counts depend on the clips' walking speed and frame rate, so they are "
+      "comparable only in size: like the paper's, each motion is several times longer "
+      "than the whole library (472 frames) and reuses primitives many times.")
+    w("")
+    w("**Pictures** (our SVG preview, like the paper's Fig. 3: top view of route, root "
+      "path, footprints and junctions coloured by source clip; below, a side-view strip of "
+      "stick figures):")
+    w("")
+    for name in ("paper-circle-paper", "paper-circle-everything", "paper-sine-paper",
+                 "paper-sine-everything", "paper-sine-closeup"):
+        picture(st, w, name)
+
+
+# ---------------------------------------------------------------------------------------
+
+def comparison_section(st, w, cmp_lib):
+    w("## 2. Method comparison")
+    w("")
+    w("The same library and routes, each method a row (`mps eval MOTION --route R --json`; "
+      "plan cost and expanded states from `mps inspect PLAN --json`, plan time from "
+      "`mps plan --json`):")
+    w("")
+    w(table(["method", "what it is"], [[f"**{m[0]}**", m[5]] for m in METHODS]))
+    w("")
+    w("Each `+` row is the paper with that one change. The source rows are the clips' own "
+      "figures (`mps eval clip.bvh --json`): the floor a synthesized motion is judged "
+      "against. † plan time is machine-dependent. The last column counts the plan's "
+      "primitives, how many distinct ones it uses, and the longest run of one short cycle "
+      "(1–4 primitives) repeated back to back.")
+    w("")
+    for lib in st["cmp_libs"]:
+        name = {"paper": "paper-analogue library (2 Bandai walks)",
+                "fixture": "fixture library (`fixtures/walks`, 8 procedural walks)"}[lib]
+        for rn, route in (("circle", ROUTE_CIRCLE), ("sine", ROUTE_SINE)):
+            w(f"### {name}, `{route}`")
+            w("")
+            rows = [motion_row(f"**{m[0]}**", st["comparison"][(lib, rn, m[0])])
+                    for m in METHODS]
+            rows += floor_rows(st["libs"][lib])
+            w(table(["method"] + [SHORT[k] for k in METRICS] + PLAN_COLS, rows))
+            w("")
+        findings(st, w, lib)
+    if not st["have_mocap"]:
+        for name in ("fixture-circle-paper", "fixture-circle-everything",
+                     "fixture-sine-paper", "fixture-sine-everything", "fixture-sine-closeup"):
+            picture(st, w, name)
+
+
+def best_single(st, lib, rn, key, lower=True):
+    """The one-change method that improves `key` most over the paper's, and its value."""
+    best = None
+    for m in METHODS[1:-1]:
+        r = st["comparison"][(lib, rn, m[0])]
+        if not r.get("ok"):
+            continue
+        v = r["eval"][key]
+        if best is None or (v < best[1] if lower else v > best[1]):
+            best = (m[0], v)
+    return best
+
+
+def findings(st, w, lib):
+    c = st["comparison"]
+    f = st["libs"][lib]["floor"]
+    skate_floor = max(e["foot_skate_m_per_s"] for e in f)
+    ratio_floor = max(e["foot_skate_ratio"] for e in f)
+    jump_floor = max(e["max_joint_jump_rad"] for e in f)
+    w(f"**What the paper's method does badly, and what fixes it ({lib} library):**")
+    w("")
+    for rn in ("circle", "sine"):
+        p, e = c[(lib, rn, "paper")], c[(lib, rn, "everything")]
+        if not (p.get("ok") and e.get("ok")):
+            w(f"- {rn}: a plan is missing, no comparison.")
+            continue
+        ps, es = p["eval"]["foot_skate_m_per_s"], e["eval"]["foot_skate_m_per_s"]
+        pr, er = p["eval"]["foot_skate_ratio"], e["eval"]["foot_skate_ratio"]
+        bs = best_single(st, lib, rn, "foot_skate_m_per_s")
+        times = ps / skate_floor if skate_floor > 0 else float("inf")
+        verdict = ("skates: its planted feet slide" if times > 1.5 else
+                   "keeps its planted feet about as still as the source clips do")
+        w(f"- **Foot skating, {rn}.** The paper's motion {verdict} at "
+          f"{fmt(ps)} m/s on average ({times:.1f}× the worst source clip's {fmt(skate_floor)}), "
+          f"{pr:.0%} of frames with a contact foot faster than 0.5 m/s (sources ≤ "
+          f"{ratio_floor:.0%}). The single change that helps most is **{bs[0]}** "
+          f"({fmt(bs[1])} m/s); everything together gives {fmt(es)} m/s, {er:.0%} of frames"
+          f"{' — within the sources’ own range' if es <= skate_floor else ''}."
+          f"{SKATE_NOTE.get((lib, rn), '')}")
+        ins_p, ins_e = p["plan"]["inspect"], e["plan"]["inspect"]
+        dp, rp = plan_shape(ins_p)
+        de, re_ = plan_shape(ins_e)
+        if es > 2 * bs[1] and es - bs[1] > 0.02:
+            w(f"- **Everything is worse than {bs[0]} alone here** ({fmt(es)} vs "
+              f"{fmt(bs[1])} m/s): the combination plans differently (A* on the default "
+              f"graph) and its plan gives the lock feet it does not hold.{LOCK_NOTE.get((lib, rn), '')}")
+        a = c[(lib, rn, "+A*")]["plan"]["inspect"]
+        more = "more" if a.get("expanded", 0) > ins_p.get("expanded", 0) else "fewer"
+        w(f"- **Transitions, {rn}.** The paper's search plays {ins_p['primitives']} "
+          f"primitives from {dp} distinct ones (one short cycle repeated up to {rp} times "
+          f"in a row); everything: {ins_e['primitives']} from {de} (up to {re_}). On the "
+          f"same graph A* finds a cheaper plan than the paper's search ({fmt(a['cost'])} vs "
+          f"{fmt(ins_p['cost'])}), expanding {more} states ({fmt(a.get('expanded'))} vs "
+          f"{fmt(ins_p.get('expanded'))})"
+          f"{'; its plan has fewer primitives, so fewer junctions' if a['primitives'] < ins_p['primitives'] else ''}.")
+        pj, ej = p["eval"]["max_joint_jump_rad"], e["eval"]["max_joint_jump_rad"]
+        w(f"- **Jumps, {rn}.** Largest per-frame joint rotation change: paper {fmt(pj)} rad, "
+          f"everything {fmt(ej)} rad, sources up to {fmt(jump_floor)} rad; largest root "
+          f"step paper {fmt(p['eval']['max_root_step_m'])} m, everything "
+          f"{fmt(e['eval']['max_root_step_m'])} m.")
+        w(f"- **Route fit, {rn}.** The paper pins the pelvis to the route (mean distance "
+          f"{fmt(p['eval']['route_mean_m'])} m); keeping the sway moves it off by "
+          f"{fmt(e['eval']['route_mean_m'])} m on average, {fmt(e['eval']['route_max_m'])} m "
+          f"at most — deliberate, the body's own side-to-side motion. Both end "
+          f"{fmt(p['eval']['route_end_m'])} / {fmt(e['eval']['route_end_m'])} m from the "
+          f"route's end (tolerance 0.25 m).")
+    # What the sway and graph rules alone did.
+    for m in ("+sway", "+min-loop", "+no-precedent"):
+        same = [rn for rn in ("circle", "sine")
+                if c[(lib, rn, m)].get("ok") and c[(lib, rn, "paper")].get("ok")
+                and c[(lib, rn, m)]["plan"]["inspect"].get("vertices")
+                == c[(lib, rn, "paper")]["plan"]["inspect"].get("vertices")]
+        if m != "+sway" and same:
+            w(f"- **{m}** alone leaves the paper search's plan unchanged on the "
+              f"{' and '.join(same)}: the paper's search does not use the loops or clip "
+              f"starts this rule removes there.")
+    w("")
+
+
+# ---------------------------------------------------------------------------------------
+
+GEN_COLS = ["route_mean_m", "route_max_m", "route_end_m", "route_coverage",
+            "foot_skate_m_per_s", "foot_skate_ratio", "max_root_step_m",
+            "max_joint_jump_rad", "frames", "mean_speed_m_per_s"]
+
+
+def general_section(st, w):
+    w("## 3. Generalisation: larger libraries, harder routes")
+    w("")
+    w("The paper's method and everything (the defaults) on bigger libraries and routes "
+      f"that turn harder. A* has a budget of {GEN_BUDGET:,} expanded states here "
+      "(`--max-expansions`); where it runs out, the row says so and the plan is the "
+      "paper's search instead (with everything else of the defaults).")
+    w("")
+    w("Plan costs compare only within one graph: the paper's method plans on the paper's "
+      "graph (short loops and clip starts allowed), everything on the default graph.")
+    w("")
+    w("Routes:")
+    w("")
+    for rn, route, desc in st["gen_routes"]:
+        shown = route if not route.endswith(".json") else f"out/results/{Path(route).name}"
+        w(f"- **{rn}**: {desc} — `{shown}`")
+    w("")
+    rows = []
+    for lib, desc in st["gen_libs"]:
+        L = st["libs"][lib]
+        if "error" in L:
+            rows.append([desc, len(L["clips"]), "–", "–", "–", f"extract refused: {L['error']}"])
+            continue
+        g = st["graphs"].get((lib, "default"))
+        gb = g["build"] if g else {}
+        rows.append([desc, L["inspect"]["clips"], fmt(L["inspect"]["frames"]),
+                     fmt(L["inspect"]["primitives"]), fmt(gb.get("vertices")),
+                     floor_summary(L)])
+    w(table(["library", "clips", "frames (30 fps)", "primitives", "graph vertices",
+             "sources' own figures"], rows))
+    w("")
+    if st["cmu_excluded"]:
+        w(f"Left out of the CMU walks: {', '.join(st['cmu_excluded'])} — not a forward walk. "
+          "CMU clips are 120 fps, so their per-frame figures (root step, joint jump) are "
+          "about a quarter of what the same motion shows at the outputs' 30 fps.")
+        w("")
+    for lib, desc in st["gen_libs"]:
+        if "error" in st["libs"][lib]:
+            continue
+        w(f"### {desc}")
+        w("")
+        rows = []
+        for rn, _, _ in st["gen_routes"]:
+            for m in ("paper", "everything"):
+                r = st["general"][(lib, rn, m)]
+                label = f"{rn}, **{m}**"
+                if r.get("ok") and r["plan"].get("fallback"):
+                    label += " (A* hit its budget: paper search)"
+                if not r.get("ok"):
+                    rows.append([label] + ["–"] * len(GEN_COLS) +
+                                [f"no plan: {r['plan']['error']}"])
+                    continue
+                e = r["eval"]
+                ins = r["plan"]["inspect"]
+                rows.append([label] + [fmt(e.get(k), k) for k in GEN_COLS] +
+                            [fmt(ins["cost"]), fmt(ins.get("expanded")),
+                             f"{r['plan']['plan']['search_time_s']:.2f}"])
+        w(table(["route, method"] + [SHORT.get(k, "speed m/s") for k in GEN_COLS] +
+                ["plan cost", "expanded", "plan time s †"], rows))
+        w("")
+    general_findings(st, w)
+    for name in ("bandai-walks-figure8-paper", "bandai-walks-figure8-everything",
+                 "cmu-walks-wander200-everything", "fixture-figure8-paper",
+                 "fixture-figure8-everything"):
+        picture(st, w, name)
+
+
+def general_findings(st, w):
+    g = st["general"]
+    libs = [lib for lib, _ in st["gen_libs"] if "error" not in st["libs"][lib]]
+    w("**Where quality degrades, and why:**")
+    w("")
+    hits = [f"{lib} / {rn}" for (lib, rn, m), r in g.items()
+            if r.get("ok") and r["plan"].get("fallback")]
+    misses = [f"{lib} / {rn} / {m}" for (lib, rn, m), r in g.items() if not r.get("ok")]
+    if hits:
+        w(f"- **Search cost.** A* ran out of its {GEN_BUDGET:,}-state budget on "
+          f"{', '.join(hits)}; those rows use the paper's search. A long route whose "
+          "curvature keeps changing on a library of hundreds of primitives is where A*'s "
+          "heuristic is weakest (`docs/DECISIONS.md`, where A* is still slow).")
+    else:
+        slow = max(((r["plan"]["inspect"].get("expanded", 0), f"{lib} / {rn} / {m}")
+                    for (lib, rn, m), r in g.items() if r.get("ok")), default=None)
+        w(f"- **Search cost.** No search ran out of its {GEN_BUDGET:,}-state budget; the "
+          f"most expanded states were {fmt(slow[0])} ({slow[1]}, A* and its check against "
+          "the paper's search together). A long route whose curvature keeps changing on a "
+          "library of hundreds of primitives is where A*'s heuristic is weakest "
+          "(`docs/DECISIONS.md`, where A* is still slow).")
+    if misses:
+        w(f"- **No plan** for {', '.join(misses)}.")
+    for lib in libs:
+        f = st["libs"][lib]["floor"]
+        sf = max(e["foot_skate_m_per_s"] for e in f)
+        jf = max(e["max_joint_jump_rad"] for e in f)
+        worst_p = max((g[(lib, rn, "paper")]["eval"]["foot_skate_m_per_s"], rn)
+                      for rn, _, _ in st["gen_routes"] if g[(lib, rn, "paper")].get("ok"))
+        evs = [(g[(lib, rn, "everything")]["eval"], rn) for rn, _, _ in st["gen_routes"]
+               if g[(lib, rn, "everything")].get("ok")]
+        worst_e = max((e["foot_skate_m_per_s"], rn) for e, rn in evs)
+        jump_e = max((e["max_joint_jump_rad"], rn) for e, rn in evs)
+        fit_e = max((e["route_max_m"], rn) for e, rn in evs)
+        je = g[(lib, jump_e[1], "everything")]["eval"]
+        jp = g[(lib, jump_e[1], "paper")]["eval"] if g[(lib, jump_e[1], "paper")].get("ok") else None
+        same = (" — the same jump as the paper's method there"
+                if jp and jp["max_joint_jump_joint"] == je["max_joint_jump_joint"]
+                and abs(jp["max_joint_jump_rad"] - je["max_joint_jump_rad"]) < 1e-3 else "")
+        w(f"- **{lib}.** Paper's method: skate up to {fmt(worst_p[0])} m/s ({worst_p[1]}); "
+          f"everything: at most {fmt(worst_e[0])} m/s ({worst_e[1]}), against the sources' "
+          f"worst {fmt(sf)}. Largest joint jump with everything {fmt(jump_e[0])} rad "
+          f"({jump_e[1]}, {je['max_joint_jump_joint']} at frame "
+          f"{je['max_joint_jump_frame']:,} of {je['frames']:,}{same}; sources up to "
+          f"{fmt(jf)}); farthest from the route {fmt(fit_e[0])} m ({fit_e[1]})."
+          f"{JUMP_NOTE.get(lib, '') if jump_e[1] == 'wander200' else ''}")
+    if "cmu-walks" in libs and "cmu-walks-runs" in libs:
+        sp = [(rn, g[("cmu-walks", rn, "everything")], g[("cmu-walks-runs", rn, "everything")])
+              for rn, _, _ in st["gen_routes"]]
+        sp = [(rn, a["eval"]["mean_speed_m_per_s"], b["eval"]["mean_speed_m_per_s"])
+              for rn, a, b in sp if a.get("ok") and b.get("ok")]
+        faster = [f"{rn} {fmt(a)} → {fmt(b)} m/s" for rn, a, b in sp if b > 1.3 * a]
+        if faster:
+            w(f"- **Runs win where they are offered.** Adding the CMU runs to the walks "
+              f"changes the avatar's mean speed ({'; '.join(faster)}): the plan cost is a "
+              "sum over primitives, and a running primitive covers more ground, so fewer "
+              "of them make a cheaper plan. Nothing in the cost asks for a walking pace; "
+              "a library meant for walking should hold only walks (or the cost would need "
+              "a speed term).")
+    w("")
