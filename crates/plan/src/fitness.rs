@@ -103,8 +103,18 @@ impl CurvatureIndex {
     /// The least and greatest curvature over arc positions `[from_m, to_m]`, as
     /// [`HeadingTable::curvature_range`].
     pub fn range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
+        self.range_of(from_m, to_m, true)
+    }
+
+    /// The same over the route's own cells only, leaving out the straight continuation
+    /// beyond its ends.
+    pub fn range_within(&self, from_m: f64, to_m: f64) -> (f64, f64) {
+        self.range_of(from_m, to_m, false)
+    }
+
+    fn range_of(&self, from_m: f64, to_m: f64, beyond: bool) -> (f64, f64) {
         let cells = self.lo.first().map_or(0, Vec::len);
-        let outside = from_m < 0.0 || to_m > self.length_m || cells == 0;
+        let outside = (beyond && (from_m < 0.0 || to_m > self.length_m)) || cells == 0;
         let first = (from_m / TABLE_STEP_M).floor().clamp(0.0, cells as f64) as usize;
         let end = (to_m / TABLE_STEP_M).ceil().clamp(0.0, cells as f64) as usize;
         let (mut lo, mut hi) = if outside { (0.0, 0.0) } else { (f64::INFINITY, f64::NEG_INFINITY) };

@@ -159,87 +159,105 @@ impl CostToGo {
             }
         };
         // The rounding-free part: the least cost per metre λ and potentials x
-        // (crate::ratio), with the fitness bounds that hold on the whole route.
-        let ratio = RatioBound::new(g, &whole);
-        let (lambda, x) = (ratio.per_metre(), ratio.potentials());
-        // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
-        // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
-        let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
-        // Each vertex's edges to moving successors, flattened for the inner loop: target,
-        // reduced cost without the level's fitness (c − λ·a_w + x(w) − x(v)) and ⌈a_w/Δ⌉.
-        let mut edge_start = Vec::with_capacity(n + 1);
-        let mut edges: Vec<(u32, f32, i32)> = Vec::with_capacity(g.targets.len());
-        for v in 0..n {
+        // (crate::ratio). First with the fitness bounds of the route's own stretch (on a
+        // circle, its exact curvature), which leaves the reduced costs of the last levels
+        // (whose frames may reach past the end, where the heading is held) possibly below
+        // 0: the table is still exact then, unless a level's relaxation does not settle,
+        // and then it is rebuilt with bounds that hold past the end too (reduced costs
+        // ≥ 0 everywhere).
+        let inside_kappa = curvature.range_within(0.0, goal_m);
+        let inside: Vec<f32> = (0..n)
+            .map(|v| if g.moves_forward(v) { (least_forced_yaw(g, v, inside_kappa) * scale) as f32 } else { 0.0 })
+            .collect();
+        let build = |fit_for_ratio: &[f32], strict: bool| -> Option<(Vec<f32>, f64, Vec<f64>)> {
+            let ratio = RatioBound::new(g, fit_for_ratio);
+            let (lambda, x) = (ratio.per_metre(), ratio.potentials());
+            // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
+            // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
+            let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
+            // Each vertex's edges to moving successors, flattened for the inner loop: target,
+            // reduced cost without the level's fitness (c − λ·a_w + x(w) − x(v)) and ⌈a_w/Δ⌉.
+            let mut edge_start = Vec::with_capacity(n + 1);
+            let mut edges: Vec<(u32, f32, i32)> = Vec::with_capacity(g.targets.len());
+            for v in 0..n {
+                edge_start.push(edges.len());
+                for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
+                    edges.push((w as u32, (c - lambda * g.advance_m[w] + x[w] - x[v]) as f32, covers[w] as i32));
+                }
+            }
             edge_start.push(edges.len());
-            for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
-                edges.push((w as u32, (c - lambda * g.advance_m[w] + x[w] - x[v]) as f32, covers[w] as i32));
-            }
-        }
-        edge_start.push(edges.len());
-        // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
-        let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
-        let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
-        // Vertices with a successor that may leave the remaining length on the same level.
-        let in_level: Vec<usize> =
-            (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
-        // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
-        // cache.
-        let mut h = vec![0.0f32; n * width];
-        for k in 0..=levels {
-            let fit = fit_at(k);
-            let (done, row) = h.split_at_mut(k * n);
-            let row = &mut row[..n];
-            let below = |j: i64, w: usize| -> f32 {
-                if j >= 0 {
-                    done[j as usize * n + w]
-                } else {
-                    floor[w]
-                }
-            };
-            // Levels below k are final; level-k terms start at +∞.
-            let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
-                let mut best = f32::INFINITY;
-                for &(w, reduced, covers) in &edges[edge_start[v]..edge_start[v + 1]] {
-                    let w = w as usize;
-                    let j = k as i64 - covers as i64;
-                    let first = below(j, w);
-                    let second = if j + 1 < k as i64 {
-                        below(j + 1, w)
-                    } else if give_up {
-                        least
+            // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
+            let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
+            let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
+            // Vertices with a successor that may leave the remaining length on the same level.
+            let in_level: Vec<usize> =
+                (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
+            // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
+            // cache.
+            let mut h = vec![0.0f32; n * width];
+            for k in 0..=levels {
+                let fit = fit_at(k);
+                let (done, row) = h.split_at_mut(k * n);
+                let row = &mut row[..n];
+                let below = |j: i64, w: usize| -> f32 {
+                    if j >= 0 {
+                        done[j as usize * n + w]
                     } else {
-                        row[w]
-                    };
-                    let total = reduced + fit[w] + first.min(second);
-                    if total < best {
-                        best = total;
+                        floor[w]
                     }
-                }
-                best
-            };
-            let inf = vec![f32::INFINITY; n];
-            let first: Vec<f32> = (0..n).into_par_iter().map(|v| relax(v, &inf, false)).collect();
-            row.copy_from_slice(&first);
-            // A vertex advancing at most Δ can leave the remaining length on level k
-            // itself: those rows are relaxed until they stop changing (Bellman-Ford from
-            // +∞; reduced costs are ≥ 0). If that takes too long, the level-k term is
-            // bounded by the least J can be instead, which is weaker but still admissible.
-            for pass in 1..=LEVEL_PASSES {
-                let give_up = pass == LEVEL_PASSES;
-                let mut changed = false;
-                for &v in &in_level {
-                    let best = relax(v, row, give_up);
-                    if best < row[v] || give_up {
-                        changed |= best != row[v];
-                        row[v] = best;
+                };
+                // Levels below k are final; level-k terms start at +∞.
+                let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
+                    let mut best = f32::INFINITY;
+                    for &(w, reduced, covers) in &edges[edge_start[v]..edge_start[v + 1]] {
+                        let w = w as usize;
+                        let j = k as i64 - covers as i64;
+                        let first = below(j, w);
+                        let second = if j + 1 < k as i64 {
+                            below(j + 1, w)
+                        } else if give_up {
+                            least
+                        } else {
+                            row[w]
+                        };
+                        let total = reduced + fit[w] + first.min(second);
+                        if total < best {
+                            best = total;
+                        }
                     }
-                }
-                if !changed {
-                    break;
+                    best
+                };
+                let inf = vec![f32::INFINITY; n];
+                let first: Vec<f32> = (0..n).into_par_iter().map(|v| relax(v, &inf, false)).collect();
+                row.copy_from_slice(&first);
+                // A vertex advancing at most Δ can leave the remaining length on level k
+                // itself: those rows are relaxed until they stop changing (Bellman-Ford from
+                // +∞). If that takes too long, a strict build gives up; otherwise (reduced
+                // costs ≥ 0) the level-k term is bounded by the least J can be instead, which
+                // is weaker but still admissible.
+                for pass in 1..=LEVEL_PASSES {
+                    let give_up = pass == LEVEL_PASSES;
+                    if give_up && strict {
+                        return None;
+                    }
+                    let mut changed = false;
+                    for &v in &in_level {
+                        let best = relax(v, row, give_up);
+                        if best < row[v] || give_up {
+                            changed |= best != row[v];
+                            row[v] = best;
+                        }
+                    }
+                    if !changed {
+                        break;
+                    }
                 }
             }
-        }
-        CostToGo { step_m, levels, n, table: h, lambda, potential: x.to_vec() }
+            Some((h, lambda, x.to_vec()))
+        };
+        let (h, lambda, x) =
+            build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
+        CostToGo { step_m, levels, n, table: h, lambda, potential: x }
     }
 
     /// The lower bound on the cost of finishing a route whose goal lies `remaining_m`
