@@ -20,7 +20,7 @@ fn main() {
         let s_end = s.s_m + pg.advance_m[s.vertex as usize];
         let rest: f64 = costs[i + 1..].iter().sum();
         let est = h.at(s.vertex as usize, goal - s_end);
-        if i % 5 == 0 || i + 1 == p.steps.len() {
+        if i % 5 == 0 || i + 1 == p.steps.len() || std::env::var_os("ALL").is_some() {
             println!("step {i:3} s_end {s_end:6.2} true {rest:7.3} h {est:7.3} gap {:6.3}", rest - est);
         }
     }
