@@ -217,18 +217,7 @@ fn synthesis(
                 cpu += p.cpu_s + a.cpu_s;
             }
         }
-        if compute > 0.0 {
-            out.push(stages::Synthesis {
-                case: "paper graph, `mps plan` + `mps assemble`".into(),
-                route: "all 4 routes".into(),
-                search: search.into(),
-                motion_s: motion,
-                compute_s: compute,
-                cpu_s: cpu,
-                times_real_time: motion / compute,
-                times_real_time_cpu: motion / cpu,
-            });
-        }
+        out.extend(synthesis_row("paper graph, `mps plan` + `mps assemble`", search, motion, compute, cpu));
     }
     for search in SEARCHES {
         let (mut motion, mut compute, mut cpu) = (0.0, 0.0, 0.0);
@@ -240,20 +229,23 @@ fn synthesis(
                 cpu += r.cpu_s;
             }
         }
-        if compute > 0.0 {
-            out.push(stages::Synthesis {
-                case: "paper clips, `mps run` (all stages, no cache)".into(),
-                route: "all 4 routes".into(),
-                search: search.into(),
-                motion_s: motion,
-                compute_s: compute,
-                cpu_s: cpu,
-                times_real_time: motion / compute,
-                times_real_time_cpu: motion / cpu,
-            });
-        }
+        out.extend(synthesis_row("paper clips, `mps run` (all stages, no cache)", search, motion, compute, cpu));
     }
     out
+}
+
+/// One synthesis-speed row over all routes, if anything was measured.
+fn synthesis_row(case: &str, search: &str, motion: f64, compute: f64, cpu: f64) -> Option<stages::Synthesis> {
+    (compute > 0.0).then(|| stages::Synthesis {
+        case: case.into(),
+        route: "all 4 routes".into(),
+        search: search.into(),
+        motion_s: motion,
+        compute_s: compute,
+        cpu_s: cpu,
+        times_real_time: motion / compute,
+        times_real_time_cpu: motion / cpu,
+    })
 }
 
 /// The commit the run measured, `-dirty` if tracked files were changed.

@@ -120,9 +120,13 @@ impl CostToGo {
         // turns on it by the frame's forward step times a curvature in that stretch's range.
         let curvature = table.curvature_index();
         let whole_kappa = curvature.range(behind - TABLE_STEP_M, goal_m + ahead + TABLE_STEP_M);
-        let whole: Vec<f32> = (0..n)
-            .map(|v| if g.moves_forward(v) { (least_forced_yaw(g, v, whole_kappa) * scale) as f32 } else { 0.0 })
-            .collect();
+        // Per-vertex fitness bounds for one curvature range over the whole stretch.
+        let bounds_for = |kappa: (f64, f64)| -> Vec<f32> {
+            (0..n)
+                .map(|v| if g.moves_forward(v) { (least_forced_yaw(g, v, kappa) * scale) as f32 } else { 0.0 })
+                .collect()
+        };
+        let whole = bounds_for(whole_kappa);
         // On a line or a circle one bound holds everywhere.
         let constant = whole_kappa.0 == whole_kappa.1;
         let per_level: Vec<f32> = if constant {
@@ -166,9 +170,7 @@ impl CostToGo {
         // and then it is rebuilt with bounds that hold past the end too (reduced costs
         // ≥ 0 everywhere).
         let inside_kappa = curvature.range_within(0.0, goal_m);
-        let inside: Vec<f32> = (0..n)
-            .map(|v| if g.moves_forward(v) { (least_forced_yaw(g, v, inside_kappa) * scale) as f32 } else { 0.0 })
-            .collect();
+        let inside = bounds_for(inside_kappa);
         let build = |fit_for_ratio: &[f32], strict: bool| -> Option<(Vec<f32>, f64, Vec<f64>)> {
             let ratio = RatioBound::new(g, fit_for_ratio);
             let (lambda, x) = (ratio.per_metre(), ratio.potentials());

@@ -9,8 +9,8 @@
 //!
 //! `cost ≥ λ·Σ advance + x(v) − x(u_m) ≥ λ·r + x(v) − max x`,
 //!
-//! so `h(v, r) = max(0, λ·r + x(v) − max x)` never overestimates ([`RatioBound::at`]);
-//! [`crate::heuristic`] uses λ and x to factor the distance out of its table. λ and x come from
+//! so `h(v, r) = max(0, λ·r + x(v) − max x)` never overestimates; [`crate::heuristic`]
+//! uses λ and x to factor the distance out of its table. λ and x come from
 //! Howard's policy iteration for the minimum cycle ratio (Cochet-Terrasson et al., 1998),
 //! which converges in a few passes over the edges; the potentials are then checked edge
 //! by edge, and if the check fails (it should not) the bound is switched off rather than
@@ -38,15 +38,6 @@ impl RatioBound {
             Some((lambda, potential)) if lambda > 0.0 => RatioBound { lambda, potential },
             _ => RatioBound { lambda: 0.0, potential: vec![0.0; g.len()] },
         }
-    }
-
-    /// The bound on the cost of covering `remaining_m` metres after vertex `v`.
-    pub fn at(&self, v: usize, remaining_m: f64) -> f64 {
-        if remaining_m <= 0.0 {
-            return 0.0;
-        }
-        let max = self.potential.iter().copied().fold(0.0, f64::max);
-        (self.lambda * remaining_m + self.potential[v] - max).max(0.0)
     }
 
     /// The potentials x.
