@@ -182,6 +182,24 @@ struct Node {
 
 const NO_PARENT: u32 = u32::MAX;
 
+impl Node {
+    /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness.
+    fn first(p: &Problem, v: usize) -> Node {
+        let cf = p.fitness(v, 0.0);
+        Node {
+            vertex: v as u32,
+            s_end: p.graph.advance_m[v],
+            s_start: 0.0,
+            g: cf,
+            cost_transition: 0.0,
+            cost_fitness: cf,
+            parent: NO_PARENT,
+            closed: false,
+            level: 0,
+        }
+    }
+}
+
 /// A heap entry ordered by smallest key first, then by node index (deterministic ties).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
@@ -283,19 +301,7 @@ pub fn astar(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
         if p.overshoots(s_end) {
             continue;
         }
-        let cf = p.fitness(v, 0.0);
-        let n = Node {
-            vertex: v as u32,
-            s_end,
-            s_start: 0.0,
-            g: cf,
-            cost_transition: 0.0,
-            cost_fitness: cf,
-            parent: NO_PARENT,
-            closed: false,
-            level: 0,
-        };
-        push(&mut nodes, &mut heap, n);
+        push(&mut nodes, &mut heap, Node::first(p, v));
     }
     if nodes.is_empty() {
         return Err(NoPlan::NoUsableVertex);
@@ -365,20 +371,10 @@ pub fn paper_below(
     // Q and S: the node of each (level, primitive), open or closed.
     let mut index: StateMap<(u32, u32)> = StateMap::default();
     let mut heap = BinaryHeap::new();
-    let cf = p.fitness(start, 0.0);
-    nodes.push(Node {
-        vertex: start as u32,
-        s_end: g.advance_m[start],
-        s_start: 0.0,
-        g: cf,
-        cost_transition: 0.0,
-        cost_fitness: cf,
-        parent: NO_PARENT,
-        closed: false,
-        level: 0,
-    });
+    let first = Node::first(p, start);
+    nodes.push(first);
     index.insert((0, start as u32), 0);
-    heap.push(Entry { key: cf, node: 0 });
+    heap.push(Entry { key: first.g, node: 0 });
     let mut expanded = 0u64;
     while let Some(Entry { key, node }) = heap.pop() {
         let vc = nodes[node as usize];
