@@ -66,6 +66,25 @@ fn cached<T>(path: Option<&Path>, want: &Fingerprint, load: impl Fn(&Path) -> Op
     }
 }
 
+/// The artifact cached at `path` if its fingerprint is `want` (then noted as reused), else
+/// the one `build` makes (with its fingerprint), stored in the cache by `save`.
+fn reuse_or_build<'k, T>(
+    path: Option<&Path>,
+    want: &Fingerprint,
+    (kind, reused): (&'k str, &mut Vec<&'k str>),
+    load: impl Fn(&Path) -> Option<(Fingerprint, T)>,
+    build: impl FnOnce() -> Result<(T, Fingerprint)>,
+    save: impl Fn(&T, &Path, &Fingerprint) -> std::io::Result<()>,
+) -> Result<T> {
+    if let Some(v) = cached(path, want, load) {
+        reused.push(kind);
+        return Ok(v);
+    }
+    let (v, fp) = build()?;
+    save_to(path, |p| save(&v, p, &fp))?;
+    Ok(v)
+}
+
 /// Stores an artifact in the cache, making the cache folder when the first one is stored
 /// (so that a run refused for bad input leaves nothing behind, not even the folder).
 fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> Result<()> {
@@ -98,58 +117,52 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         .collect::<Result<_>>()?;
     let lib_fp = mps_extract::fingerprint(&extract_cfg, &bytes);
     let lib_path = cache.map(|d| cache_path(d, "library", &lib_fp, "mpslib"));
-    let library =
-        match cached(lib_path.as_deref(), &lib_fp, |p| LibraryFile::load(p).ok().map(|(h, l)| (h.fingerprint, l))) {
-            Some(l) => {
-                reused.push("library");
-                l
-            }
-            None => {
-                let (lib, fp) = mps_extract::extract(&files, &extract_cfg, &bar).map_err(bad)?;
-                save_to(lib_path.as_deref(), |p| lib.save(p, &fp))?;
-                lib
-            }
-        };
+    let library = reuse_or_build(
+        lib_path.as_deref(),
+        &lib_fp,
+        ("library", &mut reused),
+        |p| LibraryFile::load(p).ok().map(|(h, l)| (h.fingerprint, l)),
+        || mps_extract::extract(&files, &extract_cfg, &bar).map_err(bad),
+        |lib, p, fp| lib.save(p, fp),
+    )?;
 
     // Graph.
     let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.fps));
     let graph_path = cache.map(|d| cache_path(d, "graph", &graph_fp, "mpsgraph"));
-    let graph =
-        match cached(graph_path.as_deref(), &graph_fp, |p| GraphFile::load(p).ok().map(|(h, g)| (h.fingerprint, g))) {
-            Some(g) => {
-                reused.push("graph");
-                g
+    let graph = reuse_or_build(
+        graph_path.as_deref(),
+        &graph_fp,
+        ("graph", &mut reused),
+        |p| GraphFile::load(p).ok().map(|(h, g)| (h.fingerprint, g)),
+        || {
+            let built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
+            if built.fingerprint != graph_fp {
+                return Err(bad("internal error: the graph's fingerprint changed while building it"));
             }
-            None => {
-                let built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
-                if built.fingerprint != graph_fp {
-                    return Err(bad("internal error: the graph's fingerprint changed while building it"));
-                }
-                save_to(graph_path.as_deref(), |p| built.graph.save(p, &built.fingerprint))?;
-                built.graph
-            }
-        };
+            Ok((built.graph, built.fingerprint))
+        },
+        |graph, p, fp| graph.save(p, fp),
+    )?;
 
     // Plan.
     let plan_fp = mps_plan::fingerprint(&graph_fp, &route, &plan_cfg);
     let plan_path = cache.map(|d| cache_path(d, "plan", &plan_fp, "mpsplan"));
-    let plan =
-        match cached(plan_path.as_deref(), &plan_fp, |p| PlanFile::load(p).ok().map(|(h, pl)| (h.fingerprint, pl))) {
-            Some(p) => {
-                reused.push("plan");
-                p
-            }
-            None => {
-                let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg).map_err(|e| match e {
-                    mps_plan::PlanError::Config(m) => bad(m),
-                    mps_plan::PlanError::NoPlan(why) => {
-                        Failure::NoResult(format!("no plan for route {}: {why}", route.spec()))
-                    }
-                })?;
-                save_to(plan_path.as_deref(), |p| planned.plan.save(p, &planned.fingerprint))?;
-                planned.plan
-            }
-        };
+    let plan = reuse_or_build(
+        plan_path.as_deref(),
+        &plan_fp,
+        ("plan", &mut reused),
+        |p| PlanFile::load(p).ok().map(|(h, pl)| (h.fingerprint, pl)),
+        || {
+            let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg).map_err(|e| match e {
+                mps_plan::PlanError::Config(m) => bad(m),
+                mps_plan::PlanError::NoPlan(why) => {
+                    Failure::NoResult(format!("no plan for route {}: {why}", route.spec()))
+                }
+            })?;
+            Ok((planned.plan, planned.fingerprint))
+        },
+        |plan, p, fp| plan.save(p, fp),
+    )?;
 
     // Motion.
     let assembled = mps_assemble::assemble(&graph, &graph_fp, &plan, &assemble_cfg).map_err(bad)?;
