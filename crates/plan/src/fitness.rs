@@ -19,20 +19,24 @@ use mps_model::route::Route;
 
 /// Spacing of the heading table, metres.
 pub const TABLE_STEP_M: f64 = 0.01;
+/// Table entries per metre.
+const PER_M: f64 = 1.0 / TABLE_STEP_M;
 
 /// The route's continuous heading as a table.
 #[derive(Debug, Clone)]
 pub struct HeadingTable {
     heading_rad: Vec<f64>,
+    curvature: CurvatureIndex,
 }
 
 impl HeadingTable {
     /// Tabulates a route's unwrapped heading.
     pub fn new(route: &Route) -> HeadingTable {
         let n = (route.length_m() / TABLE_STEP_M).ceil() as usize + 1;
-        let heading_rad =
+        let heading_rad: Vec<f64> =
             (0..n).map(|i| route.heading_unwrapped_at((i as f64 * TABLE_STEP_M).min(route.length_m()))).collect();
-        HeadingTable { heading_rad }
+        let curvature = CurvatureIndex::new(&heading_rad);
+        HeadingTable { heading_rad, curvature }
     }
 
     /// The heading at arc position `s` (held constant beyond the ends).
@@ -42,25 +46,15 @@ impl HeadingTable {
             return self.heading_rad[0];
         }
         // `u` is clamped to ≥ 0, so truncation is the floor (and much cheaper than a call).
-        let u = (s_m / TABLE_STEP_M).clamp(0.0, last as f64);
+        let u = (s_m * PER_M).clamp(0.0, last as f64);
         let i = (u as usize).min(last - 1);
         let w = u - i as f64;
         self.heading_rad[i] * (1.0 - w) + self.heading_rad[i + 1] * w
     }
 
     /// The curvature cells indexed for range queries.
-    pub fn curvature_index(&self) -> CurvatureIndex {
-        let cells: Vec<f64> = self.heading_rad.windows(2).map(|w| (w[1] - w[0]) / TABLE_STEP_M).collect();
-        let (mut lo, mut hi) = (vec![cells.clone()], vec![cells]);
-        let mut span = 1;
-        while 2 * span <= lo[0].len() {
-            let (l, h) = (lo.last().unwrap_or(&Vec::new()).clone(), hi.last().unwrap_or(&Vec::new()).clone());
-            let count = l.len() - span;
-            lo.push((0..count).map(|i| l[i].min(l[i + span])).collect());
-            hi.push((0..count).map(|i| h[i].max(h[i + span])).collect());
-            span *= 2;
-        }
-        CurvatureIndex { lo, hi, length_m: (self.heading_rad.len() - 1) as f64 * TABLE_STEP_M }
+    pub fn curvature_index(&self) -> &CurvatureIndex {
+        &self.curvature
     }
 
     /// The least and greatest curvature (heading change per metre) of the tabulated
@@ -95,11 +89,81 @@ pub struct CurvatureIndex {
     /// `lo[j][i]`, `hi[j][i]`: least and greatest curvature of cells `i..i + 2^j`.
     lo: Vec<Vec<f64>>,
     hi: Vec<Vec<f64>>,
+    /// Per cell, the last cell of its run of one curvature (within [`ONE_CURVATURE`] of
+    /// the run's first cell).
+    run_end: Vec<u32>,
     /// Arc length the table covers, metres.
     length_m: f64,
 }
 
+/// Most spread of curvature, per metre, that still counts as one value (the cells of a
+/// circle's table differ by rounding).
+pub const ONE_CURVATURE: f64 = 1e-9;
+
+/// `⌊x / TABLE_STEP_M⌋` for x ≥ 0 (0 below), without a call to `floor`.
+fn cell_floor(x_m: f64) -> usize {
+    (x_m.max(0.0) * PER_M) as usize
+}
+
+/// `⌈x / TABLE_STEP_M⌉` for x ≥ 0 (0 below).
+fn cell_ceil(x_m: f64) -> usize {
+    let u = x_m.max(0.0) * PER_M;
+    let t = u as usize;
+    if (t as f64) < u {
+        t + 1
+    } else {
+        t
+    }
+}
+
 impl CurvatureIndex {
+    /// The index of a tabulated heading's curvature cells.
+    fn new(heading_rad: &[f64]) -> CurvatureIndex {
+        let cells: Vec<f64> = heading_rad.windows(2).map(|w| (w[1] - w[0]) / TABLE_STEP_M).collect();
+        let mut span = 1;
+        let (mut lo, mut hi) = (vec![cells.clone()], vec![cells]);
+        while let (Some(l), Some(h)) = (lo.last(), hi.last()) {
+            if 2 * span > lo[0].len() {
+                break;
+            }
+            let count = l.len() - span;
+            let next_lo: Vec<f64> = (0..count).map(|i| l[i].min(l[i + span])).collect();
+            let next_hi: Vec<f64> = (0..count).map(|i| h[i].max(h[i + span])).collect();
+            lo.push(next_lo);
+            hi.push(next_hi);
+            span *= 2;
+        }
+        let cells = &lo[0];
+        let mut run_end = vec![0u32; cells.len()];
+        let mut start = 0;
+        while start < cells.len() {
+            let mut end = start;
+            while end + 1 < cells.len() && (cells[end + 1] - cells[start]).abs() <= ONE_CURVATURE {
+                end += 1;
+            }
+            run_end[start..=end].fill(end as u32);
+            start = end + 1;
+        }
+        CurvatureIndex { lo, hi, run_end, length_m: (heading_rad.len() - 1) as f64 * TABLE_STEP_M }
+    }
+
+    /// The curvature over arc positions `[from_m, to_m]` if it is one value there (within
+    /// [`ONE_CURVATURE`]; the straight continuation beyond the ends counts as κ = 0), as
+    /// one table read.
+    pub fn one_curvature(&self, from_m: f64, to_m: f64) -> Option<f64> {
+        let cells = self.run_end.len();
+        let outside = from_m < 0.0 || to_m > self.length_m;
+        let (first, end) = (cell_floor(from_m).min(cells), cell_ceil(to_m).min(cells));
+        if first >= end {
+            return outside.then_some(0.0);
+        }
+        if (self.run_end[first] as usize) + 1 < end {
+            return None;
+        }
+        let kappa = self.lo[0][first];
+        (!outside || kappa.abs() <= ONE_CURVATURE).then_some(kappa)
+    }
+
     /// The least and greatest curvature over arc positions `[from_m, to_m]`, as
     /// [`HeadingTable::curvature_range`].
     pub fn range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
@@ -146,6 +210,20 @@ pub fn forced_yaw(table: &HeadingTable, s_m: f64, steps: impl Iterator<Item = (f
     total
 }
 
+/// [`forced_yaw`] for steps given as offsets from the first frame (`offsets_m[f]`, the
+/// forward progress up to the end of step f) and the clip's turning per step: the
+/// search's form, whose table reads do not wait on each other.
+pub fn forced_yaw_at(table: &HeadingTable, s_m: f64, offsets_m: &[f64], turns_rad: &[f64]) -> f64 {
+    let mut prev = table.at(s_m);
+    let mut total = 0.0;
+    for (&offset, &turn) in offsets_m.iter().zip(turns_rad) {
+        let h = table.at(s_m + offset);
+        total += (h - prev - turn).abs();
+        prev = h;
+    }
+    total
+}
+
 /// `−lg P(MP_j | R, s)` for a forced yaw `c_rad` and scale `sigma_rad`.
 pub fn fitness_cost(c_rad: f64, sigma_rad: f64) -> f64 {
     c_rad / (sigma_rad * std::f64::consts::LN_10)
@@ -185,6 +263,28 @@ mod tests {
         for (a, b) in [(0.0, 0.3), (1.0, 1.01), (2.5, 9.75), (-0.5, 0.5), (39.0, 50.0), (3.3, 3.3), (0.0, 45.0)] {
             assert_eq!(index.range(a, b), sine.curvature_range(a, b), "{a}..{b}");
         }
+    }
+
+    #[test]
+    fn one_curvature_where_the_range_is_a_point() {
+        let line = HeadingTable::new(&Route::parse("line:length=5").unwrap());
+        assert_eq!(line.curvature_index().one_curvature(-1.0, 9.0), Some(0.0));
+        let circle = HeadingTable::new(&Route::parse("circle:radius=2").unwrap());
+        let k = circle.curvature_index().one_curvature(1.0, 3.0).unwrap();
+        assert!((k - 0.5).abs() < 1e-6, "{k}");
+        // Past the end the heading is held: two curvatures.
+        assert_eq!(circle.curvature_index().one_curvature(12.0, 20.0), None);
+        let poly = HeadingTable::new(&Route::parse("polyline:0,0;0,10;10,10").unwrap());
+        let index = poly.curvature_index();
+        for (a, b) in [(0.0, 1.0), (2.0, 9.0), (9.0, 11.0), (9.9, 10.1), (12.0, 18.0), (18.0, 40.0)] {
+            let (lo, hi) = index.range(a, b);
+            match index.one_curvature(a, b) {
+                Some(k) => assert!(hi - lo <= ONE_CURVATURE && (k - lo).abs() <= ONE_CURVATURE, "{a}..{b}"),
+                None => assert!(hi - lo > ONE_CURVATURE, "{a}..{b}: {lo}..{hi}"),
+            }
+        }
+        assert_eq!(index.one_curvature(2.0, 9.0), Some(0.0));
+        assert_eq!(index.one_curvature(9.0, 11.0), None);
     }
 
     #[test]

@@ -52,6 +52,9 @@ pub const MIN_LEVELS: usize = 64;
 /// graphs the levels get coarser, which costs little on straight and evenly curved
 /// routes because λ·r carries the distance exactly.
 pub const EDGE_LEVELS: usize = 200_000_000;
+/// Fewest vertices for which a level's relaxation is split over threads (below it,
+/// handing the work to the thread pool costs more than the work).
+const PARALLEL_VERTICES: usize = 2048;
 /// Most relaxation passes over one level before its in-level term is bounded by J's least
 /// possible value.
 const LEVEL_PASSES: usize = 12;
@@ -67,6 +70,9 @@ pub struct CostToGo {
     lambda: f64,
     /// Potentials x per vertex.
     potential: Vec<f64>,
+    /// Fitness lower bounds: per vertex (`fitness.len() == n`, the route's curvature is
+    /// constant) or per level and vertex (`k·n + v`) for a start in the level's window.
+    fitness: Vec<f32>,
 }
 
 /// The least and greatest prefix sums of each vertex's forward steps (how far behind and
@@ -132,12 +138,34 @@ impl CostToGo {
         let per_level: Vec<f32> = if constant {
             Vec::new()
         } else {
-            (0..=levels)
+            let window = |k: usize| (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
+            // Where the curvature is one value over everything a level's vertices can
+            // reach, the bound is that curvature's, the same for every such level: those
+            // rows are computed once per value (most of a polyline is straight).
+            let level_kappa: Vec<(f64, f64)> = (0..=levels)
+                .map(|k| {
+                    let (lo, hi) = window(k);
+                    curvature.range(lo + behind - TABLE_STEP_M, hi + ahead + TABLE_STEP_M)
+                })
+                .collect();
+            let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
+            for &(lo, hi) in &level_kappa {
+                if lo == hi && !rows.iter().any(|r| r.0 == lo) {
+                    rows.push((lo, bounds_for((lo, lo))));
+                }
+            }
+            (0..levels + 1)
                 .into_par_iter()
+                .with_min_len((PARALLEL_VERTICES / n.max(1)).max(1))
                 .flat_map_iter(|k| {
-                    let (lo, hi) = (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
+                    let (lo, hi) = window(k);
                     let curvature = &curvature;
+                    let (klo, khi) = level_kappa[k];
+                    let row = if klo == khi { rows.iter().find(|r| r.0 == klo).map(|r| &r.1) } else { None };
                     (0..n).map(move |w| {
+                        if let Some(row) = row {
+                            return row[w];
+                        }
                         if !g.moves_forward(w) {
                             return 0.0;
                         }
@@ -230,7 +258,11 @@ impl CostToGo {
                     best
                 };
                 let inf = vec![f32::INFINITY; n];
-                let first: Vec<f32> = (0..n).into_par_iter().map(|v| relax(v, &inf, false)).collect();
+                let first: Vec<f32> = if n >= PARALLEL_VERTICES {
+                    (0..n).into_par_iter().map(|v| relax(v, &inf, false)).collect()
+                } else {
+                    (0..n).map(|v| relax(v, &inf, false)).collect()
+                };
                 row.copy_from_slice(&first);
                 // A vertex advancing at most Δ can leave the remaining length on level k
                 // itself: those rows are relaxed until they stop changing (Bellman-Ford from
@@ -259,7 +291,19 @@ impl CostToGo {
         };
         let (h, lambda, x) =
             build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
-        CostToGo { step_m, levels, n, table: h, lambda, potential: x }
+        let fitness = if constant { whole } else { per_level };
+        CostToGo { step_m, levels, n, table: h, lambda, potential: x, fitness }
+    }
+
+    /// Lower bounds on every vertex's fitness cost when its first frame lies `remaining_m`
+    /// metres before the goal (the bounds the table used for that start), by vertex.
+    pub fn fitness_floors(&self, remaining_m: f64) -> &[f32] {
+        if self.fitness.len() == self.n {
+            return &self.fitness;
+        }
+        // Starts beyond the goal are never expanded; level 0's window is the nearest.
+        let k = ((remaining_m.max(0.0) / self.step_m) as usize).min(self.levels);
+        &self.fitness[k * self.n..(k + 1) * self.n]
     }
 
     /// The lower bound on the cost of finishing a route whose goal lies `remaining_m`

@@ -21,11 +21,14 @@ pub struct PlanGraph {
     pub forward_m: Vec<f64>,
     /// The clip's own turning in each step, radians.
     pub turn_rad: Vec<f64>,
+    /// Forward progress from the vertex's first frame to the end of each step, metres.
+    pub offset_m: Vec<f64>,
     /// Total forward progress of each vertex, metres.
     pub advance_m: Vec<f64>,
     /// Frames each vertex adds after the first (its length minus one).
     pub added_frames: Vec<u32>,
-    /// CSR edges, as in the graph file.
+    /// CSR edges, as in the graph file but without the edges into vertices that do not
+    /// move forward.
     pub offsets: Vec<u32>,
     /// Edge targets.
     pub targets: Vec<u32>,
@@ -42,11 +45,12 @@ impl PlanGraph {
             step_start: Vec::with_capacity(nv + 1),
             forward_m: Vec::new(),
             turn_rad: Vec::new(),
+            offset_m: Vec::new(),
             advance_m: Vec::with_capacity(nv),
             added_frames: Vec::with_capacity(nv),
-            offsets: g.offsets.clone(),
-            targets: g.targets.clone(),
-            cost: g.weights.iter().map(|w| -(*w as f64).log10()).collect(),
+            offsets: Vec::with_capacity(nv + 1),
+            targets: Vec::with_capacity(g.targets.len()),
+            cost: Vec::with_capacity(g.targets.len()),
         };
         for v in &g.vertices {
             pg.step_start.push(pg.forward_m.len() as u32);
@@ -57,11 +61,24 @@ impl PlanGraph {
                 pg.forward_m.push(loco.forward_m[f]);
                 pg.turn_rad.push(loco.turn_rad[f]);
                 adv += loco.forward_m[f];
+                pg.offset_m.push(adv);
             }
             pg.advance_m.push(adv);
             pg.added_frames.push((frames.len() - 1) as u32);
         }
         pg.step_start.push(pg.forward_m.len() as u32);
+        // Edges into vertices that do not move forward are dropped: no search uses them.
+        for v in 0..nv {
+            pg.offsets.push(pg.targets.len() as u32);
+            let (a, b) = (g.offsets[v] as usize, g.offsets[v + 1] as usize);
+            for (&t, &w) in g.targets[a..b].iter().zip(&g.weights[a..b]) {
+                if pg.moves_forward(t as usize) {
+                    pg.targets.push(t);
+                    pg.cost.push(-(w as f64).log10());
+                }
+            }
+        }
+        pg.offsets.push(pg.targets.len() as u32);
         pg
     }
 
@@ -79,6 +96,13 @@ impl PlanGraph {
     pub fn steps(&self, v: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
         let (a, b) = (self.step_start[v] as usize, self.step_start[v + 1] as usize);
         self.forward_m[a..b].iter().copied().zip(self.turn_rad[a..b].iter().copied())
+    }
+
+    /// The steps of vertex `v` as (offsets from its first frame, own turnings): the form
+    /// [`crate::fitness::forced_yaw_at`] takes.
+    pub fn offsets(&self, v: usize) -> (&[f64], &[f64]) {
+        let (a, b) = (self.step_start[v] as usize, self.step_start[v + 1] as usize);
+        (&self.offset_m[a..b], &self.turn_rad[a..b])
     }
 
     /// The successors of `v` with their transition costs.

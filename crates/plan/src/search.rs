@@ -15,6 +15,19 @@
 //!   search for a plan cheaper than A*'s ([`paper_below`]), queueing only states whose
 //!   cost plus heuristic stays below it: the result is never more expensive than the
 //!   paper's, and the check usually costs a handful of states.
+//! - [`sweep`]: the same optimum over the same states by a dynamic programme in route
+//!   order. On small graphs A* expands nearly every state (the many near-equal walk
+//!   cycles leave most states within the heuristic's slack of the optimum: on the paper's
+//!   48-vertex graph it expanded 173,000 of the 192,000 states of a 200 m polyline), and
+//!   the sweep does that work without a priority queue, in memory order, about 1.6×
+//!   faster. [`optimal`] runs A* and switches to the sweep once A* has expanded 1/32 of a
+//!   state space small enough to sweep.
+//!
+//! Both optimal searches skip a successor whose state already holds a path no dearer
+//! than the step with the heuristic table's lower bound on its fitness, so the fitness,
+//! the costly part of a step, is computed for about two of a vertex's twenty successors;
+//! and both keep nodes immutable (a state reached more cheaply gets a new node), so every
+//! parent chain is a real path with the positions its costs were computed at.
 //! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
 //!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
 //!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
@@ -26,7 +39,7 @@
 //!   one level with different route positions are merged: the paper's search is exact
 //!   only if position did not matter, which is why A* can find cheaper plans.
 
-use crate::fitness::{fitness_cost, forced_yaw, HeadingTable};
+use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::heuristic::CostToGo;
 use crate::motion::PlanGraph;
 use std::cmp::Ordering;
@@ -34,7 +47,7 @@ use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 
 /// Node index of each search state, hashed with [`StateHasher`].
-type StateMap<K> = HashMap<K, u32, BuildHasherDefault<StateHasher>>;
+type StateMap<K, V = u32> = HashMap<K, V, BuildHasherDefault<StateHasher>>;
 
 /// A multiplicative hasher for the searches' small integer keys (the default SipHash
 /// costs more than the rest of a relaxation). Not for untrusted keys: these come from
@@ -67,6 +80,7 @@ impl Hasher for StateHasher {
 }
 
 /// What a search needs besides the graph.
+#[derive(Clone, Copy)]
 pub struct Problem<'a> {
     /// The planner's view of the graph.
     pub graph: &'a PlanGraph,
@@ -146,7 +160,8 @@ impl NoPlan {
 impl Problem<'_> {
     /// Fitness cost of vertex `v` placed from `s`.
     fn fitness(&self, v: usize, s_m: f64) -> f64 {
-        fitness_cost(forced_yaw(self.table, s_m, self.graph.steps(v)), self.fitness_scale_rad)
+        let (offsets, turns) = self.graph.offsets(v);
+        fitness_cost(forced_yaw_at(self.table, s_m, offsets, turns), self.fitness_scale_rad)
     }
 
     /// Where the goal begins: the route's end less the tolerance.
@@ -160,6 +175,48 @@ impl Problem<'_> {
 
     fn overshoots(&self, s_m: f64) -> bool {
         s_m > self.length_m + self.tolerance_m
+    }
+}
+
+/// A search's fitness costs: [`Problem::fitness`], with a shortcut where the route's
+/// curvature is one value κ over everything the primitive's frames can reach. There the
+/// route turns by κ·d on a step of d, so the forced yaw is `Σ_f |κ·d_f − Δh_f|`, which is
+/// remembered per vertex for the last such κ (most of a line, circle or polyline has
+/// one curvature): a range query instead of a table read per frame.
+struct Fitness<'a> {
+    p: &'a Problem<'a>,
+    /// Per vertex: least and greatest offset of its frames from its first.
+    reach: Vec<(f64, f64)>,
+    /// Per vertex: the curvature and cost of its last one-curvature evaluation.
+    last: Vec<(f64, f64)>,
+}
+
+impl<'a> Fitness<'a> {
+    fn new(p: &'a Problem<'a>) -> Fitness<'a> {
+        let reach = (0..p.graph.len())
+            .map(|v| {
+                let offsets = p.graph.offsets(v).0;
+                (offsets.iter().copied().fold(0.0, f64::min), offsets.iter().copied().fold(0.0, f64::max))
+            })
+            .collect();
+        Fitness { p, reach, last: vec![(f64::NAN, 0.0); p.graph.len()] }
+    }
+
+    /// The fitness cost of vertex `v` placed from `s_m`.
+    fn cost(&mut self, v: usize, s_m: f64) -> f64 {
+        let (behind, ahead) = self.reach[v];
+        let curvature = self.p.table.curvature_index();
+        let Some(kappa) = curvature.one_curvature(s_m + behind - TABLE_STEP_M, s_m + ahead + TABLE_STEP_M) else {
+            return self.p.fitness(v, s_m);
+        };
+        let (seen, cost) = self.last[v];
+        if (seen - kappa).abs() <= ONE_CURVATURE {
+            return cost;
+        }
+        let yaw: f64 = self.p.graph.steps(v).map(|(d, turn)| (kappa * d - turn).abs()).sum();
+        let cost = fitness_cost(yaw, self.p.fitness_scale_rad);
+        self.last[v] = (kappa, cost);
+        cost
     }
 }
 
@@ -265,7 +322,7 @@ pub fn astar_checked(
     paper_start: Option<usize>,
 ) -> Result<Found, NoPlan> {
     let cost_to_go = CostToGo::new(p.graph, p.table, p.goal_m(), p.fitness_scale_rad);
-    let found = astar(p, &cost_to_go, starts, position_step_m);
+    let found = optimal(p, &cost_to_go, starts, position_step_m);
     let bound = found.as_ref().map_or(f64::INFINITY, Found::cost);
     let spent = found.as_ref().map_or_else(|e| e.expanded(), |f| f.expanded);
     let check = match paper_start {
@@ -280,55 +337,174 @@ pub fn astar_checked(
     }
 }
 
+/// Largest state space (vertices × position bins) that [`optimal`] may sweep.
+pub const SWEEP_STATES: usize = 1 << 22;
+/// [`optimal`] gives up on A* and sweeps once A* has expanded this fraction (1/·) of
+/// the state space.
+pub const SWEEP_AFTER: usize = 32;
+
+/// The optimal plan over (vertex, position bin) states: by A*, or, where A* turns out to
+/// expand a good part of a small state space (see [`sweep`]), by a sweep (the expansions
+/// of both counted).
+pub fn optimal(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
+    let space = p.graph.len().saturating_mul(bin_count(p, position_step_m));
+    if space > SWEEP_STATES {
+        return astar(p, cost_to_go, starts, position_step_m, p.max_expansions);
+    }
+    let limit = ((space / SWEEP_AFTER) as u64).clamp(1, p.max_expansions);
+    match astar(p, cost_to_go, starts, position_step_m, limit) {
+        Err(NoPlan::Budget(spent)) if spent < p.max_expansions => {
+            let rest = Problem { max_expansions: p.max_expansions - spent, ..*p };
+            match sweep(&rest, cost_to_go, starts, position_step_m) {
+                Ok(f) => Ok(Found { expanded: f.expanded + spent, ..f }),
+                Err(NoPlan::Budget(n)) => Err(NoPlan::Budget(n + spent)),
+                Err(NoPlan::Unreachable { tolerance_m, expanded }) => {
+                    Err(NoPlan::Unreachable { tolerance_m, expanded: expanded + spent })
+                }
+                Err(e) => Err(e),
+            }
+        }
+        other => other,
+    }
+}
+
+/// Position bins of A*'s states: `round(s / step)` for `s` in `[0, L + tol]`.
+fn bin_count(p: &Problem, position_step_m: f64) -> usize {
+    ((p.length_m + p.tolerance_m) / position_step_m + 0.5).max(0.0) as usize + 1
+}
+
+/// Most (vertex, position bin) states A* indexes in flat arrays (12 bytes each, allocated
+/// zeroed so that pages are touched only where states are); larger problems use a hash
+/// map.
+const DENSE_STATES: usize = 1 << 24;
+
+/// The map from (vertex, position bin) to the state's best path so far: its node and that
+/// node's cost (kept here so that checking a successor against it does not touch the node
+/// array).
+enum StateIndex {
+    /// `node[bin·n + v]` = node index + 1 (0: not reached) and `g[bin·n + v]` its cost.
+    Dense {
+        node: Vec<u32>,
+        g: Vec<f64>,
+        n: usize,
+    },
+    Hashed(StateMap<(u32, i64), (u32, f64)>),
+}
+
+impl StateIndex {
+    /// The index for `n` vertices and `bins` position bins: flat if `dense` allows.
+    fn new(n: usize, bins: usize, dense: usize) -> StateIndex {
+        match n.checked_mul(bins) {
+            Some(size) if size <= dense => StateIndex::Dense { node: vec![0; size], g: vec![0.0; size], n },
+            _ => StateIndex::Hashed(StateMap::default()),
+        }
+    }
+
+    fn get(&self, v: u32, bin: i64) -> (u32, f64) {
+        match self {
+            StateIndex::Dense { node, g, n } => {
+                let i = bin as usize * n + v as usize;
+                (node[i], g[i])
+            }
+            StateIndex::Hashed(map) => map.get(&(v, bin)).copied().unwrap_or_default(),
+        }
+    }
+
+    /// True if the state already has a path costing at most `g`.
+    fn covers(&self, v: u32, bin: i64, g: f64) -> bool {
+        let (node, best) = self.get(v, bin);
+        node != 0 && best <= g + 1e-12
+    }
+
+    /// The state's best node, if any.
+    fn node(&self, v: u32, bin: i64) -> Option<u32> {
+        self.get(v, bin).0.checked_sub(1)
+    }
+
+    fn set(&mut self, v: u32, bin: i64, at: u32, cost: f64) {
+        match self {
+            StateIndex::Dense { node, g, n } => {
+                let i = bin as usize * *n + v as usize;
+                node[i] = at + 1;
+                g[i] = cost;
+            }
+            StateIndex::Hashed(map) => {
+                map.insert((v, bin), (at + 1, cost));
+            }
+        }
+    }
+}
+
 /// Optimal search over (vertex, position bin) from any of `starts` with the heuristic
 /// `cost_to_go` (see the module docs).
-pub fn astar(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
+///
+/// A successor's fitness, the costly part of a step, is computed only when its state has
+/// no path already as cheap as the step with the heuristic table's lower bound on that
+/// fitness. Nodes are never changed once made (a state reached more cheaply gets a new
+/// node), so every parent chain is a real path with the positions its costs were computed
+/// at.
+/// It stops with [`NoPlan::Budget`] after `limit` expansions.
+pub fn astar(
+    p: &Problem,
+    cost_to_go: &CostToGo,
+    starts: &[usize],
+    position_step_m: f64,
+    limit: u64,
+) -> Result<Found, NoPlan> {
     let g = p.graph;
-    let h = |v: u32, s: f64| cost_to_go.at(v as usize, p.goal_m() - s);
-    let bin = |s: f64| (s / position_step_m).round() as i64;
+    let mut fitness = Fitness::new(p);
+    let goal = p.goal_m();
+    let h = |v: usize, s: f64| cost_to_go.at(v, goal - s);
+    let per_bin = 1.0 / position_step_m;
+    // Positions are ≥ 0 here, so adding ½ and truncating rounds.
+    let bin = |s: f64| (s * per_bin + 0.5) as i64;
     let mut nodes: Vec<Node> = Vec::new();
-    let mut index: StateMap<(u32, i64)> = StateMap::default();
+    let mut states = StateIndex::new(g.len(), bin_count(p, position_step_m), DENSE_STATES);
     let mut heap = BinaryHeap::new();
-    // A state is reopened when reached more cheaply (the rounded heuristic is admissible
-    // but not always consistent).
-    let mut push = |nodes: &mut Vec<Node>, heap: &mut BinaryHeap<Entry>, n: Node| {
-        if let Some(i) = relax(nodes, &mut index, (n.vertex, bin(n.s_end)), n) {
-            heap.push(Entry { key: n.g + h(n.vertex, n.s_end), node: i });
+    // Stores n as its state's path if it is the cheapest yet, and queues it.
+    let add = |nodes: &mut Vec<Node>, states: &mut StateIndex, heap: &mut BinaryHeap<Entry>, n: Node| {
+        let b = bin(n.s_end);
+        if states.covers(n.vertex, b, n.g) {
+            return;
         }
+        let i = nodes.len() as u32;
+        nodes.push(n);
+        states.set(n.vertex, b, i, n.g);
+        heap.push(Entry { key: n.g + h(n.vertex as usize, n.s_end), node: i });
     };
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
-        let s_end = g.advance_m[v];
-        if p.overshoots(s_end) {
-            continue;
+        if !p.overshoots(g.advance_m[v]) {
+            add(&mut nodes, &mut states, &mut heap, Node::first(p, v));
         }
-        push(&mut nodes, &mut heap, Node::first(p, v));
     }
     if nodes.is_empty() {
         return Err(NoPlan::NoUsableVertex);
     }
     let mut expanded = 0u64;
-    while let Some(Entry { key, node }) = heap.pop() {
+    while let Some(Entry { node, .. }) = heap.pop() {
         let cur = nodes[node as usize];
-        if cur.closed || key > cur.g + h(cur.vertex, cur.s_end) + 1e-12 {
-            continue; // stale entry
+        // A node superseded by a cheaper path to its state, or already expanded.
+        if cur.closed || states.node(cur.vertex, bin(cur.s_end)) != Some(node) {
+            continue;
         }
         nodes[node as usize].closed = true;
         expanded += 1;
         if p.is_goal(cur.s_end) {
             return Ok(trace(&nodes, node, expanded));
         }
-        if expanded >= p.max_expansions {
+        if expanded >= limit {
             return Err(NoPlan::Budget(expanded));
         }
+        let floors = cost_to_go.fitness_floors(goal - cur.s_end);
         for (t, ct) in g.successors(cur.vertex as usize) {
-            if !g.moves_forward(t) {
-                continue;
-            }
             let s_end = cur.s_end + g.advance_m[t];
             if p.overshoots(s_end) {
                 continue;
             }
-            let cf = p.fitness(t, cur.s_end);
+            if states.covers(t as u32, bin(s_end), cur.g + ct + floors[t] as f64) {
+                continue;
+            }
+            let cf = fitness.cost(t, cur.s_end);
             let n = Node {
                 vertex: t as u32,
                 s_end,
@@ -340,10 +516,106 @@ pub fn astar(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
                 closed: false,
                 level: 0,
             };
-            push(&mut nodes, &mut heap, n);
+            add(&mut nodes, &mut states, &mut heap, n);
         }
     }
     Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+}
+
+/// The same optimum over the same states as [`astar`], by a forward sweep: every edge
+/// moves the body forward, so position bins can be settled in route order (a dynamic
+/// programme, a state's path the cheapest arrival from earlier bins, or from its own bin
+/// for primitives advancing less than half a bin). Where A* would expand most states
+/// anyway (small graphs, whose many near-equal cycles leave most states within the
+/// heuristic's slack of the optimum), this does the same work without a priority queue
+/// and in memory order. States that cannot finish below the best goal reached so far
+/// (`g + h ≥` its cost) are not extended. Needs `n × bins` slots in memory.
+pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
+    let g = p.graph;
+    let mut fitness = Fitness::new(p);
+    let n = g.len();
+    let goal = p.goal_m();
+    let per_bin = 1.0 / position_step_m;
+    // Positions are ≥ 0 here, so adding ½ and truncating rounds.
+    let bin = |s: f64| (s * per_bin + 0.5) as i64;
+    let bins = bin_count(p, position_step_m);
+    let mut states = StateIndex::new(n, bins, usize::MAX);
+    // About 1.4 nodes per state; reserved (not touched) so that the array never moves.
+    let mut nodes: Vec<Node> = Vec::with_capacity(n * bins + n * bins / 2);
+    let mut best: Option<u32> = None;
+    // Stores n as its state's path if it is the cheapest yet; true if it was.
+    let add = |nodes: &mut Vec<Node>, states: &mut StateIndex, best: &mut Option<u32>, n: Node| -> bool {
+        let b = bin(n.s_end);
+        if states.covers(n.vertex, b, n.g) {
+            return false;
+        }
+        let i = nodes.len() as u32;
+        nodes.push(n);
+        states.set(n.vertex, b, i, n.g);
+        if p.is_goal(n.s_end) && best.is_none_or(|j| n.g < nodes[j as usize].g) {
+            *best = Some(i);
+        }
+        true
+    };
+    for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
+        if !p.overshoots(g.advance_m[v]) {
+            add(&mut nodes, &mut states, &mut best, Node::first(p, v));
+        }
+    }
+    if nodes.is_empty() {
+        return Err(NoPlan::NoUsableVertex);
+    }
+    let mut expanded = 0u64;
+    let mut queue: Vec<u32> = Vec::new();
+    for b in 0..bins as i64 {
+        queue.extend((0..n as u32).rev().filter(|&v| states.node(v, b).is_some()));
+        while let Some(v) = queue.pop() {
+            let Some(node) = states.node(v, b) else { continue };
+            let cur = nodes[node as usize];
+            // Expanded already, or a goal (extending one only adds cost).
+            if cur.closed || p.is_goal(cur.s_end) {
+                continue;
+            }
+            nodes[node as usize].closed = true;
+            if best.is_some_and(|j| cur.g + cost_to_go.at(v as usize, goal - cur.s_end) >= nodes[j as usize].g) {
+                continue;
+            }
+            expanded += 1;
+            if expanded >= p.max_expansions {
+                return Err(NoPlan::Budget(expanded));
+            }
+            let floors = cost_to_go.fitness_floors(goal - cur.s_end);
+            for (t, ct) in g.successors(v as usize) {
+                let s_end = cur.s_end + g.advance_m[t];
+                if p.overshoots(s_end) {
+                    continue;
+                }
+                let to = bin(s_end);
+                if states.covers(t as u32, to, cur.g + ct + floors[t] as f64) {
+                    continue;
+                }
+                let cf = fitness.cost(t, cur.s_end);
+                let next = Node {
+                    vertex: t as u32,
+                    s_end,
+                    s_start: cur.s_end,
+                    g: cur.g + ct + cf,
+                    cost_transition: ct,
+                    cost_fitness: cf,
+                    parent: node,
+                    closed: false,
+                    level: 0,
+                };
+                if add(&mut nodes, &mut states, &mut best, next) && to == b {
+                    queue.push(t as u32);
+                }
+            }
+        }
+    }
+    match best {
+        Some(i) => Ok(trace(&nodes, i, expanded)),
+        None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
+    }
 }
 
 /// The paper's adapted Dijkstra from `start` (see the module docs).
@@ -364,6 +636,7 @@ pub fn paper_below(
     cost_to_go: Option<&CostToGo>,
 ) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
+    let mut fitness = Fitness::new(p);
     if !g.moves_forward(start) {
         return Err(NoPlan::NoUsableVertex);
     }
@@ -394,14 +667,11 @@ pub fn paper_below(
         }
         let level = vc.level + 1;
         for (t, ct) in g.successors(vc.vertex as usize) {
-            if !g.moves_forward(t) {
-                continue;
-            }
             let p_end = vc.s_end + g.advance_m[t]; // Reach-end(R, Vc.p_end, Vi)
             if p.overshoots(p_end) {
                 continue;
             }
-            let cf = p.fitness(t, vc.s_end);
+            let cf = fitness.cost(t, vc.s_end);
             let d = vc.g + ct + cf;
             let n = Node {
                 vertex: t as u32,

@@ -236,3 +236,74 @@ proptest! {
         }
     }
 }
+
+/// Checks that a found sequence is a real path: every step starts where the previous one
+/// ended, uses an edge of the graph with its cost, and carries the fitness of the place it
+/// starts at (recomputed exactly).
+fn check_path(
+    pg: &mps_plan::motion::PlanGraph,
+    table: &mps_plan::fitness::HeadingTable,
+    f: &mps_plan::search::Found,
+) -> Result<(), String> {
+    let sigma = Config::default().fitness_scale_rad;
+    let mut s = 0.0;
+    for (i, step) in f.steps.iter().enumerate() {
+        if (step.s_m - s).abs() > 1e-9 {
+            return Err(format!("step {i} starts at {} but the previous one ended at {s}", step.s_m));
+        }
+        if i > 0 {
+            let from = f.steps[i - 1].vertex;
+            let cost = pg.successors(from).find(|&(t, _)| t == step.vertex).map(|(_, c)| c);
+            if cost.is_none_or(|c| (c - step.cost_transition).abs() > 1e-9) {
+                return Err(format!(
+                    "step {i}: edge {from} → {} costs {cost:?}, not {}",
+                    step.vertex, step.cost_transition
+                ));
+            }
+        }
+        let fit =
+            mps_plan::fitness::fitness_cost(mps_plan::fitness::forced_yaw(table, s, pg.steps(step.vertex)), sigma);
+        if (fit - step.cost_fitness).abs() > 1e-6 {
+            return Err(format!("step {i}: fitness {} recorded, {fit} recomputed", step.cost_fitness));
+        }
+        s += pg.advance_m[step.vertex];
+    }
+    if (s - f.end_s_m).abs() > 1e-9 {
+        return Err(format!("the steps end at {s}, the plan says {}", f.end_s_m));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    // A* and the sweep over the same states find real paths (contiguous positions, graph
+    // edges, fitness where each step starts) of about the same cost: both are optimal over
+    // (vertex, position bin) states, and differ only where merging positions within a bin
+    // kept different paths.
+    #[test]
+    fn astar_and_the_sweep_find_real_paths_of_one_cost(spec in route_strategy()) {
+        use mps_plan::search::{astar, sweep, Problem};
+        let g = graph();
+        let pg = mps_plan::motion::PlanGraph::new(&g);
+        let route = Route::parse(&spec).unwrap();
+        let table = mps_plan::fitness::HeadingTable::new(&route);
+        let cfg = Config::default();
+        let p = Problem {
+            graph: &pg,
+            table: &table,
+            length_m: route.length_m(),
+            tolerance_m: cfg.end_tolerance_m,
+            fitness_scale_rad: cfg.fitness_scale_rad,
+            max_expansions: cfg.max_expansions,
+        };
+        let h = mps_plan::heuristic::CostToGo::new(&pg, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad);
+        let starts: Vec<usize> = (0..pg.len()).collect();
+        let a = astar(&p, &h, &starts, cfg.position_step_m, cfg.max_expansions).unwrap();
+        let s = sweep(&p, &h, &starts, cfg.position_step_m).unwrap();
+        for (name, f) in [("A*", &a), ("sweep", &s)] {
+            prop_assert!(check_path(&pg, &table, f).is_ok(), "{spec}: {name}: {:?}", check_path(&pg, &table, f));
+            prop_assert!(p.length_m - f.end_s_m <= p.tolerance_m + 1e-9);
+        }
+        prop_assert!((a.cost() - s.cost()).abs() <= 0.01 * a.cost().max(s.cost()), "{spec}: A* {} sweep {}", a.cost(), s.cost());
+    }
+}
