@@ -27,7 +27,7 @@ use crate::Error;
 use mps_model::rotation::{euler_to_quat, quat_to_euler};
 use mps_model::skeleton::{Channel, Joint, Skeleton};
 use mps_model::{Clip, DVec3};
-use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::Path;
 
 /// The most joints a BVH file may declare.
@@ -567,71 +567,92 @@ fn depth_first(skeleton: &Skeleton) -> Vec<usize> {
 /// Fast path (the BVH writer's hot loop, docs/BENCHMARKS.md): `x·10⁶` rounded to an
 /// integer and printed with integer arithmetic. It gives exactly what `{x:.6}` gives
 /// whenever the rounding cannot go the other way: |x·10⁶| < 2³³, where the product is
-/// within 2⁻¹⁹ of the exact decimal value, and a fraction at least 10⁻³ away from ½.
-/// Everything else takes `{x:.6}`.
-fn push_num(out: &mut String, x: f64) {
+/// within 2⁻¹⁹ of the exact decimal value, and a fraction at least 10⁻³ away from ½
+/// (so rounding is truncation plus one past ½, no call to `round`). Everything else
+/// takes `{x:.6}`.
+fn push_num(out: &mut Vec<u8>, x: f64) {
     let m = x * 1e6;
-    let r = m.round();
-    if m.abs() < 8.0e9 && ((m - m.trunc()).abs() - 0.5).abs() > 1e-3 {
-        push_micros(out, r as i64);
-        return;
+    if m.abs() < 8.0e9 {
+        let t = m as i64;
+        let frac = m - t as f64;
+        if (frac.abs() - 0.5).abs() > 1e-3 {
+            let r = if frac >= 0.5 {
+                t + 1
+            } else if frac <= -0.5 {
+                t - 1
+            } else {
+                t
+            };
+            push_micros(out, r);
+            return;
+        }
     }
     push_num_fmt(out, x)
 }
 
-/// Writes `micros`·10⁻⁶ with trailing zeros removed, `0` for zero.
-#[allow(clippy::indexing_slicing)] // Writer only: `digits` ≤ 6 = buf.len() by construction.
-fn push_micros(out: &mut String, micros: i64) {
-    if micros < 0 {
-        out.push('-');
-    }
-    let u = micros.unsigned_abs();
-    let (int, mut frac) = (u / 1_000_000, u % 1_000_000);
-    push_u64(out, int);
-    if frac == 0 {
-        return;
-    }
-    let mut digits = 6;
-    while frac % 10 == 0 {
-        frac /= 10;
-        digits -= 1;
-    }
-    out.push('.');
-    let mut buf = [b'0'; 6];
-    for i in (0..digits).rev() {
-        buf[i] = b'0' + (frac % 10) as u8;
-        frac /= 10;
-    }
-    out.push_str(std::str::from_utf8(&buf[..digits]).unwrap_or("0"));
+/// The two-digit strings 00 to 99, back to back.
+const PAIRS: &[u8; 200] = b"\
+0001020304050607080910111213141516171819\
+2021222324252627282930313233343536373839\
+4041424344454647484950515253545556575859\
+6061626364656667686970717273747576777879\
+8081828384858687888990919293949596979899";
+
+/// The two digits of `n < 100`.
+#[allow(clippy::indexing_slicing)] // Writer only: 2·n + 1 < 200 for n < 100.
+fn pair(n: u64) -> [u8; 2] {
+    let i = 2 * (n % 100) as usize;
+    [PAIRS[i], PAIRS[i + 1]]
 }
 
-#[allow(clippy::indexing_slicing)] // Writer only: a u64 has at most 20 digits = buf.len().
-fn push_u64(out: &mut String, mut n: u64) {
-    let mut buf = [0u8; 20];
-    let mut i = buf.len();
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
+/// Writes `micros`·10⁻⁶ (|micros| < 8·10⁹) with trailing zeros removed, `0` for zero.
+/// The digits go into a fixed buffer that is appended whole and then cut back: a copy
+/// of fixed length is a few moves, where one of variable length is a call.
+#[allow(clippy::indexing_slicing)] // Writer only: at most 1 + 4 + 1 + 6 = 12 of 16 bytes.
+fn push_micros(out: &mut Vec<u8>, micros: i64) {
+    let u = micros.unsigned_abs();
+    let (mut int, frac) = (u / 1_000_000, u % 1_000_000);
+    let mut buf = [0u8; 16];
+    let mut len = 0;
+    if micros < 0 {
+        buf[0] = b'-';
+        len = 1;
+    }
+    // The integer part, at most 4 digits (u < 8·10⁹), most significant first.
+    let digits = match int {
+        0..=9 => 1,
+        10..=99 => 2,
+        100..=999 => 3,
+        _ => 4,
+    };
+    for k in (0..digits).rev() {
+        buf[len + k] = b'0' + (int % 10) as u8;
+        int /= 10;
+    }
+    len += digits;
+    if frac != 0 {
+        buf[len] = b'.';
+        buf[len + 1..len + 3].copy_from_slice(&pair(frac / 10_000));
+        buf[len + 3..len + 5].copy_from_slice(&pair(frac / 100));
+        buf[len + 5..len + 7].copy_from_slice(&pair(frac));
+        len += 7;
+        while buf[len - 1] == b'0' {
+            len -= 1;
         }
     }
-    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or("0"));
+    let at = out.len();
+    out.extend_from_slice(&buf);
+    out.truncate(at + len);
 }
 
 /// The general form of [`push_num`].
-fn push_num_fmt(out: &mut String, x: f64) {
-    let start = out.len();
-    let _ = write!(out, "{x:.6}");
-    if out[start..].contains('.') {
-        let trimmed = out[start..].trim_end_matches('0').trim_end_matches('.').len();
-        out.truncate(start + trimmed);
+fn push_num_fmt(out: &mut Vec<u8>, x: f64) {
+    let text = format!("{x:.6}");
+    let mut text = text.as_str();
+    if text.contains('.') {
+        text = text.trim_end_matches('0').trim_end_matches('.');
     }
-    if &out[start..] == "-0" {
-        out.truncate(start);
-        out.push('0');
-    }
+    out.extend_from_slice(if text == "-0" { b"0" } else { text.as_bytes() });
 }
 
 /// The BVH text of a clip, in the clip's units, with its skeleton's channel layout and
@@ -641,14 +662,13 @@ fn push_num_fmt(out: &mut String, x: f64) {
 pub fn write_bvh_string(clip: &Clip) -> String {
     let sk = &clip.skeleton;
     let order = depth_first(sk);
-    let mut out = String::with_capacity(64 * sk.len() + clip.frames() * sk.channel_count() * 12);
-    out.push_str("HIERARCHY\n");
+    let mut out: Vec<u8> = Vec::with_capacity(64 * sk.len() + clip.frames() * sk.channel_count() * 16);
+    out.extend_from_slice(b"HIERARCHY\n");
     write_hierarchy(sk, &order, &mut out);
-    out.push_str("MOTION\n");
+    out.extend_from_slice(b"MOTION\n");
     let _ = writeln!(out, "Frames: {}", clip.frames());
-    out.push_str("Frame Time: ");
-    push_num_precise(&mut out, clip.frame_time_s);
-    out.push('\n');
+    // The frame time needs more digits than the 6 decimals of the frame values.
+    let _ = writeln!(out, "Frame Time: {}", clip.frame_time_s);
     let rot_orders: Vec<_> = sk.joints().iter().map(|j| j.rotation_order()).collect();
     for f in 0..clip.frames() {
         let (ts, qs) = (clip.translations(f), clip.rotations(f));
@@ -659,7 +679,7 @@ pub fn write_bvh_string(clip: &Clip) -> String {
             let mut n_rot = 0;
             for ch in &joint.channels {
                 if !first {
-                    out.push(' ');
+                    out.push(b' ');
                 }
                 first = false;
                 let v = match ch {
@@ -672,19 +692,15 @@ pub fn write_bvh_string(clip: &Clip) -> String {
                 push_num(&mut out, v);
             }
         }
-        out.push('\n');
+        out.push(b'\n');
     }
-    out
-}
-
-/// The frame time needs more digits than the 6 decimals of the frame values.
-fn push_num_precise(out: &mut String, x: f64) {
-    let _ = write!(out, "{x}");
+    // ASCII but for joint names, which came from strings: always valid UTF-8.
+    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
 }
 
 // Writer side: joint indices of a validated skeleton.
 #[allow(clippy::indexing_slicing)]
-fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut String) {
+fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut Vec<u8>) {
     // Depth of each joint, for indentation and for closing braces.
     let depth = |mut i: usize| {
         let mut d = 0;
@@ -706,27 +722,24 @@ fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut String) {
         let kw = if joint.parent.is_none() { "ROOT" } else { "JOINT" };
         let _ = writeln!(out, "{indent}{kw} {}", joint.name);
         let _ = writeln!(out, "{indent}{{");
-        out.push_str(&indent);
-        out.push_str("\tOFFSET");
+        let _ = write!(out, "{indent}\tOFFSET");
         for c in 0..3 {
-            out.push(' ');
+            out.push(b' ');
             push_num(out, joint.offset[c]);
         }
-        out.push('\n');
+        out.push(b'\n');
         if !joint.channels.is_empty() {
             let _ = write!(out, "{indent}\tCHANNELS {}", joint.channels.len());
             for ch in &joint.channels {
-                out.push(' ');
-                out.push_str(ch.name());
+                let _ = write!(out, " {}", ch.name());
             }
-            out.push('\n');
+            out.push(b'\n');
         }
         if let Some(e) = joint.end_site {
             let _ = writeln!(out, "{indent}\tEnd Site\n{indent}\t{{");
-            out.push_str(&indent);
-            out.push_str("\t\tOFFSET");
+            let _ = write!(out, "{indent}\t\tOFFSET");
             for c in 0..3 {
-                out.push(' ');
+                out.push(b' ');
                 push_num(out, e[c]);
             }
             let _ = writeln!(out, "\n{indent}\t}}");
@@ -738,9 +751,8 @@ fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut String) {
     }
 }
 
-fn close_brace(out: &mut String, depth: usize) {
-    out.push_str(&"\t".repeat(depth));
-    out.push_str("}\n");
+fn close_brace(out: &mut Vec<u8>, depth: usize) {
+    let _ = writeln!(out, "{}}}", "\t".repeat(depth));
 }
 
 #[cfg(test)]
@@ -749,10 +761,10 @@ mod number_tests {
     use proptest::prelude::*;
 
     fn both(x: f64) -> (String, String) {
-        let (mut fast, mut slow) = (String::new(), String::new());
+        let (mut fast, mut slow) = (Vec::new(), Vec::new());
         push_num(&mut fast, x);
         push_num_fmt(&mut slow, x);
-        (fast, slow)
+        (String::from_utf8_lossy(&fast).into_owned(), String::from_utf8_lossy(&slow).into_owned())
     }
 
     #[test]

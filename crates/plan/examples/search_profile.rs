@@ -51,7 +51,13 @@ fn main() {
             .map(|x| x.1)
             .expect("a start");
         let (t_check, check) = timed(repeat, || paper_below(&p, start, found.cost(), Some(&h)));
-        let (t_sweep, swept) = timed(repeat, || sweep(&p, &h, &starts, cfg.position_step_m).expect("a plan"));
+        // The sweep alone only where `optimal` would consider it.
+        let space = pg.len() * ((p.length_m + p.tolerance_m) / cfg.position_step_m) as usize;
+        let (t_sweep, swept) = if space <= mps_plan::search::SWEEP_STATES {
+            timed(repeat, || sweep(&p, &h, &starts, cfg.position_step_m).expect("a plan"))
+        } else {
+            (f64::NAN, found.clone())
+        };
         let (t_optimal, best) = timed(repeat, || optimal(&p, &h, &starts, cfg.position_step_m).expect("a plan"));
         let first = &found.steps[0];
         let gap = found.cost()

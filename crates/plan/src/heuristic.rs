@@ -37,7 +37,7 @@
 //! costs `edges × K` steps (levels in parallel over vertices) plus, on routes whose
 //! curvature varies, one fitness bound per vertex and level.
 
-use crate::fitness::{HeadingTable, TABLE_STEP_M};
+use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::motion::PlanGraph;
 use crate::ratio::RatioBound;
 use rayon::prelude::*;
@@ -142,16 +142,18 @@ impl CostToGo {
             // Where the curvature is one value over everything a level's vertices can
             // reach, the bound is that curvature's, the same for every such level: those
             // rows are computed once per value (most of a polyline is straight).
-            let level_kappa: Vec<(f64, f64)> = (0..=levels)
+            // (A circle's cells differ by rounding: its rows cover that spread.)
+            let level_kappa: Vec<Option<f64>> = (0..=levels)
                 .map(|k| {
                     let (lo, hi) = window(k);
-                    curvature.range(lo + behind - TABLE_STEP_M, hi + ahead + TABLE_STEP_M)
+                    curvature.one_curvature(lo + behind - TABLE_STEP_M, hi + ahead + TABLE_STEP_M)
                 })
                 .collect();
+            let spread = 2.0 * ONE_CURVATURE;
             let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
-            for &(lo, hi) in &level_kappa {
-                if lo == hi && !rows.iter().any(|r| r.0 == lo) {
-                    rows.push((lo, bounds_for((lo, lo))));
+            for kappa in level_kappa.iter().flatten() {
+                if !rows.iter().any(|r| (r.0 - kappa).abs() <= ONE_CURVATURE) {
+                    rows.push((*kappa, bounds_for((kappa - spread, kappa + spread))));
                 }
             }
             (0..levels + 1)
@@ -160,8 +162,9 @@ impl CostToGo {
                 .flat_map_iter(|k| {
                     let (lo, hi) = window(k);
                     let curvature = &curvature;
-                    let (klo, khi) = level_kappa[k];
-                    let row = if klo == khi { rows.iter().find(|r| r.0 == klo).map(|r| &r.1) } else { None };
+                    let row = level_kappa[k]
+                        .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
+                        .map(|r| &r.1);
                     (0..n).map(move |w| {
                         if let Some(row) = row {
                             return row[w];

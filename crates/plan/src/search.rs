@@ -220,40 +220,30 @@ impl<'a> Fitness<'a> {
     }
 }
 
-/// A search node: a primitive placed at a route position, reached with cost `g`.
+/// A search node: a primitive placed at a route position, reached with cost `g` (24
+/// bytes: searches make hundreds of thousands, and on a fresh process every page of them
+/// costs). Where it starts (its parent's end) and its two costs are recovered when a plan
+/// is traced.
 #[derive(Debug, Clone, Copy)]
 struct Node {
-    vertex: u32,
     /// Route position after this primitive (where the next one starts).
     s_end: f64,
-    /// Route position of this primitive's first frame.
-    s_start: f64,
     g: f64,
-    cost_transition: f64,
-    cost_fitness: f64,
+    vertex: u32,
     parent: u32,
-    closed: bool,
-    /// The paper search's level (unused by A*).
-    level: u32,
 }
 
 const NO_PARENT: u32 = u32::MAX;
 
 impl Node {
     /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness.
-    fn first(p: &Problem, v: usize) -> Node {
-        let cf = p.fitness(v, 0.0);
-        Node {
-            vertex: v as u32,
-            s_end: p.graph.advance_m[v],
-            s_start: 0.0,
-            g: cf,
-            cost_transition: 0.0,
-            cost_fitness: cf,
-            parent: NO_PARENT,
-            closed: false,
-            level: 0,
-        }
+    fn first(p: &Problem, fitness: &mut Fitness, v: usize) -> Node {
+        Node { s_end: p.graph.advance_m[v], g: fitness.cost(v, 0.0), vertex: v as u32, parent: NO_PARENT }
+    }
+
+    /// Vertex `t` after node `parent` (`cur`), over an edge costing `ct`, with fitness `cf`.
+    fn next(p: &Problem, cur: &Node, parent: u32, t: usize, ct: f64, cf: f64) -> Node {
+        Node { s_end: cur.s_end + p.graph.advance_m[t], g: cur.g + ct + cf, vertex: t as u32, parent }
     }
 }
 
@@ -278,39 +268,26 @@ impl PartialOrd for Entry {
     }
 }
 
-fn trace(nodes: &[Node], mut at: u32, expanded: u64) -> Found {
+/// The plan ending at node `at`: each step starts where its parent ended, and its costs
+/// are those the search added (the edge's, and the fitness where it starts).
+fn trace(p: &Problem, fitness: &mut Fitness, nodes: &[Node], mut at: u32, expanded: u64) -> Found {
     let end_s_m = nodes[at as usize].s_end;
     let mut steps = Vec::new();
     while at != NO_PARENT {
         let n = &nodes[at as usize];
-        steps.push(Step {
-            vertex: n.vertex as usize,
-            s_m: n.s_start,
-            cost_transition: n.cost_transition,
-            cost_fitness: n.cost_fitness,
-        });
+        let v = n.vertex as usize;
+        let (s_m, cost_transition) = match nodes.get(n.parent as usize) {
+            Some(parent) => {
+                let edges = p.graph.successors(parent.vertex as usize).filter(|&(t, _)| t == v);
+                (parent.s_end, edges.map(|(_, c)| c).fold(f64::INFINITY, f64::min))
+            }
+            None => (0.0, 0.0),
+        };
+        steps.push(Step { vertex: v, s_m, cost_transition, cost_fitness: fitness.cost(v, s_m) });
         at = n.parent;
     }
     steps.reverse();
     Found { steps, end_s_m, expanded }
-}
-
-/// Stores `n` as search state `key` when the state is new or `n` reaches it more cheaply,
-/// and returns the node index to queue; `None` when `n` is no better than what is there.
-fn relax<K: std::hash::Hash + Eq>(nodes: &mut Vec<Node>, index: &mut StateMap<K>, key: K, n: Node) -> Option<u32> {
-    match index.get(&key) {
-        Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => None,
-        Some(&i) => {
-            nodes[i as usize] = n;
-            Some(i)
-        }
-        None => {
-            let i = nodes.len() as u32;
-            nodes.push(n);
-            index.insert(key, i);
-            Some(i)
-        }
-    }
 }
 
 /// A* from any of `starts`, then the paper's search from `paper_start` as a check (see
@@ -474,23 +451,23 @@ pub fn astar(
     };
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
         if !p.overshoots(g.advance_m[v]) {
-            add(&mut nodes, &mut states, &mut heap, Node::first(p, v));
+            add(&mut nodes, &mut states, &mut heap, Node::first(p, &mut fitness, v));
         }
     }
     if nodes.is_empty() {
         return Err(NoPlan::NoUsableVertex);
     }
     let mut expanded = 0u64;
+    // Every node is queued once, when made, so it comes up once.
     while let Some(Entry { node, .. }) = heap.pop() {
         let cur = nodes[node as usize];
-        // A node superseded by a cheaper path to its state, or already expanded.
-        if cur.closed || states.node(cur.vertex, bin(cur.s_end)) != Some(node) {
+        // A node superseded by a cheaper path to its state.
+        if states.node(cur.vertex, bin(cur.s_end)) != Some(node) {
             continue;
         }
-        nodes[node as usize].closed = true;
         expanded += 1;
         if p.is_goal(cur.s_end) {
-            return Ok(trace(&nodes, node, expanded));
+            return Ok(trace(p, &mut fitness, &nodes, node, expanded));
         }
         if expanded >= limit {
             return Err(NoPlan::Budget(expanded));
@@ -505,18 +482,7 @@ pub fn astar(
                 continue;
             }
             let cf = fitness.cost(t, cur.s_end);
-            let n = Node {
-                vertex: t as u32,
-                s_end,
-                s_start: cur.s_end,
-                g: cur.g + ct + cf,
-                cost_transition: ct,
-                cost_fitness: cf,
-                parent: node,
-                closed: false,
-                level: 0,
-            };
-            add(&mut nodes, &mut states, &mut heap, n);
+            add(&mut nodes, &mut states, &mut heap, Node::next(p, &cur, node, t, ct, cf));
         }
     }
     Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
@@ -559,7 +525,7 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     };
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
         if !p.overshoots(g.advance_m[v]) {
-            add(&mut nodes, &mut states, &mut best, Node::first(p, v));
+            add(&mut nodes, &mut states, &mut best, Node::first(p, &mut fitness, v));
         }
     }
     if nodes.is_empty() {
@@ -567,16 +533,18 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     }
     let mut expanded = 0u64;
     let mut queue: Vec<u32> = Vec::new();
+    // Per vertex, the last node expanded (+ 1): a vertex can be queued twice in one bin.
+    let mut done = vec![0u32; n];
     for b in 0..bins as i64 {
         queue.extend((0..n as u32).rev().filter(|&v| states.node(v, b).is_some()));
         while let Some(v) = queue.pop() {
             let Some(node) = states.node(v, b) else { continue };
             let cur = nodes[node as usize];
             // Expanded already, or a goal (extending one only adds cost).
-            if cur.closed || p.is_goal(cur.s_end) {
+            if done[v as usize] == node + 1 || p.is_goal(cur.s_end) {
                 continue;
             }
-            nodes[node as usize].closed = true;
+            done[v as usize] = node + 1;
             if best.is_some_and(|j| cur.g + cost_to_go.at(v as usize, goal - cur.s_end) >= nodes[j as usize].g) {
                 continue;
             }
@@ -595,25 +563,14 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
                     continue;
                 }
                 let cf = fitness.cost(t, cur.s_end);
-                let next = Node {
-                    vertex: t as u32,
-                    s_end,
-                    s_start: cur.s_end,
-                    g: cur.g + ct + cf,
-                    cost_transition: ct,
-                    cost_fitness: cf,
-                    parent: node,
-                    closed: false,
-                    level: 0,
-                };
-                if add(&mut nodes, &mut states, &mut best, next) && to == b {
+                if add(&mut nodes, &mut states, &mut best, Node::next(p, &cur, node, t, ct, cf)) && to == b {
                     queue.push(t as u32);
                 }
             }
         }
     }
     match best {
-        Some(i) => Ok(trace(&nodes, i, expanded)),
+        Some(i) => Ok(trace(p, &mut fitness, &nodes, i, expanded)),
         None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
     }
 }
@@ -640,58 +597,59 @@ pub fn paper_below(
     if !g.moves_forward(start) {
         return Err(NoPlan::NoUsableVertex);
     }
-    let mut nodes: Vec<Node> = Vec::new();
-    // Q and S: the node of each (level, primitive), open or closed.
+    // Q and S: the node of each (level, primitive), its level, and whether it is in S.
     let mut index: StateMap<(u32, u32)> = StateMap::default();
-    let mut heap = BinaryHeap::new();
-    let first = Node::first(p, start);
-    nodes.push(first);
+    let first = Node::first(p, &mut fitness, start);
+    let (mut nodes, mut levels, mut closed) = (vec![first], vec![0u32], vec![false]);
     index.insert((0, start as u32), 0);
+    let mut heap = BinaryHeap::new();
     heap.push(Entry { key: first.g, node: 0 });
     let mut expanded = 0u64;
     while let Some(Entry { key, node }) = heap.pop() {
         let vc = nodes[node as usize];
-        if vc.closed || key > vc.g {
+        if closed[node as usize] || key > vc.g {
             continue;
         }
         if vc.g >= bound {
             return Ok(None);
         }
-        nodes[node as usize].closed = true; // Add(Vc, S); Remove(Vc, Q)
+        closed[node as usize] = true; // Add(Vc, S); Remove(Vc, Q)
         expanded += 1;
         if p.is_goal(vc.s_end) {
-            return Ok(Some(trace(&nodes, node, expanded)));
+            return Ok(Some(trace(p, &mut fitness, &nodes, node, expanded)));
         }
         if expanded >= p.max_expansions {
             return Err(NoPlan::Budget(expanded));
         }
-        let level = vc.level + 1;
+        let level = levels[node as usize] + 1;
         for (t, ct) in g.successors(vc.vertex as usize) {
             let p_end = vc.s_end + g.advance_m[t]; // Reach-end(R, Vc.p_end, Vi)
             if p.overshoots(p_end) {
                 continue;
             }
             let cf = fitness.cost(t, vc.s_end);
-            let d = vc.g + ct + cf;
-            let n = Node {
-                vertex: t as u32,
-                s_end: p_end,
-                s_start: vc.s_end,
-                g: d,
-                cost_transition: ct,
-                cost_fitness: cf,
-                parent: node,
-                closed: false,
-                level,
-            };
+            let n = Node::next(p, &vc, node, t, ct, cf);
             if let Some(h) = cost_to_go {
-                if d + h.at(t, p.goal_m() - p_end) >= bound {
+                if n.g + h.at(t, p.goal_m() - p_end) >= bound {
                     continue;
                 }
             }
-            // A closed vertex is never improved: Dijkstra extracts in increasing d.
-            if let Some(i) = relax(&mut nodes, &mut index, (level, t as u32), n) {
-                heap.push(Entry { key: d, node: i });
+            // Keep the smaller d. A closed vertex is never improved (Dijkstra extracts in
+            // increasing d), so a node overwritten here has no children yet.
+            match index.get(&(level, t as u32)) {
+                Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => {}
+                Some(&i) => {
+                    nodes[i as usize] = n;
+                    heap.push(Entry { key: n.g, node: i });
+                }
+                None => {
+                    let i = nodes.len() as u32;
+                    nodes.push(n);
+                    levels.push(level);
+                    closed.push(false);
+                    index.insert((level, t as u32), i);
+                    heap.push(Entry { key: n.g, node: i });
+                }
             }
         }
     }
