@@ -31,7 +31,7 @@
 //! the knee's turns the ankle onto T, and the ankle's local rotation is recomputed so the
 //! foot's world orientation is unchanged.
 
-use mps_model::clip::forward_kinematics;
+use mps_model::clip::{forward_kinematics_of, with_ancestors};
 use mps_model::route::DVec2;
 use mps_model::{DQuat, DVec3, Skeleton};
 
@@ -321,12 +321,17 @@ pub fn lock_feet(
     let nj = sk.len();
     let frames = rotations.len() / nj;
     let mut world = Vec::with_capacity(nj);
+    // Only the legs' joints and what they hang from are read.
+    let contacts: Vec<usize> = legs.iter().map(|(leg, _)| leg.contact).collect();
+    let needed = with_ancestors(sk, &contacts);
+    let fk =
+        |t: &[DVec3], r: &[DQuat], world: &mut Vec<(DQuat, DVec3)>| forward_kinematics_of(sk, t, r, &needed, world);
     // Each contact point's ground path before any locking, and the leg's length.
     let mut paths: Vec<Vec<DVec2>> = vec![Vec::with_capacity(frames); legs.len()];
     let mut heights: Vec<Vec<f64>> = vec![Vec::with_capacity(frames); legs.len()];
     let mut leg_m = vec![0.0_f64; legs.len()];
     for f in 0..frames {
-        forward_kinematics(sk, &translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
+        fk(&translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
         for (li, (leg, _)) in legs.iter().enumerate() {
             let c = world[leg.contact].1;
             paths[li].push(DVec2::new(c.x, c.z));
@@ -355,7 +360,7 @@ pub fn lock_feet(
             if shift.length() < 1e-6 {
                 continue;
             }
-            forward_kinematics(sk, &translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
+            fk(&translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
             // The ankle moves with the contact point; its height stays the frame's own.
             let target = world[leg.ankle].1 + DVec3::new(shift.x, 0.0, shift.y);
             solve_leg(sk, *leg, &world, &mut rotations[f * nj..(f + 1) * nj], target, forward[f]);
@@ -366,6 +371,7 @@ pub fn lock_feet(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mps_model::clip::forward_kinematics;
     use mps_model::rotation::Axis;
     use mps_model::skeleton::{Channel, Joint};
 

@@ -37,24 +37,33 @@ pub fn smooth_junctions(
     }
     let frames = rotations.len() / joints;
     let src_r = rotations.to_vec();
-    let src_t = translations.to_vec();
-    let p = |t: isize| (-0.5 * (t as f64 / sigma_frames).powi(2)).exp();
+    // Of the translations only the smoothed heights are read.
+    let src_y: Vec<f64> = {
+        let t = &*translations;
+        (0..frames).flat_map(|f| height_joints.iter().map(move |&j| t[f * joints + j].y)).collect()
+    };
+    // p(t) for t = −2T_b … 2T_b, the offsets a window can hold.
+    let reach = 2 * half_width as isize;
+    let p: Vec<f64> = (-reach..=reach).map(|t| (-0.5 * (t as f64 / sigma_frames).powi(2)).exp()).collect();
+    let mut weights: Vec<f64> = Vec::with_capacity(2 * half_width + 1);
     for &m in junctions {
         let lo = m.saturating_sub(half_width);
         let hi = (m + half_width).min(frames.saturating_sub(1));
         for i in lo..=hi {
-            let weights: Vec<f64> = (lo..=hi).map(|j| p(j as isize - i as isize)).collect();
+            weights.clear();
+            weights.extend((lo..=hi).map(|j| p[(j as isize - i as isize + reach) as usize]));
             let total: f64 = weights.iter().sum();
+            weights.iter_mut().for_each(|w| *w /= total);
             for joint in 0..joints {
                 let reference = src_r[i * joints + joint];
                 let mut acc = DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0);
                 for (w, j) in weights.iter().zip(lo..=hi) {
-                    acc += align_hemisphere(reference, src_r[j * joints + joint]) * (*w / total);
+                    acc += align_hemisphere(reference, src_r[j * joints + joint]) * *w;
                 }
                 rotations[i * joints + joint] = acc.normalize();
             }
-            for &joint in height_joints {
-                let y: f64 = weights.iter().zip(lo..=hi).map(|(w, j)| w / total * src_t[j * joints + joint].y).sum();
+            for (k, &joint) in height_joints.iter().enumerate() {
+                let y: f64 = weights.iter().zip(lo..=hi).map(|(w, j)| w * src_y[j * height_joints.len() + k]).sum();
                 translations[i * joints + joint].y = y;
             }
         }

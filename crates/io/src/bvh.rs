@@ -27,6 +27,7 @@ use crate::Error;
 use mps_model::rotation::{euler_to_quat, quat_to_euler};
 use mps_model::skeleton::{Channel, Joint, Skeleton};
 use mps_model::{Clip, DVec3};
+use rayon::prelude::*;
 use std::io::Write as _;
 use std::path::Path;
 
@@ -655,47 +656,79 @@ fn push_num_fmt(out: &mut Vec<u8>, x: f64) {
     out.extend_from_slice(if text == "-0" { b"0" } else { text.as_bytes() });
 }
 
+/// Frames of BVH text formatted as one piece of work (about 64 KB: the pieces are still
+/// in cache when they are handed to the kernel).
+const FRAMES_PER_CHUNK: usize = 64;
+
 /// The BVH text of a clip, in the clip's units, with its skeleton's channel layout and
 /// Euler orders.
-// Writer side: joint indices of a validated clip; at most three rotation channels a joint.
-#[allow(clippy::indexing_slicing)]
 pub fn write_bvh_string(clip: &Clip) -> String {
-    let sk = &clip.skeleton;
-    let order = depth_first(sk);
-    let mut out: Vec<u8> = Vec::with_capacity(64 * sk.len() + clip.frames() * sk.channel_count() * 16);
-    out.extend_from_slice(b"HIERARCHY\n");
-    write_hierarchy(sk, &order, &mut out);
-    out.extend_from_slice(b"MOTION\n");
-    let _ = writeln!(out, "Frames: {}", clip.frames());
-    // The frame time needs more digits than the 6 decimals of the frame values.
-    let _ = writeln!(out, "Frame Time: {}", clip.frame_time_s);
-    let rot_orders: Vec<_> = sk.joints().iter().map(|j| j.rotation_order()).collect();
-    for f in 0..clip.frames() {
-        let (ts, qs) = (clip.translations(f), clip.rotations(f));
-        let mut first = true;
-        for &j in &order {
-            let joint = &sk.joints()[j];
-            let angles = quat_to_euler(rot_orders[j], qs[j]);
-            let mut n_rot = 0;
-            for ch in &joint.channels {
-                if !first {
-                    out.push(b' ');
-                }
-                first = false;
-                let v = match ch {
-                    Channel::Position(a) => ts[j][a.index()],
-                    Channel::Rotation(_) => {
-                        n_rot += 1;
-                        angles[n_rot - 1].to_degrees()
-                    }
-                };
-                push_num(&mut out, v);
-            }
-        }
-        out.push(b'\n');
-    }
+    let mut out: Vec<u8> =
+        Vec::with_capacity(64 * clip.skeleton.len() + clip.frames() * clip.skeleton.channel_count() * 16);
+    // Writing to a Vec cannot fail.
+    let _ = write_bvh(clip, &mut out);
     // ASCII but for joint names, which came from strings: always valid UTF-8.
     String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// Writes the BVH text of a clip (as [`write_bvh_string`]) to `w` as it is formatted: a
+/// few chunks of frames at a time, each chunk on a core of its own, so a long motion is
+/// never held as text in memory.
+// Writer side: joint indices of a validated clip; at most three rotation channels a joint.
+#[allow(clippy::indexing_slicing)]
+pub fn write_bvh(clip: &Clip, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let sk = &clip.skeleton;
+    let order = depth_first(sk);
+    let mut head: Vec<u8> = Vec::with_capacity(256 * sk.len());
+    head.extend_from_slice(b"HIERARCHY\n");
+    write_hierarchy(sk, &order, &mut head);
+    head.extend_from_slice(b"MOTION\n");
+    writeln!(head, "Frames: {}", clip.frames())?;
+    // The frame time needs more digits than the 6 decimals of the frame values.
+    writeln!(head, "Frame Time: {}", clip.frame_time_s)?;
+    w.write_all(&head)?;
+    let rot_orders: Vec<_> = sk.joints().iter().map(|j| j.rotation_order()).collect();
+    let frame_lines = |frames: std::ops::Range<usize>, out: &mut Vec<u8>| {
+        for f in frames {
+            let (ts, qs) = (clip.translations(f), clip.rotations(f));
+            let mut first = true;
+            for &j in &order {
+                let joint = &sk.joints()[j];
+                let angles = quat_to_euler(rot_orders[j], qs[j]);
+                let mut n_rot = 0;
+                for ch in &joint.channels {
+                    if !first {
+                        out.push(b' ');
+                    }
+                    first = false;
+                    let v = match ch {
+                        Channel::Position(a) => ts[j][a.index()],
+                        Channel::Rotation(_) => {
+                            n_rot += 1;
+                            angles[n_rot - 1].to_degrees()
+                        }
+                    };
+                    push_num(out, v);
+                }
+            }
+            out.push(b'\n');
+        }
+    };
+    let frames = clip.frames();
+    let chunks = frames.div_ceil(FRAMES_PER_CHUNK);
+    let mut texts: Vec<Vec<u8>> = vec![Vec::new(); 2 * rayon::current_num_threads().max(1)];
+    for batch in (0..chunks).step_by(texts.len()) {
+        let count = texts.len().min(chunks - batch);
+        texts[..count].par_iter_mut().enumerate().for_each(|(k, text)| {
+            let c = batch + k;
+            text.clear();
+            frame_lines(c * FRAMES_PER_CHUNK..((c + 1) * FRAMES_PER_CHUNK).min(frames), text);
+        });
+        for text in &texts[..count] {
+            w.write_all(text)?;
+        }
+    }
+    Ok(())
 }
 
 // Writer side: joint indices of a validated skeleton.

@@ -371,6 +371,15 @@ pub fn save<T: serde::Serialize>(
 /// pipe, `/dev/stdout`) is refused: the rename would replace it (as root, `-o /dev/null`
 /// would have replaced the device node).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_with(path, &mut |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] for content that `write` produces as it goes (so it need not be held
+/// in memory whole); if `write` fails, nothing is left behind.
+pub fn write_atomic_with(
+    path: &Path,
+    write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     if let Ok(meta) = std::fs::metadata(path) {
         if !meta.is_file() && !meta.is_dir() {
             return Err(std::io::Error::new(
@@ -384,7 +393,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         _ => Path::new("."),
     };
     let mut tmp = tempfile::Builder::new().prefix(".mps-tmp-").tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
+    write(&mut tmp)?;
     // Temporary files are private (0600); a finished output is an ordinary file.
     #[cfg(unix)]
     {

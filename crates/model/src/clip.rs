@@ -213,6 +213,48 @@ pub fn forward_kinematics(
     }
 }
 
+/// [`forward_kinematics`] for the joints marked in `needed` only (the ancestors of the
+/// joints a caller reads: every marked joint's parent must be marked too); the others
+/// come out as the identity at the origin. A leg's IK reads a handful of a skeleton's
+/// joints, every frame.
+pub fn forward_kinematics_of(
+    skeleton: &Skeleton,
+    translations: &[DVec3],
+    rotations: &[DQuat],
+    needed: &[bool],
+    out: &mut Vec<(DQuat, DVec3)>,
+) {
+    out.clear();
+    for (i, j) in skeleton.joints().iter().enumerate() {
+        let world = if !needed[i] {
+            (DQuat::IDENTITY, DVec3::ZERO)
+        } else {
+            let (q, t) = (rotations[i], translations[i]);
+            match j.parent {
+                None => (q, t),
+                Some(p) => {
+                    let (pq, pp) = out[p];
+                    (pq * q, pp + pq * t)
+                }
+            }
+        };
+        out.push(world);
+    }
+}
+
+/// The joints `of` and all their ancestors, marked, for [`forward_kinematics_of`].
+pub fn with_ancestors(skeleton: &Skeleton, of: &[usize]) -> Vec<bool> {
+    let mut needed = vec![false; skeleton.len()];
+    for &j in of {
+        let mut at = Some(j);
+        while let Some(i) = at {
+            needed[i] = true;
+            at = skeleton.joints()[i].parent;
+        }
+    }
+    needed
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -81,14 +81,23 @@ pub fn output_kinds(outputs: &[PathBuf]) -> Result<Vec<OutKind>> {
         .collect()
 }
 
-/// The bytes of every output, computed before any is written.
-pub fn render(out: &Assembled, graph: &GraphFile, kinds: &[OutKind], title: &str) -> Vec<Vec<u8>> {
+/// One output, ready to write: its bytes, or BVH text, which is formatted as it is
+/// written (a long motion's text is several times the size of its GLB).
+pub enum Rendered<'a> {
+    /// The whole file.
+    Bytes(Vec<u8>),
+    /// This motion as BVH.
+    Bvh(&'a mps_model::Clip),
+}
+
+/// Every output, computed before any is written (BVH formatting cannot fail).
+pub fn render<'a>(out: &'a Assembled, graph: &GraphFile, kinds: &[OutKind], title: &str) -> Vec<Rendered<'a>> {
     kinds
         .iter()
         .map(|k| match k {
-            OutKind::Bvh => mps_io::bvh::write_bvh_string(&out.clip).into_bytes(),
-            OutKind::Glb => mps_io::gltf::write_glb(&out.clip, 1.0),
-            OutKind::Svg => svg_preview(out, graph, title).into_bytes(),
+            OutKind::Bvh => Rendered::Bvh(&out.clip),
+            OutKind::Glb => Rendered::Bytes(mps_io::gltf::write_glb(&out.clip, 1.0)),
+            OutKind::Svg => Rendered::Bytes(svg_preview(out, graph, title).into_bytes()),
         })
         .collect()
 }
@@ -119,9 +128,13 @@ fn svg_preview(out: &Assembled, graph: &GraphFile, title: &str) -> String {
 }
 
 /// Writes every output atomically (all were computed first, so a bad input writes none).
-pub fn write_all(outputs: &[PathBuf], bytes: &[Vec<u8>]) -> Result<()> {
-    for (p, b) in outputs.iter().zip(bytes) {
-        mps_model::artifact::write_atomic(p, b).map_err(|e| bad(format!("{}: cannot write: {e}", p.display())))?;
+pub fn write_all(outputs: &[PathBuf], rendered: &[Rendered]) -> Result<()> {
+    for (p, r) in outputs.iter().zip(rendered) {
+        match r {
+            Rendered::Bytes(b) => mps_model::artifact::write_atomic(p, b),
+            Rendered::Bvh(clip) => mps_model::artifact::write_atomic_with(p, &mut |w| mps_io::bvh::write_bvh(clip, w)),
+        }
+        .map_err(|e| bad(format!("{}: cannot write: {e}", p.display())))?;
     }
     Ok(())
 }
