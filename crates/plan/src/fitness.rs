@@ -89,8 +89,9 @@ pub struct CurvatureIndex {
     /// `lo[j][i]`, `hi[j][i]`: least and greatest curvature of cells `i..i + 2^j`.
     lo: Vec<Vec<f64>>,
     hi: Vec<Vec<f64>>,
-    /// Per cell, the last cell of its run of one curvature (within [`ONE_CURVATURE`] of
-    /// the run's first cell).
+    /// Per cell, the first and the last cell of its run of one curvature (within
+    /// [`ONE_CURVATURE`] of the run's first cell).
+    run_start: Vec<u32>,
     run_end: Vec<u32>,
     /// Arc length the table covers, metres.
     length_m: f64,
@@ -134,34 +135,50 @@ impl CurvatureIndex {
             span *= 2;
         }
         let cells = &lo[0];
-        let mut run_end = vec![0u32; cells.len()];
+        let (mut run_start, mut run_end) = (vec![0u32; cells.len()], vec![0u32; cells.len()]);
         let mut start = 0;
         while start < cells.len() {
             let mut end = start;
             while end + 1 < cells.len() && (cells[end + 1] - cells[start]).abs() <= ONE_CURVATURE {
                 end += 1;
             }
+            run_start[start..=end].fill(start as u32);
             run_end[start..=end].fill(end as u32);
             start = end + 1;
         }
-        CurvatureIndex { lo, hi, run_end, length_m: (heading_rad.len() - 1) as f64 * TABLE_STEP_M }
+        CurvatureIndex { lo, hi, run_start, run_end, length_m: (heading_rad.len() - 1) as f64 * TABLE_STEP_M }
     }
 
     /// The curvature over arc positions `[from_m, to_m]` if it is one value there (within
     /// [`ONE_CURVATURE`]; the straight continuation beyond the ends counts as κ = 0), as
     /// one table read.
     pub fn one_curvature(&self, from_m: f64, to_m: f64) -> Option<f64> {
+        self.one_curvature_span(from_m, to_m).map(|(kappa, _)| kappa)
+    }
+
+    /// [`CurvatureIndex::one_curvature`], with a stretch `[lo, hi]` around the interval
+    /// over which that curvature holds: every interval inside it gives the same answer.
+    pub fn one_curvature_span(&self, from_m: f64, to_m: f64) -> Option<(f64, (f64, f64))> {
         let cells = self.run_end.len();
         let outside = from_m < 0.0 || to_m > self.length_m;
         let (first, end) = (cell_floor(from_m).min(cells), cell_ceil(to_m).min(cells));
         if first >= end {
-            return outside.then_some(0.0);
+            return outside.then_some((0.0, (from_m, to_m)));
         }
-        if (self.run_end[first] as usize) + 1 < end {
+        let last = self.run_end[first] as usize;
+        if last + 1 < end {
             return None;
         }
         let kappa = self.lo[0][first];
-        (!outside || kappa.abs() <= ONE_CURVATURE).then_some(kappa)
+        let straight = kappa.abs() <= ONE_CURVATURE;
+        if outside && !straight {
+            return None;
+        }
+        let start = self.run_start[first] as usize;
+        // A straight run at either end goes on beyond it.
+        let lo = if start == 0 && straight { f64::NEG_INFINITY } else { start as f64 * TABLE_STEP_M };
+        let hi = if last + 1 == cells && straight { f64::INFINITY } else { (last + 1) as f64 * TABLE_STEP_M };
+        Some((kappa, (lo, hi)))
     }
 
     /// The least and greatest curvature over arc positions `[from_m, to_m]`, as

@@ -187,8 +187,19 @@ struct Fitness<'a> {
     p: &'a Problem<'a>,
     /// Per vertex: least and greatest offset of its frames from its first.
     reach: Vec<(f64, f64)>,
-    /// Per vertex: the curvature and cost of its last one-curvature evaluation.
-    last: Vec<(f64, f64)>,
+    /// Per vertex: the curvature and cost of its last one-curvature evaluation, and the
+    /// placements over which that curvature holds for all of its frames.
+    last: Vec<Memo>,
+}
+
+/// A vertex's last one-curvature fitness.
+#[derive(Debug, Clone, Copy)]
+struct Memo {
+    kappa: f64,
+    cost: f64,
+    /// Placements `s` in `[from, to]` see only this curvature.
+    from: f64,
+    to: f64,
 }
 
 impl<'a> Fitness<'a> {
@@ -199,23 +210,29 @@ impl<'a> Fitness<'a> {
                 (offsets.iter().copied().fold(0.0, f64::min), offsets.iter().copied().fold(0.0, f64::max))
             })
             .collect();
-        Fitness { p, reach, last: vec![(f64::NAN, 0.0); p.graph.len()] }
+        let none = Memo { kappa: f64::NAN, cost: 0.0, from: f64::INFINITY, to: f64::NEG_INFINITY };
+        Fitness { p, reach, last: vec![none; p.graph.len()] }
     }
 
     /// The fitness cost of vertex `v` placed from `s_m`.
     fn cost(&mut self, v: usize, s_m: f64) -> f64 {
+        let memo = self.last[v];
+        if s_m >= memo.from && s_m <= memo.to {
+            return memo.cost;
+        }
         let (behind, ahead) = self.reach[v];
         let curvature = self.p.table.curvature_index();
-        let Some(kappa) = curvature.one_curvature(s_m + behind - TABLE_STEP_M, s_m + ahead + TABLE_STEP_M) else {
+        let (from, to) = (s_m + behind - TABLE_STEP_M, s_m + ahead + TABLE_STEP_M);
+        let Some((kappa, (lo, hi))) = curvature.one_curvature_span(from, to) else {
             return self.p.fitness(v, s_m);
         };
-        let (seen, cost) = self.last[v];
-        if (seen - kappa).abs() <= ONE_CURVATURE {
-            return cost;
-        }
-        let yaw: f64 = self.p.graph.steps(v).map(|(d, turn)| (kappa * d - turn).abs()).sum();
-        let cost = fitness_cost(yaw, self.p.fitness_scale_rad);
-        self.last[v] = (kappa, cost);
+        let cost = if (memo.kappa - kappa).abs() <= ONE_CURVATURE {
+            memo.cost
+        } else {
+            let yaw: f64 = self.p.graph.steps(v).map(|(d, turn)| (kappa * d - turn).abs()).sum();
+            fitness_cost(yaw, self.p.fitness_scale_rad)
+        };
+        self.last[v] = Memo { kappa, cost, from: lo - behind + TABLE_STEP_M, to: hi - ahead - TABLE_STEP_M };
         cost
     }
 }
@@ -501,31 +518,30 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     let mut fitness = Fitness::new(p);
     let n = g.len();
     let goal = p.goal_m();
+    let limit = p.length_m + p.tolerance_m;
     let per_bin = 1.0 / position_step_m;
     // Positions are ≥ 0 here, so adding ½ and truncating rounds.
-    let bin = |s: f64| (s * per_bin + 0.5) as i64;
-    let bins = bin_count(p, position_step_m);
-    let mut states = StateIndex::new(n, bins, usize::MAX);
-    // About 1.4 nodes per state; reserved (not touched) so that the array never moves.
-    let mut nodes: Vec<Node> = Vec::with_capacity(n * bins + n * bins / 2);
+    let bin = |s: f64| (s * per_bin + 0.5) as usize;
+    let bins = bin(limit) + 1;
+    // Per state (`bin·n + v`): its best cost so far plus one (costs are ≥ 0, so 0 means
+    // not reached and the arrays can start zeroed, untouched) and that path's node + 1.
+    let mut best_g = vec![0.0f64; n * bins];
+    let mut node_of = vec![0u32; n * bins];
+    let covered = |best_g: &[f64], i: usize, cost: f64| best_g[i] != 0.0 && best_g[i] <= cost + 1.0 + 1e-12;
+    // About three nodes per state (arrivals come in route order, not cost order);
+    // reserved, not touched, so that the array never moves.
+    let mut nodes: Vec<Node> = Vec::with_capacity(3 * n * bins);
     let mut best: Option<u32> = None;
-    // Stores n as its state's path if it is the cheapest yet; true if it was.
-    let add = |nodes: &mut Vec<Node>, states: &mut StateIndex, best: &mut Option<u32>, n: Node| -> bool {
-        let b = bin(n.s_end);
-        if states.covers(n.vertex, b, n.g) {
-            return false;
-        }
-        let i = nodes.len() as u32;
-        nodes.push(n);
-        states.set(n.vertex, b, i, n.g);
-        if p.is_goal(n.s_end) && best.is_none_or(|j| n.g < nodes[j as usize].g) {
-            *best = Some(i);
-        }
-        true
-    };
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
-        if !p.overshoots(g.advance_m[v]) {
-            add(&mut nodes, &mut states, &mut best, Node::first(p, &mut fitness, v));
+        let first = Node::first(p, &mut fitness, v);
+        let i = bin(first.s_end.min(limit)) * n + v;
+        if p.overshoots(first.s_end) || covered(&best_g, i, first.g) {
+            continue;
+        }
+        nodes.push(first);
+        (best_g[i], node_of[i]) = (first.g + 1.0, nodes.len() as u32);
+        if p.is_goal(first.s_end) && best.is_none_or(|j| first.g < nodes[j as usize].g) {
+            best = Some(nodes.len() as u32 - 1);
         }
     }
     if nodes.is_empty() {
@@ -535,10 +551,13 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     let mut queue: Vec<u32> = Vec::new();
     // Per vertex, the last node expanded (+ 1): a vertex can be queued twice in one bin.
     let mut done = vec![0u32; n];
-    for b in 0..bins as i64 {
-        queue.extend((0..n as u32).rev().filter(|&v| states.node(v, b).is_some()));
+    // The edges of one expansion that pass the cheap test, gathered without branching.
+    let degree = (0..n).map(|v| (g.offsets[v + 1] - g.offsets[v]) as usize).max().unwrap_or(0);
+    let mut passed = vec![0u32; degree];
+    for b in 0..bins {
+        queue.extend((0..n as u32).rev().filter(|&v| node_of[b * n + v as usize] != 0));
         while let Some(v) = queue.pop() {
-            let Some(node) = states.node(v, b) else { continue };
+            let node = node_of[b * n + v as usize] - 1;
             let cur = nodes[node as usize];
             // Expanded already, or a goal (extending one only adds cost).
             if done[v as usize] == node + 1 || p.is_goal(cur.s_end) {
@@ -552,18 +571,34 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
             if expanded >= p.max_expansions {
                 return Err(NoPlan::Budget(expanded));
             }
+            // First the cheap test for every edge: the successor's state must not already
+            // hold a path as cheap as this step with its fitness at the table's bound.
             let floors = cost_to_go.fitness_floors(goal - cur.s_end);
-            for (t, ct) in g.successors(v as usize) {
+            let (from, to) = (g.offsets[v as usize] as usize, g.offsets[v as usize + 1] as usize);
+            let mut count = 0;
+            for (k, e) in (from..to).enumerate() {
+                let t = g.targets[e] as usize;
                 let s_end = cur.s_end + g.advance_m[t];
-                if p.overshoots(s_end) {
+                let i = bin(s_end.min(limit)) * n + t;
+                let bound = cur.g + g.cost[e] + floors[t] as f64;
+                passed[count] = k as u32;
+                count += usize::from(s_end <= limit && !covered(&best_g, i, bound));
+            }
+            // Then the fitness, for the few that passed.
+            for &k in &passed[..count] {
+                let e = from + k as usize;
+                let t = g.targets[e] as usize;
+                let next = Node::next(p, &cur, node, t, g.cost[e], fitness.cost(t, cur.s_end));
+                let (at, i) = (bin(next.s_end), bin(next.s_end) * n + t);
+                if covered(&best_g, i, next.g) {
                     continue;
                 }
-                let to = bin(s_end);
-                if states.covers(t as u32, to, cur.g + ct + floors[t] as f64) {
-                    continue;
+                nodes.push(next);
+                (best_g[i], node_of[i]) = (next.g + 1.0, nodes.len() as u32);
+                if p.is_goal(next.s_end) && best.is_none_or(|j| next.g < nodes[j as usize].g) {
+                    best = Some(nodes.len() as u32 - 1);
                 }
-                let cf = fitness.cost(t, cur.s_end);
-                if add(&mut nodes, &mut states, &mut best, Node::next(p, &cur, node, t, ct, cf)) && to == b {
+                if at == b {
                     queue.push(t as u32);
                 }
             }
