@@ -97,6 +97,11 @@ pub struct CurvatureIndex {
     length_m: f64,
 }
 
+/// The sparse table's top level: spans of up to 2^5 cells (32 cm), more than a frame's
+/// stretch in any query the planner repeats; longer ranges (a few a route) are walked.
+/// Capping it keeps the index at a few megabytes on long routes.
+const TOP_LEVEL: usize = 5;
+
 /// Most spread of curvature, per metre, that still counts as one value (the cells of a
 /// circle's table differ by rounding).
 pub const ONE_CURVATURE: f64 = 1e-9;
@@ -124,7 +129,7 @@ impl CurvatureIndex {
         let mut span = 1;
         let (mut lo, mut hi) = (vec![cells.clone()], vec![cells]);
         while let (Some(l), Some(h)) = (lo.last(), hi.last()) {
-            if 2 * span > lo[0].len() {
+            if 2 * span > lo[0].len() || lo.len() > TOP_LEVEL {
                 break;
             }
             let count = l.len() - span;
@@ -200,10 +205,20 @@ impl CurvatureIndex {
         let end = (to_m / TABLE_STEP_M).ceil().clamp(0.0, cells as f64) as usize;
         let (mut lo, mut hi) = if outside { (0.0, 0.0) } else { (f64::INFINITY, f64::NEG_INFINITY) };
         if first < end {
-            let j = (usize::BITS - 1 - (end - first).leading_zeros()) as usize;
-            let other = end - (1 << j);
-            lo = lo.min(self.lo[j][first]).min(self.lo[j][other]);
-            hi = hi.max(self.hi[j][first]).max(self.hi[j][other]);
+            // Two overlapping spans of 2^j cells cover the interval; longer than twice the
+            // top level's span, it is walked in top-level spans.
+            let j = ((usize::BITS - 1 - (end - first).leading_zeros()) as usize).min(self.lo.len() - 1);
+            let span = 1 << j;
+            let mut at = first;
+            loop {
+                let k = at.min(end - span);
+                lo = lo.min(self.lo[j][k]);
+                hi = hi.max(self.hi[j][k]);
+                if k + span >= end {
+                    break;
+                }
+                at += span;
+            }
         }
         if lo > hi {
             (0.0, 0.0)

@@ -528,9 +528,9 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     let mut best_g = vec![0.0f64; n * bins];
     let mut node_of = vec![0u32; n * bins];
     let covered = |best_g: &[f64], i: usize, cost: f64| best_g[i] != 0.0 && best_g[i] <= cost + 1.0 + 1e-12;
-    // About three nodes per state (arrivals come in route order, not cost order);
+    // About one node per state (a path is replaced in place until its state is expanded);
     // reserved, not touched, so that the array never moves.
-    let mut nodes: Vec<Node> = Vec::with_capacity(3 * n * bins);
+    let mut nodes: Vec<Node> = Vec::with_capacity(n * bins + n * bins / 4);
     let mut best: Option<u32> = None;
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
         let first = Node::first(p, &mut fitness, v);
@@ -593,10 +593,27 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
                 if covered(&best_g, i, next.g) {
                     continue;
                 }
-                nodes.push(next);
-                (best_g[i], node_of[i]) = (next.g + 1.0, nodes.len() as u32);
+                // A state's path not yet expanded has no children: it is replaced in place
+                // (every state of a later bin; one of this bin only before its expansion),
+                // unless it is the best goal so far (a bin can straddle the goal's start).
+                let slot = match node_of[i] {
+                    0 => None,
+                    k if (at > b || done[t] != k) && best != Some(k - 1) => Some(k - 1),
+                    _ => None,
+                };
+                let index = match slot {
+                    Some(k) => {
+                        nodes[k as usize] = next;
+                        k
+                    }
+                    None => {
+                        nodes.push(next);
+                        nodes.len() as u32 - 1
+                    }
+                };
+                (best_g[i], node_of[i]) = (next.g + 1.0, index + 1);
                 if p.is_goal(next.s_end) && best.is_none_or(|j| next.g < nodes[j as usize].g) {
-                    best = Some(nodes.len() as u32 - 1);
+                    best = Some(index);
                 }
                 if at == b {
                     queue.push(t as u32);
