@@ -27,7 +27,6 @@ use crate::Error;
 use mps_model::rotation::{euler_to_quat, quat_to_euler};
 use mps_model::skeleton::{Channel, Joint, Skeleton};
 use mps_model::{Clip, DVec3};
-use rayon::prelude::*;
 use std::io::Write as _;
 use std::path::Path;
 
@@ -659,6 +658,8 @@ fn push_num_fmt(out: &mut Vec<u8>, x: f64) {
 /// Frames of BVH text formatted as one piece of work (about 64 KB: the pieces are still
 /// in cache when they are handed to the kernel).
 const FRAMES_PER_CHUNK: usize = 64;
+/// Chunks formatted ahead of the writer.
+const CHUNKS_IN_FLIGHT: usize = 4;
 
 /// The BVH text of a clip, in the clip's units, with its skeleton's channel layout and
 /// Euler orders.
@@ -671,9 +672,9 @@ pub fn write_bvh_string(clip: &Clip) -> String {
     String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
 }
 
-/// Writes the BVH text of a clip (as [`write_bvh_string`]) to `w` as it is formatted: a
-/// few chunks of frames at a time, each chunk on a core of its own, so a long motion is
-/// never held as text in memory.
+/// Writes the BVH text of a clip (as [`write_bvh_string`]) to `w` as it is formatted, in
+/// chunks of frames (a long motion is never held as text in memory; its chunks are
+/// formatted on a second thread while this one writes).
 // Writer side: joint indices of a validated clip; at most three rotation channels a joint.
 #[allow(clippy::indexing_slicing)]
 pub fn write_bvh(clip: &Clip, w: &mut dyn std::io::Write) -> std::io::Result<()> {
@@ -715,20 +716,40 @@ pub fn write_bvh(clip: &Clip, w: &mut dyn std::io::Write) -> std::io::Result<()>
         }
     };
     let frames = clip.frames();
+    let chunk = |c: usize, text: &mut Vec<u8>| {
+        text.clear();
+        frame_lines(c * FRAMES_PER_CHUNK..((c + 1) * FRAMES_PER_CHUNK).min(frames), text);
+    };
     let chunks = frames.div_ceil(FRAMES_PER_CHUNK);
-    let mut texts: Vec<Vec<u8>> = vec![Vec::new(); 2 * rayon::current_num_threads().max(1)];
-    for batch in (0..chunks).step_by(texts.len()) {
-        let count = texts.len().min(chunks - batch);
-        texts[..count].par_iter_mut().enumerate().for_each(|(k, text)| {
-            let c = batch + k;
-            text.clear();
-            frame_lines(c * FRAMES_PER_CHUNK..((c + 1) * FRAMES_PER_CHUNK).min(frames), text);
-        });
-        for text in &texts[..count] {
-            w.write_all(text)?;
+    if chunks < 2 * CHUNKS_IN_FLIGHT {
+        let mut text = Vec::new();
+        for c in 0..chunks {
+            chunk(c, &mut text);
+            w.write_all(&text)?;
         }
+        return Ok(());
     }
-    Ok(())
+    // A long motion: one thread formats chunks while this one hands them to `w`, a few
+    // in flight, their buffers passed back for reuse.
+    std::thread::scope(|scope| {
+        let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Vec<u8>>(CHUNKS_IN_FLIGHT);
+        let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<u8>>();
+        scope.spawn(move || {
+            for c in 0..chunks {
+                let mut text = empty_rx.try_recv().unwrap_or_default();
+                chunk(c, &mut text);
+                // The writer stopped (a failed write): so does this.
+                if full_tx.send(text).is_err() {
+                    return;
+                }
+            }
+        });
+        for text in full_rx {
+            w.write_all(&text)?;
+            let _ = empty_tx.send(text);
+        }
+        Ok(())
+    })
 }
 
 // Writer side: joint indices of a validated skeleton.
