@@ -161,6 +161,18 @@ impl CurvatureIndex {
         self.one_curvature_span(from_m, to_m).map(|(kappa, _)| kappa)
     }
 
+    /// The longest stretch of one curvature, metres (on a sine, one cell).
+    pub fn longest_run_m(&self) -> f64 {
+        let mut longest = 0;
+        let mut at = 0;
+        while at < self.run_end.len() {
+            let end = self.run_end[at] as usize + 1;
+            longest = longest.max(end - at);
+            at = end;
+        }
+        longest as f64 * TABLE_STEP_M
+    }
+
     /// [`CurvatureIndex::one_curvature`], with a stretch `[lo, hi]` around the interval
     /// over which that curvature holds: every interval inside it gives the same answer.
     pub fn one_curvature_span(&self, from_m: f64, to_m: f64) -> Option<(f64, (f64, f64))> {

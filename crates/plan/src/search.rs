@@ -187,6 +187,10 @@ struct Fitness<'a> {
     p: &'a Problem<'a>,
     /// Per vertex: least and greatest offset of its frames from its first.
     reach: Vec<(f64, f64)>,
+    /// The least extent of any vertex's frames, and the route's longest stretch of one
+    /// curvature, metres.
+    shortest_reach: f64,
+    longest_run_m: f64,
     /// Per vertex: the curvature and cost of its last one-curvature evaluation, and the
     /// placements over which that curvature holds for all of its frames.
     last: Vec<Memo>,
@@ -204,14 +208,16 @@ struct Memo {
 
 impl<'a> Fitness<'a> {
     fn new(p: &'a Problem<'a>) -> Fitness<'a> {
-        let reach = (0..p.graph.len())
+        let reach: Vec<(f64, f64)> = (0..p.graph.len())
             .map(|v| {
                 let offsets = p.graph.offsets(v).0;
                 (offsets.iter().copied().fold(0.0, f64::min), offsets.iter().copied().fold(0.0, f64::max))
             })
             .collect();
+        let shortest_reach = reach.iter().map(|(lo, hi)| hi - lo + 2.0 * TABLE_STEP_M).fold(f64::INFINITY, f64::min);
+        let longest_run_m = p.table.curvature_index().longest_run_m();
         let none = Memo { kappa: f64::NAN, cost: 0.0, from: f64::INFINITY, to: f64::NEG_INFINITY };
-        Fitness { p, reach, last: vec![none; p.graph.len()] }
+        Fitness { p, reach, shortest_reach, longest_run_m, last: vec![none; p.graph.len()] }
     }
 
     /// The fitness cost of vertex `v` placed from `s_m`.
@@ -221,6 +227,11 @@ impl<'a> Fitness<'a> {
             return memo.cost;
         }
         let (behind, ahead) = self.reach[v];
+        // No stretch of one curvature is as long as the vertex reaches (a sine), and none
+        // beyond the ends either: the shortcut cannot apply.
+        if self.shortest_reach > self.longest_run_m && s_m + behind >= 0.0 && s_m + ahead <= self.p.length_m {
+            return self.p.fitness(v, s_m);
+        }
         let curvature = self.p.table.curvature_index();
         let (from, to) = (s_m + behind - TABLE_STEP_M, s_m + ahead + TABLE_STEP_M);
         let Some((kappa, (lo, hi))) = curvature.one_curvature_span(from, to) else {
@@ -674,10 +685,20 @@ pub fn paper_below(
             return Err(NoPlan::Budget(expanded));
         }
         let level = levels[node as usize] + 1;
+        let floors = cost_to_go.map(|h| h.fitness_floors(p.goal_m() - vc.s_end));
         for (t, ct) in g.successors(vc.vertex as usize) {
             let p_end = vc.s_end + g.advance_m[t]; // Reach-end(R, Vc.p_end, Vi)
             if p.overshoots(p_end) {
                 continue;
+            }
+            // With the heuristic, first the cheap test: below the bound even with the
+            // fitness at its lower bound, and cheaper than what (level, t) holds.
+            if let (Some(h), Some(floors)) = (cost_to_go, floors) {
+                let least = vc.g + ct + floors[t] as f64;
+                let held = index.get(&(level, t as u32)).is_some_and(|&i| nodes[i as usize].g <= least + 1e-12);
+                if held || least + h.at(t, p.goal_m() - p_end) >= bound {
+                    continue;
+                }
             }
             let cf = fitness.cost(t, vc.s_end);
             let n = Node::next(p, &vc, node, t, ct, cf);
