@@ -20,7 +20,7 @@
 //!   cycles leave most states within the heuristic's slack of the optimum: on the paper's
 //!   48-vertex graph it expanded 173,000 of the 192,000 states of a 200 m polyline), and
 //!   the sweep does that work without a priority queue, in memory order, about 1.6×
-//!   faster. [`optimal`] runs A* and switches to the sweep once A* has expanded 1/32 of a
+//!   faster. [`optimal`] runs A* and switches to the sweep once A* has expanded 1/8 of a
 //!   state space small enough to sweep.
 //!
 //! Both optimal searches skip a successor whose state already holds a path no dearer
@@ -345,8 +345,11 @@ pub fn astar_checked(
 /// Largest state space (vertices × position bins) that [`optimal`] may sweep.
 pub const SWEEP_STATES: usize = 1 << 22;
 /// [`optimal`] gives up on A* and sweeps once A* has expanded this fraction (1/·) of
-/// the state space.
-pub const SWEEP_AFTER: usize = 32;
+/// the state space. A sweep state costs about half an A* expansion, so switching after
+/// 1/f of the space costs at most about 1 + f/2 times pure A* (where A* would have
+/// finished just after the switch: 5× here) and saves 1 − 1/f − 1/2 of it where A* would
+/// have expanded everything (37 % here; switching after 1/32 saves 47 % but risks 17×).
+pub const SWEEP_AFTER: usize = 8;
 
 /// The optimal plan over (vertex, position bin) states: by A*, or, where A* turns out to
 /// expand a good part of a small state space (see [`sweep`]), by a sweep (the expansions
