@@ -26,8 +26,10 @@
 //! Both optimal searches skip a successor whose state already holds a path no dearer
 //! than the step with the heuristic table's lower bound on its fitness, so the fitness,
 //! the costly part of a step, is computed for about two of a vertex's twenty successors;
-//! and both keep nodes immutable (a state reached more cheaply gets a new node), so every
-//! parent chain is a real path with the positions its costs were computed at.
+//! and neither changes a node that can have children (A* gives a state reached more
+//! cheaply a new node; the sweep replaces a state's path in place only before the state is
+//! expanded), so every parent chain is a real path with the positions its costs were
+//! computed at.
 //! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
 //!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
 //!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
