@@ -570,6 +570,10 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     // The edges of one expansion that pass the cheap test, gathered without branching.
     let degree = (0..n).map(|v| (g.offsets[v + 1] - g.offsets[v]) as usize).max().unwrap_or(0);
     let mut passed = vec![0u32; degree];
+    // Each edge's target, cost and the target's advance side by side: the cheap test reads
+    // one record per edge.
+    let edges: Vec<(f64, f64, usize)> =
+        g.targets.iter().zip(&g.cost).map(|(&t, &c)| (c, g.advance_m[t as usize], t as usize)).collect();
     for b in 0..bins {
         queue.extend((0..n as u32).rev().filter(|&v| node_of[b * n + v as usize] != 0));
         while let Some(v) = queue.pop() {
@@ -592,11 +596,10 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
             let floors = cost_to_go.fitness_floors(goal - cur.s_end);
             let (from, to) = (g.offsets[v as usize] as usize, g.offsets[v as usize + 1] as usize);
             let mut count = 0;
-            for (k, e) in (from..to).enumerate() {
-                let t = g.targets[e] as usize;
-                let s_end = cur.s_end + g.advance_m[t];
+            for (k, &(cost, advance, t)) in edges[from..to].iter().enumerate() {
+                let s_end = cur.s_end + advance;
                 let i = bin(s_end.min(limit)) * n + t;
-                let bound = cur.g + g.cost[e] + floors[t] as f64;
+                let bound = cur.g + cost + floors[t] as f64;
                 passed[count] = k as u32;
                 count += usize::from(s_end <= limit && !covered(&best_g, i, bound));
             }
