@@ -21,7 +21,8 @@
 //!   48-vertex graph it expanded 173,000 of the 192,000 states of a 200 m polyline), and
 //!   the sweep does that work without a priority queue, in memory order, about 1.6×
 //!   faster. [`optimal`] runs A* and switches to the sweep once A* has expanded 1/8 of a
-//!   state space small enough to sweep.
+//!   state space small enough to sweep (1/32 of one small enough to sweep in tens of
+//!   milliseconds).
 //!
 //! Both optimal searches skip a successor whose state already holds a path no dearer
 //! than the step with the heuristic table's lower bound on its fitness, so the fitness,
@@ -350,8 +351,15 @@ pub const SWEEP_STATES: usize = 1 << 22;
 /// the state space. A sweep state costs about half an A* expansion, so switching after
 /// 1/f of the space costs at most about 1 + f/2 times pure A* (where A* would have
 /// finished just after the switch: 5× here) and saves 1 − 1/f − 1/2 of it where A* would
-/// have expanded everything (37 % here; switching after 1/32 saves 47 % but risks 17×).
+/// have expanded everything (37 % here).
 pub const SWEEP_AFTER: usize = 8;
+/// On state spaces up to this size a whole sweep takes some tens of milliseconds at most,
+/// so there [`optimal`] switches after 1/32 of the space ([`SWEEP_AFTER_SMALL`]): the
+/// worst case is then small in absolute terms, and the exhaustive case (the paper's small
+/// graph) saves 47 %.
+pub const SWEEP_SMALL_STATES: usize = 1 << 19;
+/// The fraction (1/·) for state spaces up to [`SWEEP_SMALL_STATES`].
+pub const SWEEP_AFTER_SMALL: usize = 32;
 
 /// The optimal plan over (vertex, position bin) states: by A*, or, where A* turns out to
 /// expand a good part of a small state space (see [`sweep`]), by a sweep (the expansions
@@ -361,7 +369,8 @@ pub fn optimal(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_st
     if space > SWEEP_STATES {
         return astar(p, cost_to_go, starts, position_step_m, p.max_expansions);
     }
-    let limit = ((space / SWEEP_AFTER) as u64).clamp(1, p.max_expansions);
+    let fraction = if space <= SWEEP_SMALL_STATES { SWEEP_AFTER_SMALL } else { SWEEP_AFTER };
+    let limit = ((space / fraction) as u64).clamp(1, p.max_expansions);
     match astar(p, cost_to_go, starts, position_step_m, limit) {
         Err(NoPlan::Budget(spent)) if spent < p.max_expansions => {
             let rest = Problem { max_expansions: p.max_expansions - spent, ..*p };
