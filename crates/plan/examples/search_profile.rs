@@ -32,14 +32,7 @@ fn main() {
     for spec in &a[2..] {
         let route = Route::parse(spec).expect("route");
         let table = mps_plan::fitness::HeadingTable::new(&route);
-        let p = Problem {
-            graph: &pg,
-            table: &table,
-            length_m: route.length_m(),
-            tolerance_m: cfg.end_tolerance_m,
-            fitness_scale_rad: cfg.fitness_scale_rad,
-            max_expansions: cfg.max_expansions,
-        };
+        let p = Problem::new(&pg, &table, route.length_m(), &cfg);
         let goal = p.length_m - p.tolerance_m;
         let (t_table, h) = timed(repeat, || CostToGo::new(&pg, &table, goal, cfg.fitness_scale_rad));
         let (t_astar, found) =

@@ -163,14 +163,7 @@ pub fn plan_on(
     cfg: &Config,
 ) -> Result<Planned, PlanError> {
     let table = fitness::HeadingTable::new(route);
-    let problem = search::Problem {
-        graph: pg,
-        table: &table,
-        length_m: route.length_m(),
-        tolerance_m: cfg.end_tolerance_m,
-        fitness_scale_rad: cfg.fitness_scale_rad,
-        max_expansions: cfg.max_expansions,
-    };
+    let problem = search::Problem::new(pg, &table, route.length_m(), cfg);
     // The paper search needs one start: the given vertex, or the best fit to the route's
     // beginning.
     let paper_start = match cfg.start {

@@ -160,7 +160,20 @@ impl NoPlan {
     }
 }
 
-impl Problem<'_> {
+impl<'a> Problem<'a> {
+    /// The problem of walking a route of `length_m` whose headings are `table` on `graph`,
+    /// with the planner knobs of `cfg`.
+    pub fn new(graph: &'a PlanGraph, table: &'a HeadingTable, length_m: f64, cfg: &crate::Config) -> Problem<'a> {
+        Problem {
+            graph,
+            table,
+            length_m,
+            tolerance_m: cfg.end_tolerance_m,
+            fitness_scale_rad: cfg.fitness_scale_rad,
+            max_expansions: cfg.max_expansions,
+        }
+    }
+
     /// Fitness cost of vertex `v` placed from `s`.
     fn fitness(&self, v: usize, s_m: f64) -> f64 {
         let (offsets, turns) = self.graph.offsets(v);

@@ -288,14 +288,7 @@ proptest! {
         let route = Route::parse(&spec).unwrap();
         let table = mps_plan::fitness::HeadingTable::new(&route);
         let cfg = Config::default();
-        let p = Problem {
-            graph: &pg,
-            table: &table,
-            length_m: route.length_m(),
-            tolerance_m: cfg.end_tolerance_m,
-            fitness_scale_rad: cfg.fitness_scale_rad,
-            max_expansions: cfg.max_expansions,
-        };
+        let p = Problem::new(&pg, &table, route.length_m(), &cfg);
         let h = mps_plan::heuristic::CostToGo::new(&pg, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad);
         let starts: Vec<usize> = (0..pg.len()).collect();
         let a = astar(&p, &h, &starts, cfg.position_step_m, cfg.max_expansions).unwrap();
