@@ -4,6 +4,7 @@
 //! the CMU clips; how, with the measured distributions, is in the crate docs (section
 //! "Defaults, and how they were chosen").
 
+use crate::cost::{CostModel, JunctionCosts};
 use crate::GraphError;
 
 /// How the per-joint weights ω_j of the pose term are chosen (paper §3.2, "a weight
@@ -73,6 +74,10 @@ pub enum Search {
 /// What to do with vertices that lead into dead ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Prune {
+    /// Join every vertex outside the largest strongly connected component to it by its
+    /// best edge out and its best edge in ([`crate::search::Rows::connect`]), then keep the
+    /// largest strongly connected component.
+    Connect,
     /// Keep only the largest strongly connected component.
     Scc,
     /// Keep every vertex.
@@ -102,6 +107,8 @@ pub struct Config {
     pub search: Search,
     /// Dead-end pruning.
     pub prune: Prune,
+    /// How edges are priced for the planner.
+    pub costs: CostModel,
     /// The connectivity to a primitive that starts its clip (no precedent), before
     /// normalisation. The paper uses 0.5; see [`DEFAULT_NO_PRECEDENT`] for ours.
     pub no_precedent: f64,
@@ -124,7 +131,8 @@ impl Default for Config {
             sigma_p: DEFAULT_SIGMA_P,
             top_k: 20,
             search: Search::Nearest { per_k: 4 },
-            prune: Prune::Scc,
+            prune: Prune::Connect,
+            costs: CostModel::Junction(JunctionCosts::default()),
             no_precedent: DEFAULT_NO_PRECEDENT,
             min_loop_s: DEFAULT_MIN_LOOP_S,
         }
@@ -153,7 +161,26 @@ pub const DEFAULT_NO_PRECEDENT: f64 = 0.05;
 /// Longest window accepted, frames: far beyond any primitive, it only bounds the work.
 pub const MAX_WINDOW: usize = 10_000;
 
+/// `top_k` that keeps every successor (the paper's Σ_{j=1..N} e_ij = 1).
+pub const ALL_SUCCESSORS: usize = usize::MAX;
+
 impl Config {
+    /// The paper preset (`--paper`): every pair scored exactly and every successor kept
+    /// (rows normalised over all N), no pruning, the paper's 0.5 for a successor without
+    /// precedent, loops of any length, and the paper's −lg P as the transition cost. The
+    /// window, α, β, σ and the joint weights (which the paper leaves open) stay as given.
+    pub fn paper_preset(self) -> Config {
+        Config {
+            search: Search::Exact,
+            top_k: ALL_SUCCESSORS,
+            prune: Prune::None,
+            no_precedent: 0.5,
+            min_loop_s: 0.0,
+            costs: CostModel::Paper,
+            ..self
+        }
+    }
+
     /// Checks every knob; the message names the flag.
     pub fn validate(&self) -> Result<(), GraphError> {
         let bad = |m: String| Err(GraphError::Config(m));
@@ -185,6 +212,13 @@ impl Config {
         }
         if !(self.no_precedent.is_finite() && self.no_precedent > 0.0 && self.no_precedent <= 1.0) {
             return bad(format!("--no-precedent must be in (0, 1], got {}", self.no_precedent));
+        }
+        if let CostModel::Junction(c) = self.costs {
+            for (flag, v) in [("--jump-cost", c.jump), ("--junction-cost", c.junction), ("--style-cost", c.style)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return bad(format!("{flag} must be a non-negative number, got {v}"));
+                }
+            }
         }
         if let JointWeights::List(l) = &self.joint_weights {
             if l.iter().any(|(_, w)| !(w.is_finite() && *w >= 0.0)) {

@@ -129,6 +129,7 @@
 #![deny(missing_docs)]
 
 pub mod config;
+pub mod cost;
 pub mod descriptor;
 pub mod motion;
 pub mod prune;
@@ -140,6 +141,7 @@ mod testlib;
 pub mod weights;
 
 pub use config::{Config, JointWeights, Prune, Search};
+pub use cost::{CostModel, JunctionCosts};
 pub use stats::GraphStats;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
@@ -197,9 +199,10 @@ pub fn params(cfg: &Config, fps: f64) -> Vec<(String, String)> {
         kv("joint_weights", cfg.joint_weights.text()),
         kv("sigma_t", cfg.sigma_t.to_string()),
         kv("sigma_p", cfg.sigma_p.to_string()),
-        kv("top_k", cfg.top_k.to_string()),
+        kv("top_k", if cfg.top_k == config::ALL_SUCCESSORS { "all".into() } else { cfg.top_k.to_string() }),
         kv("search", search),
         kv("prune", format!("{:?}", cfg.prune).to_lowercase()),
+        kv("costs", cfg.costs.text()),
         kv("no_precedent", cfg.no_precedent.to_string()),
         kv("min_loop_frames", cfg.min_loop_frames(fps).to_string()),
     ]
@@ -232,28 +235,27 @@ pub fn build(
     let skeleton = library.reference_skeleton().map_err(GraphError::Library)?;
     let weights = weights::PoseWeights::new(&skeleton, library.hips as usize, &cfg.joint_weights)?;
     let l = cfg.window_frames(library.fps);
-    let (rows, natural) = {
-        let motion = motion::Motion::new(&library, weights);
-        let rows = search::Rows {
-            motion: &motion,
-            primitives: &library.primitives,
-            window: l,
-            params: similarity::SimParams {
-                alpha: cfg.alpha,
-                beta: cfg.beta,
-                sigma_t: cfg.sigma_t,
-                sigma_p: cfg.sigma_p,
-            },
-            top_k: cfg.top_k,
-            no_precedent: cfg.no_precedent,
-            min_loop_frames: cfg.min_loop_frames(library.fps),
-        };
-        (rows.all(cfg.search, progress)?, rows.natural())
+    let motion = motion::Motion::new(&library, weights);
+    let rows = search::Rows {
+        motion: &motion,
+        primitives: &library.primitives,
+        window: l,
+        params: similarity::SimParams { alpha: cfg.alpha, beta: cfg.beta, sigma_t: cfg.sigma_t, sigma_p: cfg.sigma_p },
+        top_k: cfg.top_k,
+        no_precedent: cfg.no_precedent,
+        min_loop_frames: cfg.min_loop_frames(library.fps),
     };
-    let pruned = prune::prune(&rows, cfg.prune)?;
+    let natural = rows.natural();
+    let mut scored = rows.all(cfg.search, progress)?;
+    if cfg.prune == Prune::Connect {
+        rows.connect(&mut scored, progress)?;
+    }
+    let pruned = prune::prune(&scored, cfg.prune)?;
+    let costs = edge_costs(&rows, &pruned, &natural, cfg);
+    drop(motion);
     let params = params(cfg, library.fps);
     let fingerprint = fingerprint(library_fingerprint, &params);
-    let graph = assemble(library, library_fingerprint, params, &pruned, &natural);
+    let graph = assemble(library, library_fingerprint, params, &pruned, &natural, costs);
     graph.validate().map_err(|e| GraphError::Library(format!("internal error, the graph is inconsistent: {e}")))?;
     Ok(Built { graph, fingerprint })
 }
@@ -265,6 +267,7 @@ fn assemble(
     params: Vec<(String, String)>,
     pruned: &prune::Pruned,
     natural: &[Option<u32>],
+    costs: Vec<f32>,
 ) -> GraphFile {
     let vertices: Vec<VertexFile> = pruned
         .kept
@@ -303,9 +306,43 @@ fn assemble(
         offsets,
         targets,
         weights,
+        costs,
         natural,
         pruning,
     }
+}
+
+/// The planner's cost of every kept edge, in row order (see [`cost`]).
+fn edge_costs(rows: &search::Rows, pruned: &prune::Pruned, natural: &[Option<u32>], cfg: &Config) -> Vec<f32> {
+    use rayon::prelude::*;
+    let model = match cfg.costs {
+        CostModel::Paper => {
+            return pruned.rows.iter().flatten().map(|&(_, w)| (-(w as f64).log10()).max(0.0) as f32).collect();
+        }
+        CostModel::Junction(c) => c,
+    };
+    let (p, l) = (rows.primitives, rows.window);
+    let cal = cost::calibrate(rows.motion, p, l, cfg.alpha);
+    let styles: Vec<String> = rows.motion.clip_names().map(mps_model::style::style_of).collect();
+    pruned
+        .rows
+        .par_iter()
+        .zip(&pruned.kept)
+        .flat_map_iter(|(row, &i)| {
+            let (cal, styles) = (&cal, &styles);
+            row.iter().map(move |&(t, _)| {
+                let j = pruned.kept[t as usize];
+                if natural[i as usize] == Some(j) {
+                    return 0.0;
+                }
+                let (pi, pj) = (&p[i as usize], &p[j as usize]);
+                let measured = motion::Window::in_of(pj, l)
+                    .map(|b| cost::junction(rows.motion, motion::Window::out_of(pi, l), b, cfg.alpha));
+                let d = JunctionCosts::distance(cal, measured.as_ref());
+                model.cost(d, styles[pi.clip as usize] != styles[pj.clip as usize]) as f32
+            })
+        })
+        .collect()
 }
 
 /// Per clip, how many of its primitives pruning dropped.
@@ -397,6 +434,59 @@ mod tests {
                 assert_eq!(row, &want, "row {i}, k {k}, beta {beta}");
             }
         }
+    }
+
+    /// Repeated takes fill each other's rows: the largest strongly connected component
+    /// alone keeps one family of takes, connecting keeps every clip.
+    #[test]
+    fn connecting_keeps_families_of_near_identical_takes() {
+        let lib = testlib::tiled(4, 6);
+        let n = lib.primitives.len();
+        let starts = lib.primitives.iter().filter(|p| p.start == 0).count();
+        let cfg = Config { top_k: 4, min_loop_s: 0.0, ..Config::default() };
+        let scc = build(lib.clone(), &Fingerprint::default(), &Config { prune: Prune::Scc, ..cfg.clone() }, &Silent).unwrap();
+        let connected = build(lib, &Fingerprint::default(), &cfg, &Silent).unwrap();
+        let clips_kept = |g: &GraphFile| {
+            let mut c: Vec<u32> = g.vertices.iter().map(|v| v.clip).collect();
+            c.dedup();
+            c.len()
+        };
+        assert!(scc.graph.vertices.len() <= n / 2, "{} of {n}", scc.graph.vertices.len());
+        assert_eq!(clips_kept(&connected.graph), 24);
+        // Every primitive but the clip starts (they have no in-window to be joined by).
+        assert!(connected.graph.vertices.len() >= n - starts, "{} of {n}", connected.graph.vertices.len());
+    }
+
+    /// Natural continuations are free, jumps cost at least the jump cost, jumps between
+    /// styles cost the style cost more; the paper's costs are −lg of the weights.
+    #[test]
+    fn junction_costs_price_jumps_and_styles() {
+        let b = built(&Config { top_k: 5, ..Config::default() });
+        let g = &b.graph;
+        let c = JunctionCosts::default();
+        for i in 0..g.vertices.len() {
+            let (a, z) = (g.offsets[i] as usize, g.offsets[i + 1] as usize);
+            for e in a..z {
+                let t = g.targets[e];
+                match t == g.natural[i] {
+                    true => assert_eq!(g.costs[e], 0.0),
+                    false => assert!(g.costs[e] as f64 >= c.jump - 1e-6, "{}", g.costs[e]),
+                }
+            }
+        }
+        let paper = built(&Config { top_k: 5, costs: CostModel::Paper, ..Config::default() });
+        for (w, cost) in paper.graph.weights.iter().zip(&paper.graph.costs) {
+            assert!((cost - (-w.log10()).max(0.0)).abs() < 1e-5);
+        }
+        assert_ne!(paper.fingerprint, b.fingerprint);
+        // The test clips are named clipN: each its own style, so every cross-clip jump
+        // pays the style cost.
+        let cross_min = (0..g.vertices.len())
+            .flat_map(|i| (g.offsets[i]..g.offsets[i + 1]).map(move |e| (i, e as usize)))
+            .filter(|&(i, e)| g.vertices[i].clip != g.vertices[g.targets[e] as usize].clip)
+            .map(|(_, e)| g.costs[e] as f64)
+            .fold(f64::INFINITY, f64::min);
+        assert!(cross_min >= c.jump + c.style - 1e-6, "{cross_min}");
     }
 
     #[test]

@@ -157,6 +157,16 @@ impl<'a> Motion<'a> {
         }
     }
 
+    /// The clips' names, in clip order.
+    pub fn clip_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.clips.iter().map(|c| c.name.as_str())
+    }
+
+    /// The foot-contact bits of frames `range` of clip `clip`.
+    pub fn contacts(&self, clip: u32, range: std::ops::Range<usize>) -> &[u8] {
+        &self.clips[clip as usize].contacts[range]
+    }
+
     /// The rotation of compared joint `j` at frame `f` of clip `clip`.
     pub fn rotation(&self, clip: u32, f: usize, j: PoseJoint) -> DQuat {
         quat(self.stored(clip, f, j))

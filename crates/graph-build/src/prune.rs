@@ -26,7 +26,7 @@ pub struct Pruned {
 }
 
 /// The largest strongly connected component that has an edge, as sorted old indices.
-fn largest_component(rows: &[Vec<Scored>]) -> Option<Vec<u32>> {
+pub fn largest_component(rows: &[Vec<Scored>]) -> Option<Vec<u32>> {
     let mut g = DiGraph::<(), ()>::with_capacity(rows.len(), rows.iter().map(Vec::len).sum());
     for _ in rows {
         g.add_node(());
@@ -52,7 +52,7 @@ fn largest_component(rows: &[Vec<Scored>]) -> Option<Vec<u32>> {
 pub fn prune(rows: &[Vec<Scored>], mode: Prune) -> Result<Pruned, GraphError> {
     let kept: Vec<u32> = match mode {
         Prune::None => (0..rows.len() as u32).collect(),
-        Prune::Scc => largest_component(rows).ok_or(GraphError::NothingSurvives { primitives: rows.len() })?,
+        Prune::Scc | Prune::Connect => largest_component(rows).ok_or(GraphError::NothingSurvives { primitives: rows.len() })?,
     };
     let mut new_index = vec![None; rows.len()];
     for (new, &old) in kept.iter().enumerate() {

@@ -26,6 +26,9 @@ use std::num::NonZeroUsize;
 /// Similarities below this are no edge at all (they would round to a zero weight).
 pub const MIN_SIMILARITY: f64 = 1e-12;
 
+/// Nearest descriptors scored exactly per vertex when connecting components.
+pub const CONNECT_CANDIDATES: usize = 16;
+
 /// Vertices per parallel block (also the progress step).
 const BLOCK: usize = 1024;
 
@@ -168,6 +171,95 @@ impl<'a> Rows<'a> {
         }
     }
 
+    /// True if i → j jumps back within i's clip and replays less than the shortest loop;
+    /// looping a whole clip (its last primitive back to its first, as with a one-cycle
+    /// walk clip) is always allowed.
+    fn short_loop(&self, i: usize, j: u32, natural: Option<u32>) -> bool {
+        let (from, to) = (&self.primitives[i], &self.primitives[j as usize]);
+        let whole_clip = natural.is_none() && to.start == 0;
+        to.clip == from.clip && to.start <= from.end && from.end - to.start < self.min_loop_frames && !whole_clip
+    }
+
+    /// Joins every vertex outside the largest strongly connected component of `rows` to
+    /// it: each such vertex gets its best edge into the component and, if it has an
+    /// in-window, its best edge from the component (both by exact similarity among the
+    /// [`CONNECT_CANDIDATES`] nearest descriptors). Returns the number of edges added.
+    ///
+    /// Near-identical takes fill each other's rows (the k best successors of a primitive
+    /// are the copies of its natural successor), so a library of repeated takes splits
+    /// into one component per family of takes and the largest component alone keeps a
+    /// fraction of it; one edge out and one edge in per vertex puts every family back on
+    /// a cycle with the rest, and the planner prices those edges like any other.
+    pub fn connect(&self, rows: &mut [Vec<Scored>], progress: &dyn Progress) -> Result<usize, GraphError> {
+        let Some(largest) = crate::prune::largest_component(rows) else { return Ok(0) };
+        let mut inside = vec![false; rows.len()];
+        for &v in &largest {
+            inside[v as usize] = true;
+        }
+        let outside: Vec<u32> = (0..rows.len() as u32).filter(|&v| !inside[v as usize]).collect();
+        if outside.is_empty() {
+            return Ok(0);
+        }
+        let l = self.window;
+        let natural = self.natural();
+        let windows: Vec<Window> = (0..self.primitives.len())
+            .filter_map(|j| Window::in_of(&self.primitives[j], l))
+            .chain(self.primitives.iter().map(|p| Window::out_of(p, l)))
+            .collect();
+        let describer = Describer::fit(self.motion, &windows, l, self.params);
+        let tree = |items: &[(u32, Window)]| -> Result<Option<ImmutableKdTree<f32, DIMS>>, GraphError> {
+            if items.is_empty() {
+                return Ok(None);
+            }
+            let points: Vec<[f32; DIMS]> = items.par_iter().map(|(_, w)| describer.describe(*w)).collect();
+            ImmutableKdTree::new_from_slice(&points)
+                .map(Some)
+                .map_err(|e| GraphError::Library(format!("cannot index the windows: {e}")))
+        };
+        let ins: Vec<(u32, Window)> =
+            largest.iter().filter_map(|&v| Window::in_of(&self.primitives[v as usize], l).map(|w| (v, w))).collect();
+        let outs: Vec<(u32, Window)> =
+            largest.iter().map(|&v| (v, Window::out_of(&self.primitives[v as usize], l))).collect();
+        let (in_tree, out_tree) = (tree(&ins)?, tree(&outs)?);
+        let nearest = |t: &Option<ImmutableKdTree<f32, DIMS>>, items: &[(u32, Window)], w: Window| -> Vec<u32> {
+            let (Some(t), Some(n)) = (t, NonZeroUsize::new(CONNECT_CANDIDATES.min(items.len()))) else {
+                return Vec::new();
+            };
+            let q = describer.describe(w);
+            t.query(&q).nearest_n::<SquaredEuclidean<f32>>(n).execute().into_iter().map(|r| items[r.item as usize].0).collect()
+        };
+        let best = |pairs: Vec<(u32, u32)>| -> Option<(u32, u32, f64)> {
+            pairs
+                .into_iter()
+                .filter(|&(i, j)| !self.short_loop(i as usize, j, natural[i as usize]))
+                .map(|(i, j)| (i, j, self.similarity(i as usize, j as usize)))
+                .filter(|e| e.2 >= MIN_SIMILARITY)
+                .max_by(|a, b| a.2.total_cmp(&b.2).then(b.0.cmp(&a.0)).then(b.1.cmp(&a.1)))
+        };
+        progress.start("connecting", outside.len() as u64);
+        let added: Vec<[Option<(u32, u32, f64)>; 2]> = outside
+            .par_iter()
+            .map(|&v| {
+                let p = &self.primitives[v as usize];
+                let out = best(nearest(&in_tree, &ins, Window::out_of(p, l)).into_iter().map(|t| (v, t)).collect());
+                let into = Window::in_of(p, l)
+                    .and_then(|w| best(nearest(&out_tree, &outs, w).into_iter().map(|s| (s, v)).collect()));
+                [out, into]
+            })
+            .collect();
+        progress.advance(outside.len() as u64);
+        progress.finish();
+        let mut count = 0;
+        for (from, to, sim) in added.into_iter().flatten().flatten() {
+            let row = &mut rows[from as usize];
+            if row.iter().all(|s| s.target != to) {
+                row.push(Scored { target: to, sim });
+                count += 1;
+            }
+        }
+        Ok(count)
+    }
+
     /// The k best of the candidates, plus the natural successor.
     ///
     /// Candidates come most promising first: the natural successor, the clip starts,
@@ -181,18 +273,9 @@ impl<'a> Rows<'a> {
     fn best(&self, i: usize, cands: Vec<u32>, natural: Option<u32>, by_bound: bool) -> Vec<Scored> {
         let a = Window::out_of(&self.primitives[i], self.window);
         let pose_max = 1.0 - self.params.beta;
-        let from = &self.primitives[i];
-        // A jump back within the clip that replays less than the shortest loop; looping a
-        // whole clip (its last primitive back to its first, as with a one-cycle walk
-        // clip) is always allowed.
-        let short_loop = |j: u32| {
-            let to = &self.primitives[j as usize];
-            let whole_clip = natural.is_none() && to.start == 0;
-            to.clip == from.clip && to.start <= from.end && from.end - to.start < self.min_loop_frames && !whole_clip
-        };
         let mut parts: Vec<(f64, u32, Part)> = first_occurrences(cands)
             .into_iter()
-            .filter(|&j| Some(j) == natural || !short_loop(j))
+            .filter(|&j| Some(j) == natural || !self.short_loop(i, j, natural))
             .map(|j| {
                 let part = self.first_part(a, j as usize);
                 let bound = match part {

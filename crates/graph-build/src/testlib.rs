@@ -76,20 +76,37 @@ fn clip(name: &str, frames: usize, speed: f64, turn: f64, rate: f64, phase: f64)
 
 /// The test library: `clips` clips of 60–90 frames.
 pub fn library(clips: usize) -> LibraryFile {
+    tiled(clips, 1)
+}
+
+/// `copies` near-identical takes of each of `clips` clips (gait phase and speed varied by
+/// a hair), named `clipC_K`, as a studio's repeated takes.
+pub fn tiled(clips: usize, copies: usize) -> LibraryFile {
     let mut out = Vec::new();
     let mut primitives = Vec::new();
     for c in 0..clips {
         let k = c as f64;
         let frames = 60 + (c * 13) % 31;
-        out.push(clip(&format!("clip{c}"), frames, 0.03 + 0.005 * k, 0.01 * (k - 2.0), 0.35 + 0.02 * k, 0.7 * k));
-        let mut start = 0;
-        let mut step = 7 + c % 5;
-        while start < frames {
-            let end = (start + step).min(frames);
-            let end = if frames - end < 4 { frames } else { end };
-            primitives.push(PrimitiveFile { clip: c as u32, start: start as u32, end: end as u32, fit_error: 0.0 });
-            start = end;
-            step = 7 + (step + 3) % 5;
+        for copy in 0..copies {
+            let (e, name) = (copy as f64, if copies == 1 { format!("clip{c}") } else { format!("clip{c}_{copy}") });
+            let clip_index = out.len() as u32;
+            out.push(clip(
+                &name,
+                frames,
+                0.03 + 0.005 * k + 1e-4 * e,
+                0.01 * (k - 2.0),
+                0.35 + 0.02 * k,
+                0.7 * k + 0.003 * e,
+            ));
+            let mut start = 0;
+            let mut step = 7 + c % 5;
+            while start < frames {
+                let end = (start + step).min(frames);
+                let end = if frames - end < 4 { frames } else { end };
+                primitives.push(PrimitiveFile { clip: clip_index, start: start as u32, end: end as u32, fit_error: 0.0 });
+                start = end;
+                step = 7 + (step + 3) % 5;
+            }
         }
     }
     LibraryFile {

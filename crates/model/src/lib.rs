@@ -41,6 +41,7 @@ pub mod progress;
 pub mod rotation;
 pub mod route;
 pub mod skeleton;
+pub mod style;
 pub mod units;
 
 pub use clip::Clip;

@@ -32,7 +32,7 @@ pub struct PlanGraph {
     pub offsets: Vec<u32>,
     /// Edge targets.
     pub targets: Vec<u32>,
-    /// −lg P(target | source) of each edge.
+    /// The transition cost of each edge, as the graph prices it (its `costs` parameter).
     pub cost: Vec<f64>,
 }
 
@@ -71,10 +71,10 @@ impl PlanGraph {
         for v in 0..nv {
             pg.offsets.push(pg.targets.len() as u32);
             let (a, b) = (g.offsets[v] as usize, g.offsets[v + 1] as usize);
-            for (&t, &w) in g.targets[a..b].iter().zip(&g.weights[a..b]) {
+            for (&t, &c) in g.targets[a..b].iter().zip(&g.costs[a..b]) {
                 if pg.moves_forward(t as usize) {
                     pg.targets.push(t);
-                    pg.cost.push(-(w as f64).log10());
+                    pg.cost.push(c as f64);
                 }
             }
         }

@@ -85,6 +85,7 @@ fn graph() -> GraphFile {
         vertices,
         offsets,
         targets,
+        costs: weights.iter().map(|w| -w.log10()).collect(),
         weights,
         natural,
         pruning: PruningFile::default(),

@@ -4,7 +4,7 @@ use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
 use clap::Args;
-use mps_graph_build::{Config, GraphError, GraphStats, JointWeights, Prune, Search};
+use mps_graph_build::{Config, CostModel, GraphError, GraphStats, JointWeights, JunctionCosts, Prune, Search};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::library::LibraryFile;
@@ -22,6 +22,8 @@ pub struct GraphArgs {
     pub output: PathBuf,
     #[command(flatten)]
     pub knobs: GraphKnobs,
+    #[command(flatten)]
+    pub preset: crate::args::Preset,
 }
 
 /// The graph-build flags (shared with `mps run`).
@@ -60,9 +62,21 @@ pub struct GraphKnobs {
     /// Shortest loop back within one clip, seconds (0 allows any, self-loops included).
     #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_MIN_LOOP_S, allow_hyphen_values = true)]
     pub min_loop: f64,
-    /// Dead-end pruning: scc keeps the largest strongly connected component, none keeps all.
-    #[arg(long, default_value = "scc", value_parser = ["scc", "none"])]
+    /// Dead-end pruning: connect joins every other component to the largest strongly connected one by each vertex's best edge out and in, then keeps it; scc keeps the largest strongly connected component as found; none keeps all.
+    #[arg(long, default_value = "connect", value_parser = ["connect", "scc", "none"])]
     pub prune: String,
+    /// Transition costs: junction prices each jump by how visible its junction is (natural continuations free); paper is −lg of the normalised similarity.
+    #[arg(long, default_value = "junction", value_parser = ["junction", "paper"])]
+    pub costs: String,
+    /// Junction costs: what any jump costs (decimal-log units, like the fitness).
+    #[arg(long, default_value_t = mps_graph_build::JunctionCosts::default().jump, allow_hyphen_values = true)]
+    pub jump_cost: f64,
+    /// Junction costs: weight of the junction distance (pose, velocity, contacts; 1 = the library's median pair).
+    #[arg(long, default_value_t = mps_graph_build::JunctionCosts::default().junction, allow_hyphen_values = true)]
+    pub junction_cost: f64,
+    /// Junction costs: added to a jump between clips of different styles (the style is a word of the clip's name).
+    #[arg(long, default_value_t = mps_graph_build::JunctionCosts::default().style, allow_hyphen_values = true)]
+    pub style_cost: f64,
 }
 
 /// The graph-build configuration from the flags.
@@ -77,7 +91,15 @@ pub fn config(a: &GraphKnobs) -> Result<Config> {
         sigma_p: a.sigma_p,
         top_k: a.top_k,
         search: if a.exact { Search::Exact } else { Search::Nearest { per_k: a.candidates } },
-        prune: if a.prune == "none" { Prune::None } else { Prune::Scc },
+        prune: match a.prune.as_str() {
+            "none" => Prune::None,
+            "scc" => Prune::Scc,
+            _ => Prune::Connect,
+        },
+        costs: match a.costs.as_str() {
+            "paper" => CostModel::Paper,
+            _ => CostModel::Junction(JunctionCosts { jump: a.jump_cost, junction: a.junction_cost, style: a.style_cost }),
+        },
         no_precedent: a.no_precedent,
         min_loop_s: a.min_loop,
     })
@@ -86,7 +108,7 @@ pub fn config(a: &GraphKnobs) -> Result<Config> {
 /// Runs `mps graph`.
 pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
     let started = Instant::now();
-    let cfg = config(&a.knobs)?;
+    let cfg = a.preset.graph(config(&a.knobs)?);
     cfg.validate().map_err(bad)?;
     let (header, library) = LibraryFile::load(&a.library).map_err(bad)?;
     let bar = Bar::new(out.quiet || out.json);

@@ -6,7 +6,9 @@
 //! planning and assembling never need the library. Edges are stored as compressed sparse
 //! rows: the successors of vertex `i` are `targets[offsets[i]..offsets[i + 1]]`, sorted by
 //! target index, with the matching `weights` (the paper's P(MP_j | MP_i), each row summing
-//! to 1).
+//! to 1) and `costs` (what the transition costs the planner, in the graph's cost model:
+//! the paper's −lg P, or the visible junction; see the graph-build crate's `cost`
+//! module). Version 2 added `costs`.
 
 use super::library::ClipFile;
 use super::skeleton::SkeletonFile;
@@ -16,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The graph format version this build reads and writes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// "No natural successor" in [`GraphFile::natural`].
 pub const NO_VERTEX: u32 = u32::MAX;
@@ -48,6 +50,9 @@ pub struct GraphFile {
     pub targets: Vec<u32>,
     /// P(target | source) of each edge; each row sums to 1.
     pub weights: Vec<f32>,
+    /// The planner's transition cost of each edge (≥ 0; the graph's `costs` parameter
+    /// names the model).
+    pub costs: Vec<f32>,
     /// Each vertex's natural successor (the next primitive of its clip), or [`NO_VERTEX`].
     pub natural: Vec<u32>,
     /// What pruning removed.
@@ -134,7 +139,7 @@ impl GraphFile {
         if self.offsets.windows(2).any(|w| w[0] > w[1]) || self.offsets[nv] as usize != self.targets.len() {
             return Err("edge offsets are not increasing or do not end at the edge count".into());
         }
-        if self.weights.len() != self.targets.len() || self.natural.len() != nv {
+        if self.weights.len() != self.targets.len() || self.costs.len() != self.targets.len() || self.natural.len() != nv {
             return Err("edge arrays have different lengths".into());
         }
         if self.targets.iter().any(|&t| t as usize >= nv) {
@@ -145,6 +150,9 @@ impl GraphFile {
         }
         if self.weights.iter().any(|w| !(w.is_finite() && *w > 0.0 && *w <= 1.0 + 1e-5)) {
             return Err("an edge weight is not a probability in (0, 1]".into());
+        }
+        if self.costs.iter().any(|c| !(c.is_finite() && *c >= 0.0)) {
+            return Err("an edge cost is not a non-negative number".into());
         }
         Ok(())
     }
