@@ -125,5 +125,14 @@ bench: build bench-data
 	$(BENCH_TARGET)/release/mps-bench --data $(BENCH_DATA) --sizes "$(BENCH_SIZES)" --runs $(BENCH_RUNS) \
 		--plan-timeout $(BENCH_PLAN_TIMEOUT) --criterion $(BENCH_TARGET)/criterion $(if $(BENCH_README),--readme $(BENCH_README))
 
+# Tiled real-clip libraries (scripts/make-tiled-library.sh): TILED_COPIES varied copies of
+# the 35 Bandai Namco clips; 20 copies ≈ 12k primitives, 165 ≈ 100k (several minutes).
+TILED_COPIES       ?= 20
+.PHONY: bench-tiled
+$(BENCH_DATA)/tiled-%/lib.mpslib: | build
+	scripts/make-tiled-library.sh $* 1 $(BENCH_DATA)/tiled-$*
+
+bench-tiled: $(foreach n,$(TILED_COPIES),$(BENCH_DATA)/tiled-$(n)/lib.mpslib)
+
 clean:
 	rm -rf $(OUT)

@@ -13,6 +13,8 @@
 //!   foot, forefoot rocker), with two-bone IK for the legs; the pelvis bounces, sways,
 //!   rolls and turns, the chest counter-rotates, the arms swing against the legs.
 //! - [`library`] and [`demo_library`]: many clips with varied speeds, turns and styles.
+//! - [`tile`]: tiled libraries of real clips, slightly varied copies of each (per-joint
+//!   rotation offsets and a time warp), the way repeated takes look.
 //!
 //! Everything is deterministic: the same parameters give the same clip, bit for bit.
 //!
@@ -46,6 +48,7 @@ mod params;
 mod path;
 mod rng;
 mod skeleton;
+pub mod tile;
 
 #[cfg(test)]
 mod tests;

@@ -4,6 +4,7 @@
 //! walkgen demo -o DIR                                   # the demo library (8 walks)
 //! walkgen library --clips N --seconds S --seed K -o DIR # N random clips
 //! walkgen clip [--speed V --turn-rate W ...] -o FILE.bvh
+//! walkgen tile --copies N --seed K -o DIR CLIP_OR_DIR...   # varied copies of real clips
 //! ```
 //!
 //! The binary is glue: the gaits are made by the `mps_walkgen` library and written by
@@ -13,6 +14,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use mps_model::Clip;
+use mps_walkgen::tile::TileSpec;
 use mps_walkgen::{GaitParams, LibrarySpec, Style};
 use std::path::{Path, PathBuf};
 
@@ -38,6 +40,34 @@ enum Command {
     Library(LibraryArgs),
     /// Write one clip.
     Clip(ClipArgs),
+    /// Write N slightly varied copies of every given clip (per-joint rotation offsets and
+    /// a time warp, like repeated takes), as STEM_KK.bvh.
+    Tile(TileArgs),
+}
+
+#[derive(Args)]
+struct TileArgs {
+    /// Copies of each clip (numbered 0..N-1, every one varied; the original is not among
+    /// them).
+    #[arg(long, default_value_t = 20)]
+    copies: usize,
+    /// Seed of the tiled library; copy k of a clip depends only on the seed, the clip's
+    /// file stem and k.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Mean per-joint rotation offset in degrees (each joint's is 0.5–1.5 times this).
+    #[arg(long, default_value_t = 1.5)]
+    angle: f64,
+    /// Largest relative speed change: each copy plays at a speed uniform in
+    /// [1 - WARP, 1 + WARP].
+    #[arg(long, default_value_t = 0.1)]
+    warp: f64,
+    /// The folder (created if missing).
+    #[arg(short, long, value_name = "DIR")]
+    out: PathBuf,
+    /// BVH, glTF or GLB files, or folders (every .bvh below them).
+    #[arg(required = true, value_name = "CLIP_OR_DIR")]
+    inputs: Vec<PathBuf>,
 }
 
 #[derive(Args)]
@@ -214,6 +244,67 @@ fn run(cli: &Cli) -> Result<()> {
             let clip = mps_walkgen::try_generate(&args.params())?;
             report(&args.out, &clip, write_bvh(&args.out, &clip)?);
         }
+        Command::Tile(args) => tile(args, cli.quiet)?,
+    }
+    Ok(())
+}
+
+/// `walkgen tile`: reads every input, then writes its copies one source at a time.
+fn tile(args: &TileArgs, quiet: bool) -> Result<()> {
+    let spec = TileSpec { seed: args.seed, angle_deg: args.angle, warp: args.warp };
+    spec.validate().map_err(|e| anyhow::anyhow!("invalid tile parameters: {e}"))?;
+    if args.copies == 0 {
+        bail!("--copies must be at least 1");
+    }
+    let mut files = Vec::new();
+    for input in &args.inputs {
+        if input.is_dir() {
+            let found = mps_io::bvh_files_in(input);
+            if found.is_empty() {
+                bail!("{}: no .bvh files in this folder", input.display());
+            }
+            files.extend(found);
+        } else {
+            files.push(input.clone());
+        }
+    }
+    let mut stems = std::collections::BTreeMap::new();
+    for file in &files {
+        let stem = file.file_stem().and_then(|s| s.to_str()).map(str::to_owned);
+        let stem = stem.with_context(|| format!("{}: no usable file stem", file.display()))?;
+        if let Some(first) = stems.insert(stem.clone(), file.clone()) {
+            bail!("{}: same stem {stem:?} as {} (the copies' names would clash)", file.display(), first.display());
+        }
+    }
+    create_dir(&args.out)?;
+    let (mut written, mut frames) = (0usize, 0usize);
+    for (stem, file) in &stems {
+        let clip = mps_io::read_clip(file)?;
+        for k in 0..args.copies {
+            let (copy, v) = mps_walkgen::tile::tile_copy(&clip, stem, k, args.copies, &spec);
+            let path = args.out.join(format!("{}.bvh", copy.name));
+            let bytes = write_bvh(&path, &copy)?;
+            if !quiet {
+                println!(
+                    "{}: {} frames (source {}, speed {:.3}), {} KB",
+                    path.display(),
+                    copy.frames(),
+                    clip.frames(),
+                    v.speed,
+                    bytes.div_ceil(1024)
+                );
+            }
+            written += 1;
+            frames += copy.frames();
+        }
+    }
+    if !quiet {
+        println!(
+            "{} clips × {} copies: {written} files, {frames} frames in {}",
+            stems.len(),
+            args.copies,
+            args.out.display()
+        );
     }
     Ok(())
 }
