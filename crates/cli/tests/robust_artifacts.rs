@@ -170,7 +170,7 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
     assert_bad_input(&mps(d, &assemble("f.mpsplan", "good.mpsgraph")), "f.mpsplan: the payload is damaged");
     assert_bad_input(
         &mps(d, &assemble("v9.mpsplan", "good.mpsgraph")),
-        "v9.mpsplan: is plan format v9, this build reads v1: rebuild it with `mps plan`",
+        &format!("v9.mpsplan: is plan format v9, this build reads v{}: rebuild it with `mps plan`", plan::VERSION),
     );
     assert_bad_input(&mps(d, &assemble("good.mpsplan", "f.mpsgraph")), "f.mpsgraph: the payload is damaged");
     // A forged plan (valid checksums) whose route string claims 1 GiB: refused by the

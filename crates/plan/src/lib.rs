@@ -152,16 +152,20 @@ pub fn plan(
 ) -> Result<Planned, PlanError> {
     validate(graph, cfg)?;
     let pg = motion::PlanGraph::new(graph);
-    plan_on(&pg, graph_fingerprint, route, cfg)
+    plan_on(graph, &pg, graph_fingerprint, route, cfg)
 }
 
-/// Plans on an already derived [`motion::PlanGraph`] (for many routes on one graph).
+/// Plans on an already derived [`motion::PlanGraph`] of `graph` (for many routes on one
+/// graph); `graph` supplies what the plan records of each step's vertex (clip, frames)
+/// and the clip names.
 pub fn plan_on(
+    graph: &GraphFile,
     pg: &motion::PlanGraph,
     graph_fingerprint: &Fingerprint,
     route: &Route,
     cfg: &Config,
 ) -> Result<Planned, PlanError> {
+    debug_assert_eq!(pg.len(), graph.vertices.len(), "the PlanGraph is not derived from this graph");
     let table = fitness::HeadingTable::new(route);
     let problem = search::Problem::new(pg, &table, route.length_m(), cfg);
     // The paper search needs one start: the given vertex, or the best fit to the route's
@@ -189,11 +193,17 @@ pub fn plan_on(
     let steps: Vec<PlanStep> = found
         .steps
         .iter()
-        .map(|s| PlanStep {
-            vertex: s.vertex as u32,
-            s_m: s.s_m,
-            cost_transition: s.cost_transition,
-            cost_fitness: s.cost_fitness,
+        .map(|s| {
+            let v = graph.vertices[s.vertex];
+            PlanStep {
+                vertex: s.vertex as u32,
+                clip: v.clip,
+                start: v.start,
+                end: v.end,
+                s_m: s.s_m,
+                cost_transition: s.cost_transition,
+                cost_fitness: s.cost_fitness,
+            }
         })
         .collect();
     let cost_transition: f64 = steps.iter().map(|s| s.cost_transition).sum();
@@ -205,6 +215,7 @@ pub fn plan_on(
         route_length_m: route.length_m(),
         search: cfg.search.name().to_string(),
         params: params(cfg),
+        clips: graph.clips.iter().map(|c| c.name.clone()).collect(),
         steps,
         frames,
         end_s_m: found.end_s_m,

@@ -16,15 +16,18 @@ pub fn run(a: &InspectArgs, out: &Output) -> Result<()> {
         return Err(bad(format!("{}: is a directory, not a file", a.file.display())));
     }
     let bytes = artifact::read_file(&a.file).map_err(bad)?;
-    let value = if bytes.starts_with(&MAGIC[..4]) || mps_io::Format::of_path(&a.file).is_none() {
+    let (value, shown) = if bytes.starts_with(&MAGIC[..4]) || mps_io::Format::of_path(&a.file).is_none() {
         inspect_artifact(&a.file, &bytes)?
     } else {
-        inspect_clip(&a.file)?
+        let v = inspect_clip(&a.file)?;
+        (v.clone(), v)
     };
-    out.emit(&value, &human(&value))
+    out.emit(&value, &human(&shown))
 }
 
-fn inspect_artifact(path: &std::path::Path, bytes: &[u8]) -> Result<Value> {
+/// The artifact's JSON, and what its human form shows (the same but for plans, whose
+/// per-step records are left out).
+fn inspect_artifact(path: &std::path::Path, bytes: &[u8]) -> Result<(Value, Value)> {
     let h = artifact::decode_header(path, bytes).map_err(bad)?;
     let mut v = json!({
         "kind": h.kind.name(),
@@ -33,15 +36,18 @@ fn inspect_artifact(path: &std::path::Path, bytes: &[u8]) -> Result<Value> {
         "fingerprint": h.fingerprint.to_hex(),
         "payload_bytes": h.payload_len,
     });
-    let summary = match h.kind {
-        ArtifactKind::Library => library_summary(path)?,
-        ArtifactKind::Graph => super::graph::summary(path)?,
+    let (summary, shown) = match h.kind {
+        ArtifactKind::Library => library_summary(path).map(|s| (s.clone(), s))?,
+        ArtifactKind::Graph => super::graph::summary(path).map(|s| (s.clone(), s))?,
         ArtifactKind::Plan => super::plan::summary(path)?,
     };
-    if let (Some(obj), Value::Object(more)) = (v.as_object_mut(), summary) {
-        obj.extend(more);
+    let mut human = v.clone();
+    for (obj, more) in [(&mut v, summary), (&mut human, shown)] {
+        if let (Some(obj), Value::Object(more)) = (obj.as_object_mut(), more) {
+            obj.extend(more);
+        }
     }
-    Ok(v)
+    Ok((v, human))
 }
 
 fn library_summary(path: &std::path::Path) -> Result<Value> {

@@ -89,13 +89,14 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
         o.insert("fingerprint".into(), json!(planned.fingerprint.to_hex()));
     }
     let human = format!(
-        "{}: {} primitives, {} frames, cost {:.3} (transition {:.3}, fitness {:.3}), {} search: {} states in {:.3} s",
+        "{}: {} primitives, {} frames, cost {:.3} (transition {:.3}, fitness {:.3}), {}, {} search: {} states in {:.3} s",
         a.output.display(),
         p.steps.len(),
         p.frames,
         p.cost,
         p.cost_transition,
         p.cost_fitness,
+        clip_use(p),
         p.search,
         p.expanded,
         secs
@@ -116,16 +117,63 @@ fn plan_json(p: &PlanFile) -> Value {
         "route_length_m": p.route_length_m,
         "end_s_m": p.end_s_m,
         "graph_fingerprint": mps_model::fingerprint::Fingerprint(p.graph_fingerprint).to_hex(),
+        "natural_share": p.natural_share(),
+        "clip_switches": p.clip_switches(),
+        "clips_used": p.clips_used(),
     })
 }
 
-/// The payload summary of a plan for `mps inspect`.
-pub fn summary(path: &Path) -> Result<Value> {
+/// How the plan uses its clips, for the human summaries: `natural 83.3% (30/36), 4 clip
+/// switches, 3 clips`.
+pub fn clip_use(p: &PlanFile) -> String {
+    let share = match p.natural_share() {
+        Some(f) => format!("{:.1}%", 100.0 * f),
+        None => "n/a".into(),
+    };
+    let (switches, clips) = (p.clip_switches(), p.clips_used());
+    format!(
+        "natural {share} ({}/{}), {switches} clip switch{}, {clips} clip{}",
+        p.natural_transitions(),
+        p.transitions(),
+        if switches == 1 { "" } else { "es" },
+        if clips == 1 { "" } else { "s" }
+    )
+}
+
+/// Each step for `mps inspect`: vertex, clip name, frames, route position, whether it
+/// continues the previous step's clip in order, and its two costs.
+fn steps_json(p: &PlanFile) -> Value {
+    let steps = p.steps.iter().enumerate().map(|(i, s)| {
+        json!({
+            "vertex": s.vertex,
+            "clip": p.clips[s.clip as usize],
+            "frames": [s.start, s.end],
+            "s_m": s.s_m,
+            "natural": p.is_natural(i),
+            "cost_transition": s.cost_transition,
+            "cost_fitness": s.cost_fitness,
+        })
+    });
+    Value::Array(steps.collect())
+}
+
+/// The payload summary of a plan for `mps inspect`: the JSON, and what the human form
+/// shows (the same without the per-step records, the natural share as a percentage).
+pub fn summary(path: &Path) -> Result<(Value, Value)> {
     let (_, p) = PlanFile::load(path).map_err(bad)?;
     let mut v = plan_json(&p);
     if let Some(o) = v.as_object_mut() {
         o.insert("vertices".into(), json!(p.steps.iter().map(|s| s.vertex).collect::<Vec<_>>()));
         o.insert("params".into(), p.params.iter().map(|(k, v)| (k.clone(), Value::String(v.clone()))).collect());
     }
-    Ok(v)
+    let mut human = v.clone();
+    if let Some(o) = human.as_object_mut() {
+        let share = p.natural_share().map_or("n/a".into(), |f| format!("{:.1}%", 100.0 * f));
+        let text = format!("{share} ({} of {} transitions)", p.natural_transitions(), p.transitions());
+        o.insert("natural_share".into(), Value::String(text));
+    }
+    if let Some(o) = v.as_object_mut() {
+        o.insert("steps".into(), steps_json(&p));
+    }
+    Ok((v, human))
 }
