@@ -52,6 +52,14 @@ impl Default for Config {
     }
 }
 
+impl Config {
+    /// The paper preset (`--paper`): the pelvis pinned to the route and feet not locked,
+    /// as paper §4.2 joins frames; the smoothing window stays as given.
+    pub fn paper_preset(self) -> Config {
+        Config { sway: false, foot_lock: false, ..self }
+    }
+}
+
 /// Why assembly failed.
 #[derive(Debug, thiserror::Error)]
 pub enum AssembleError {

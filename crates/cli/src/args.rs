@@ -107,6 +107,54 @@ pub struct ExtractArgs {
     pub output: PathBuf,
     #[command(flatten)]
     pub knobs: ExtractKnobs,
+    #[command(flatten)]
+    pub preset: Preset,
+}
+
+/// The `--paper` switch of extract, graph, plan, assemble and run.
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct Preset {
+    /// The paper as written: segmentation threshold 0.35 (the paper's primitive length), every pair scored exactly, every successor kept, no pruning, no-precedent 0.5, loops of any length, −lg P transition costs, the paper's search, no sway, no foot lock. It overrides those flags (docs/DECISIONS.md, "The paper preset").
+    #[arg(long)]
+    pub paper: bool,
+}
+
+impl Preset {
+    /// The extract configuration under the preset.
+    pub fn extract(self, c: mps_extract::Config) -> mps_extract::Config {
+        if self.paper {
+            c.paper_preset()
+        } else {
+            c
+        }
+    }
+
+    /// The graph configuration under the preset.
+    pub fn graph(self, c: mps_graph_build::Config) -> mps_graph_build::Config {
+        if self.paper {
+            c.paper_preset()
+        } else {
+            c
+        }
+    }
+
+    /// The planner configuration under the preset.
+    pub fn plan(self, c: mps_plan::Config) -> mps_plan::Config {
+        if self.paper {
+            c.paper_preset()
+        } else {
+            c
+        }
+    }
+
+    /// The assembly configuration under the preset.
+    pub fn assemble(self, c: mps_assemble::Config) -> mps_assemble::Config {
+        if self.paper {
+            c.paper_preset()
+        } else {
+            c
+        }
+    }
 }
 
 /// The extract flags (shared with `mps run`).
@@ -151,5 +199,63 @@ pub fn parse_feet(s: &str) -> Result<(String, String), String> {
             Ok((l.trim().to_string(), r.trim().to_string()))
         }
         _ => Err(format!("--feet: expected LEFT,RIGHT joint names, got {s:?}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mps_graph_build::{config::ALL_SUCCESSORS, CostModel, Prune, Search};
+
+    fn run_args(extra: &[&str]) -> crate::cmd::run::RunArgs {
+        let mut argv = vec!["mps", "run", "clips", "--route", "line:length=3", "-o", "x.bvh"];
+        argv.extend_from_slice(extra);
+        match Cli::try_parse_from(argv).unwrap_or_else(|e| panic!("{e}")).command {
+            Command::Run(a) => *a,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// `--paper` sets every item of the paper as written, in every stage, and nothing
+    /// the paper leaves open.
+    #[test]
+    fn the_paper_preset_sets_every_item() {
+        let a = run_args(&["--paper", "--top-k", "5", "--prune", "scc", "--search", "astar", "--tmin", "7"]);
+        let extract = a.preset.extract(crate::cmd::extract::config(&a.extract).unwrap());
+        let graph = a.preset.graph(crate::cmd::graph::config(&a.graph).unwrap());
+        let plan = a.preset.plan(crate::cmd::plan::config(&a.plan).unwrap());
+        let assemble = a.preset.assemble(a.assemble.config());
+        assert_eq!(extract.threshold, mps_extract::PAPER_THRESHOLD);
+        assert_eq!(extract.t_min, 7, "T_min is left open by the paper: the flag stays");
+        assert_eq!(graph.search, Search::Exact);
+        assert_eq!(graph.top_k, ALL_SUCCESSORS);
+        assert_eq!(graph.prune, Prune::None);
+        assert_eq!(graph.no_precedent, 0.5);
+        assert_eq!(graph.min_loop_s, 0.0);
+        assert_eq!(graph.costs, CostModel::Paper);
+        assert_eq!(graph.sigma_t, mps_graph_build::config::DEFAULT_SIGMA_T);
+        assert!(graph.validate().is_ok());
+        assert_eq!(plan.search, mps_plan::Search::Paper);
+        assert!(!assemble.sway && !assemble.foot_lock);
+        assert_eq!(assemble.smooth_frames, mps_assemble::Config::default().smooth_frames);
+
+        let plain = run_args(&[]);
+        assert_eq!(
+            plain.preset.graph(crate::cmd::graph::config(&plain.graph).unwrap()),
+            mps_graph_build::Config::default()
+        );
+        assert_eq!(plain.preset.plan(crate::cmd::plan::config(&plain.plan).unwrap()), mps_plan::Config::default());
+    }
+
+    #[test]
+    fn every_stage_takes_the_preset() {
+        for argv in [
+            vec!["mps", "extract", "a.bvh", "-o", "l", "--paper"],
+            vec!["mps", "graph", "l", "-o", "g", "--paper"],
+            vec!["mps", "plan", "g", "--route", "line:length=3", "-o", "p", "--paper"],
+            vec!["mps", "assemble", "p", "--graph", "g", "-o", "x.bvh", "--paper"],
+        ] {
+            Cli::try_parse_from(&argv).unwrap_or_else(|e| panic!("{argv:?}: {e}"));
+        }
     }
 }

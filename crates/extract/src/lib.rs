@@ -61,6 +61,22 @@ impl Default for Config {
     }
 }
 
+/// The segmentation threshold of the paper preset: on the paper-analogue clips (Bandai
+/// Namco walk normal and walk feminine) it gives primitives of 18.2 frames at 30 fps, the
+/// paper's Table 1 having 136/7 = 19.4 and 121/8 = 15.1 (257/15 = 17.1 pooled). Of the
+/// thresholds 0.05 apart, 0.35 is the one nearest the pooled length (0.30: 15.2 frames,
+/// 0.40: 18.9, 0.15, the default: 9.4); docs/DECISIONS.md has the table.
+pub const PAPER_THRESHOLD: f64 = 0.35;
+
+impl Config {
+    /// The paper preset (`--paper`): the segmentation threshold that gives the paper's
+    /// primitive length ([`PAPER_THRESHOLD`]); everything the paper leaves open (T_min,
+    /// the components kept, units, frame rate) stays as given.
+    pub fn paper_preset(self) -> Config {
+        Config { threshold: PAPER_THRESHOLD, ..self }
+    }
+}
+
 /// Why extract failed. Each names the file(s) concerned.
 #[derive(Debug, thiserror::Error)]
 pub enum ExtractError {

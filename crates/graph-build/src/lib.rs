@@ -444,7 +444,8 @@ mod tests {
         let n = lib.primitives.len();
         let starts = lib.primitives.iter().filter(|p| p.start == 0).count();
         let cfg = Config { top_k: 4, min_loop_s: 0.0, ..Config::default() };
-        let scc = build(lib.clone(), &Fingerprint::default(), &Config { prune: Prune::Scc, ..cfg.clone() }, &Silent).unwrap();
+        let scc =
+            build(lib.clone(), &Fingerprint::default(), &Config { prune: Prune::Scc, ..cfg.clone() }, &Silent).unwrap();
         let connected = build(lib, &Fingerprint::default(), &cfg, &Silent).unwrap();
         let clips_kept = |g: &GraphFile| {
             let mut c: Vec<u32> = g.vertices.iter().map(|v| v.clip).collect();

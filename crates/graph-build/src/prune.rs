@@ -52,7 +52,9 @@ pub fn largest_component(rows: &[Vec<Scored>]) -> Option<Vec<u32>> {
 pub fn prune(rows: &[Vec<Scored>], mode: Prune) -> Result<Pruned, GraphError> {
     let kept: Vec<u32> = match mode {
         Prune::None => (0..rows.len() as u32).collect(),
-        Prune::Scc | Prune::Connect => largest_component(rows).ok_or(GraphError::NothingSurvives { primitives: rows.len() })?,
+        Prune::Scc | Prune::Connect => {
+            largest_component(rows).ok_or(GraphError::NothingSurvives { primitives: rows.len() })?
+        }
     };
     let mut new_index = vec![None; rows.len()];
     for (new, &old) in kept.iter().enumerate() {

@@ -226,7 +226,12 @@ impl<'a> Rows<'a> {
                 return Vec::new();
             };
             let q = describer.describe(w);
-            t.query(&q).nearest_n::<SquaredEuclidean<f32>>(n).execute().into_iter().map(|r| items[r.item as usize].0).collect()
+            t.query(&q)
+                .nearest_n::<SquaredEuclidean<f32>>(n)
+                .execute()
+                .into_iter()
+                .map(|r| items[r.item as usize].0)
+                .collect()
         };
         let best = |pairs: Vec<(u32, u32)>| -> Option<(u32, u32, f64)> {
             pairs

@@ -103,7 +103,12 @@ pub fn tiled(clips: usize, copies: usize) -> LibraryFile {
             while start < frames {
                 let end = (start + step).min(frames);
                 let end = if frames - end < 4 { frames } else { end };
-                primitives.push(PrimitiveFile { clip: clip_index, start: start as u32, end: end as u32, fit_error: 0.0 });
+                primitives.push(PrimitiveFile {
+                    clip: clip_index,
+                    start: start as u32,
+                    end: end as u32,
+                    fit_error: 0.0,
+                });
                 start = end;
                 step = 7 + (step + 3) % 5;
             }

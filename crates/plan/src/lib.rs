@@ -88,6 +88,14 @@ impl Default for Config {
     }
 }
 
+impl Config {
+    /// The paper preset (`--paper`): the paper's adapted Dijkstra (`Search::Paper`); the
+    /// fitness scale and the end tolerance (which the paper leaves open) stay as given.
+    pub fn paper_preset(self) -> Config {
+        Config { search: Search::Paper, ..self }
+    }
+}
+
 /// Why planning failed.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {

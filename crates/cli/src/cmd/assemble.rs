@@ -22,6 +22,8 @@ pub struct AssembleArgs {
     pub output: Vec<PathBuf>,
     #[command(flatten)]
     pub knobs: AssembleKnobs,
+    #[command(flatten)]
+    pub preset: crate::args::Preset,
 }
 
 /// The assembly flags (shared with `mps run`).
@@ -151,7 +153,7 @@ pub fn assemble_files(plan_path: &Path, graph_path: &Path, cfg: &Config) -> Resu
 /// Runs `mps assemble`.
 pub fn run(a: &AssembleArgs, out: &Output) -> Result<()> {
     let kinds = output_kinds(&a.output)?;
-    let (assembled, graph) = assemble_files(&a.plan, &a.graph, &a.knobs.config())?;
+    let (assembled, graph) = assemble_files(&a.plan, &a.graph, &a.preset.assemble(a.knobs.config()))?;
     let title = a.plan.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let bytes = render(&assembled, &graph, &kinds, &title);
     write_all(&a.output, &bytes)?;

@@ -98,7 +98,9 @@ pub fn config(a: &GraphKnobs) -> Result<Config> {
         },
         costs: match a.costs.as_str() {
             "paper" => CostModel::Paper,
-            _ => CostModel::Junction(JunctionCosts { jump: a.jump_cost, junction: a.junction_cost, style: a.style_cost }),
+            _ => {
+                CostModel::Junction(JunctionCosts { jump: a.jump_cost, junction: a.junction_cost, style: a.style_cost })
+            }
         },
         no_precedent: a.no_precedent,
         min_loop_s: a.min_loop,

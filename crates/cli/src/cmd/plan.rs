@@ -24,6 +24,8 @@ pub struct PlanArgs {
     pub output: PathBuf,
     #[command(flatten)]
     pub knobs: PlanKnobs,
+    #[command(flatten)]
+    pub preset: crate::args::Preset,
 }
 
 /// The planner flags (shared with `mps run`).
@@ -69,7 +71,7 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
 
 /// Runs `mps plan`.
 pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
-    let cfg = config(&a.knobs)?;
+    let cfg = a.preset.plan(config(&a.knobs)?);
     let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
     let (header, graph) = GraphFile::load(&a.graph).map_err(bad)?;
     let t0 = Instant::now();

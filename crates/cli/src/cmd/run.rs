@@ -47,6 +47,8 @@ pub struct RunArgs {
     pub plan: PlanKnobs,
     #[command(flatten)]
     pub assemble: AssembleKnobs,
+    #[command(flatten)]
+    pub preset: crate::args::Preset,
 }
 
 /// The cache file of an artifact with this fingerprint.
@@ -100,11 +102,11 @@ fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> 
 pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let kinds = output_kinds(&a.output)?;
     let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
-    let extract_cfg = crate::cmd::extract::config(&a.extract)?;
-    let graph_cfg = crate::cmd::graph::config(&a.graph)?;
+    let extract_cfg = a.preset.extract(crate::cmd::extract::config(&a.extract)?);
+    let graph_cfg = a.preset.graph(crate::cmd::graph::config(&a.graph)?);
     graph_cfg.validate().map_err(bad)?;
-    let plan_cfg = crate::cmd::plan::config(&a.plan)?;
-    let assemble_cfg = a.assemble.config();
+    let plan_cfg = a.preset.plan(crate::cmd::plan::config(&a.plan)?);
+    let assemble_cfg = a.preset.assemble(a.assemble.config());
     let cache = a.cache.as_deref();
     let bar = Bar::new(out.quiet || out.json);
     let mut reused: Vec<&str> = Vec::new();

@@ -139,7 +139,10 @@ impl GraphFile {
         if self.offsets.windows(2).any(|w| w[0] > w[1]) || self.offsets[nv] as usize != self.targets.len() {
             return Err("edge offsets are not increasing or do not end at the edge count".into());
         }
-        if self.weights.len() != self.targets.len() || self.costs.len() != self.targets.len() || self.natural.len() != nv {
+        if self.weights.len() != self.targets.len()
+            || self.costs.len() != self.targets.len()
+            || self.natural.len() != nv
+        {
             return Err("edge arrays have different lengths".into());
         }
         if self.targets.iter().any(|&t| t as usize >= nv) {
