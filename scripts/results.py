@@ -38,19 +38,34 @@ PAPER_TABLE1 = [("Normal Walk", 136, 7), ("Cat Walk", 121, 8)]
 PAPER_CLIPS = ["bandai_namco_1/dataset-1_walk_normal_001.bvh",
                "bandai_namco_1/dataset-1_walk_feminine_001.bvh"]
 
-# Graph variants: flags for `mps graph`.
+# Graph variants: flags for `mps graph`. "preset" is the paper as written (`--paper`, on
+# a library extracted with `--paper`); "paper" is the paper's method on our segmentation
+# and sparse graph (20 successors, largest strongly connected component, −lg P costs), the
+# base the one-change rows build on.
+SPARSE_PAPER = ["--min-loop", "0", "--no-precedent", "0.5", "--costs", "paper", "--prune", "scc"]
 GRAPHS = {
     "default": [],
-    "paper": ["--min-loop", "0", "--no-precedent", "0.5"],
-    "minloop": ["--no-precedent", "0.5"],        # paper's graph + the min-loop rule
-    "precedent": ["--min-loop", "0"],            # paper's graph + no-precedent 0.05
+    "preset": ["--paper"],
+    "paper": SPARSE_PAPER,
+    "minloop": ["--no-precedent", "0.5", "--costs", "paper", "--prune", "scc"],  # + min-loop
+    "precedent": ["--min-loop", "0", "--costs", "paper", "--prune", "scc"],      # + no-precedent 0.05
+    "junction": ["--min-loop", "0", "--no-precedent", "0.5", "--prune", "scc"],  # + junction costs
+    "paperweights": ["--costs", "paper"],        # the defaults with the paper's −lg P costs
 }
+# Variants whose library is extracted with `--paper` (the paper's segmentation).
+PRESET_VARIANTS = {"preset"}
 
 # A method: (label, graph variant, search, sway, foot lock, what it adds).
 METHODS = [
-    ("paper", "paper", "paper", False, False,
-     "the paper as written: adapted Dijkstra, pelvis pinned to the route, feet not locked, "
-     "graph with loops of any length and 0.5 connectivity to clip starts"),
+    ("paper", "preset", "paper", False, False,
+     "the paper as written (`--paper`): segmentation threshold 0.35 (the paper's primitive "
+     "length), every pair scored and every successor kept (rows normalised over all N), no "
+     "pruning, −lg P transition costs, loops of any length, 0.5 connectivity to clip "
+     "starts, adapted Dijkstra, pelvis pinned to the route, feet not locked"),
+    ("paper, our cut", "paper", "paper", False, False,
+     "the paper's method on our segmentation (threshold 0.15: primitives half the paper's "
+     "length) and our sparse graph (20 best successors, largest strongly connected "
+     "component): the base of the one-change rows below"),
     ("+A*", "paper", "astar", False, False, "optimal A* search (`--search astar`)"),
     ("+sway", "paper", "paper", True, False, "natural pelvis sway kept (`--sway`, default)"),
     ("+foot lock", "paper", "paper", False, True, "planted feet locked with leg IK (default)"),
@@ -58,9 +73,22 @@ METHODS = [
      "graph: no loop back within a clip shorter than 1 s (`--min-loop` default vs 0)"),
     ("+no-precedent", "precedent", "paper", False, False,
      "graph: connectivity 0.05 instead of the paper's 0.5 to a clip's first primitive"),
+    ("+junction costs", "junction", "paper", False, False,
+     "graph: transitions priced by the visible junction, natural continuations free "
+     "(`--costs junction`, default) instead of −lg P"),
     ("everything", "default", "astar", True, True, "all of the above (the defaults)"),
 ]
 GEN_METHODS = [m for m in METHODS if m[0] in ("paper", "everything")]
+# The one-change rows (each the "paper, our cut" base with one change).
+ONE_CHANGE = [m for m in METHODS if m[0].startswith("+")]
+
+# Transition costs side by side: the defaults with the paper's −lg P against the junction
+# costs, on these libraries and routes.
+COST_METHODS = [
+    ("paper weights", "paperweights", "astar", True, True, "the defaults with −lg P costs"),
+    ("junction costs", "default", "astar", True, True, "the defaults (junction costs)"),
+]
+COST_LIBS = ["paper", "bandai-walks", "cmu-walks", "fixture"]
 
 METRICS = ["route_mean_m", "route_p95_m", "route_max_m", "route_end_m", "route_coverage",
            "foot_skate_m_per_s", "foot_skate_ratio", "max_root_step_m",
@@ -138,9 +166,9 @@ class Study:
         self.plans = {}       # (lib, variant, search, route) -> dict
         self.motions = {}     # (plan key, sway, lock) -> dict
 
-    def library(self, name, clips):
+    def library(self, name, clips, flags=()):
         path = self.out / f"{name}.mpslib"
-        code, out, err = self.r.run(["extract", *clips, "-o", path, "--quiet"], ok=(0, 2))
+        code, out, err = self.r.run(["extract", *clips, "-o", path, "--quiet", *flags], ok=(0, 2))
         if code != 0:
             self.libs[name] = {"error": err.strip(), "clips": clips}
             return False
@@ -152,7 +180,16 @@ class Study:
         self.libs[name] = {"path": path, "inspect": ins, "clips": clips, "floor": floor}
         return True
 
+    def preset_library(self, lib):
+        """The library `lib` extracted with `--paper` (made once, named `LIB@paper`)."""
+        name = f"{lib}@paper"
+        if name not in self.libs:
+            self.library(name, self.libs[lib]["clips"], ["--paper"])
+        return name
+
     def graph(self, lib, variant):
+        if variant in PRESET_VARIANTS and not lib.endswith("@paper"):
+            lib = self.preset_library(lib)
         key = (lib, variant)
         if key not in self.graphs:
             path = self.out / f"{lib}-{variant}.mpsgraph"
@@ -166,8 +203,9 @@ class Study:
             g = self.graph(lib, variant)
             path = self.out / f"{lib}-{variant}-{search}-{route_name}.mpsplan"
             extra = ["--max-expansions", str(budget)] if budget else []
+            preset = ["--paper"] if variant in PRESET_VARIANTS else []
             code, p, err = self.r.json(["plan", g["path"], "--route", route, "--search", search,
-                                        "-o", path, *extra], ok=(0, 1))
+                                        "-o", path, *extra, *preset], ok=(0, 1))
             entry = {"path": path, "ok": code == 0, "error": err, "budget": budget}
             if code == 0:
                 _, ins, _ = self.r.json(["inspect", path])
@@ -237,6 +275,19 @@ def table(header, rows):
     for r in rows:
         lines.append("| " + " | ".join(str(c) for c in r) + " |")
     return "\n".join(lines)
+
+
+def used_floor(lib, ins):
+    """The sources' own figures over the clips a plan uses: mean foot skate, largest
+    joint jump, mean contact fraction."""
+    by_name = {Path(c).stem: e for c, e in zip(lib["clips"], lib["floor"])}
+    used = [by_name[s["clip"]] for s in ins.get("steps", []) if s["clip"] in by_name]
+    used = list({id(e): e for e in used}.values())
+    if not used:
+        return None
+    return {"skate": sum(e["foot_skate_m_per_s"] for e in used) / len(used),
+            "jump": max(e["max_joint_jump_rad"] for e in used),
+            "contact": sum(e["contact_fraction"] for e in used) / len(used)}
 
 
 def plan_shape(ins):
@@ -451,6 +502,17 @@ def main():
                 general[(lib, rn, m[0])] = st.motion(lib, m, rn, route, budget=GEN_BUDGET,
                                                      svg=svg)
 
+    # Transition costs side by side.
+    cost_routes = [("circle", ROUTE_CIRCLE), ("sine", ROUTE_SINE),
+                   ("figure8", routes_json["figure8"]), ("zigzag", gen_routes[1][1])]
+    costs = {}
+    for lib in COST_LIBS:
+        if lib not in st.libs or "error" in st.libs[lib]:
+            continue
+        for rn, route in cost_routes:
+            for m in COST_METHODS:
+                costs[(lib, rn, m[0])] = st.motion(lib, m, rn, route, budget=GEN_BUDGET)
+
     # Close-ups of the sine's start (footprints are too small in the whole route), then
     # PNG renders of every SVG made.
     panels = [(t, pics / f"{cmp_libs[0]}-sine-{t}.svg") for t in ("paper", "everything")]
@@ -468,10 +530,12 @@ def main():
                      "eval": v.get("eval"), "plan": v["plan"].get("plan"),
                      "plan_error": v["plan"].get("error"),
                      "fallback": v["plan"].get("fallback")}
-                    for k, v in list(comparison.items()) + list(general.items())],
+                    for k, v in list(comparison.items()) + list(general.items())
+                    + list(costs.items())],
     }
     (out / "results.json").write_text(json.dumps(dump, indent=1, default=str) + "\n")
     state = dict(libs=st.libs, graphs=st.graphs, comparison=comparison, general=general,
+                 costs=costs, cost_routes=cost_routes,
                  gen_libs=gen_libs, gen_routes=gen_routes, cmp_libs=cmp_libs,
                  have_mocap=have_mocap, have_rsvg=have_rsvg, skipped=skipped, notes=notes,
                  cmu_excluded=cmu_excluded, version=version, elapsed=time.time() - t0,

@@ -11,9 +11,9 @@ import os
 import platform
 from pathlib import Path
 
-from results import (GEN_BUDGET, METHODS, METRICS, PAPER_FRAMES, PAPER_TABLE1, PLAN_COLS,
-                     ROUTE_CIRCLE, ROUTE_SINE, SHORT, floor_rows, floor_summary, fmt,
-                     motion_row, plan_shape, table)
+from results import (COST_METHODS, GEN_BUDGET, METHODS, METRICS, ONE_CHANGE, PAPER_FRAMES,
+                     PAPER_TABLE1, PLAN_COLS, ROUTE_CIRCLE, ROUTE_SINE, SHORT, floor_rows,
+                     floor_summary, fmt, motion_row, plan_shape, table, used_floor)
 
 # What the renders showed (looked at with an image viewer; see the report of issue #10).
 CAPTIONS = {
@@ -145,6 +145,7 @@ def write_page(st):
         w("")
     w("Contents: [1. The paper's experiment](#1-the-papers-experiment-5) · "
       "[2. Method comparison](#2-method-comparison) · "
+      "[2b. Transition costs](#2b-transition-costs-the-papers-weights-against-junction-costs) · "
       "[3. Generalisation](#3-generalisation-larger-libraries-harder-routes) · "
       "[4. Reproduce](#4-reproduce)")
     w("")
@@ -156,6 +157,8 @@ def write_page(st):
         w(f"Skipped: it needs the Bandai clips under `{st['mocap']}`.")
         w("")
     comparison_section(st, w, cmp_lib)
+    if st.get("costs"):
+        cost_section(st, w)
     general_section(st, w)
     w("## 4. Reproduce")
     w("")
@@ -171,6 +174,54 @@ def write_page(st):
 
 
 # ---------------------------------------------------------------------------------------
+
+def share(ins):
+    s = ins.get("natural_share")
+    return "–" if s is None else f"{s:.0%}"
+
+
+def cost_section(st, w):
+    w("## 2b. Transition costs: the paper's weights against junction costs")
+    w("")
+    w("Everything else the defaults (A*, sway, foot lock, the connected sparse graph); only "
+      "the edge costs differ: **paper weights** is −lg of the normalised similarity "
+      "(`mps graph --costs paper`), **junction costs** the default (natural continuations "
+      "free, a jump priced by its pose, velocity and contact discontinuity against the "
+      "library's median pair, plus a cost between clips' styles; `docs/DECISIONS.md`, "
+      "transition costs). *natural* is the share of transitions that continue the previous "
+      "primitive's clip in order, *switches* the transitions into another clip; skate and "
+      "joint jump are also given against the sources the plan uses (their mean skate, "
+      "their largest jump).")
+    w("")
+    libs = []
+    for (lib, rn, m) in st["costs"]:
+        if lib not in libs:
+            libs.append(lib)
+    for lib in libs:
+        rows = []
+        for rn, _ in st["cost_routes"]:
+            for m in COST_METHODS:
+                r = st["costs"].get((lib, rn, m[0]))
+                if not r or not r.get("ok"):
+                    rows.append([f"{rn}, **{m[0]}**"] + ["–"] * 9)
+                    continue
+                e, ins = r["eval"], r["plan"]["inspect"]
+                fl = used_floor(st["libs"][lib], ins)
+                sk = e["foot_skate_m_per_s"]
+                jj = e["max_joint_jump_rad"]
+                label = f"{rn}, **{m[0]}**" + (" (A* budget hit: paper search)" if r["plan"].get("fallback") else "")
+                rows.append([label, share(ins), ins["clip_switches"], ins["clips_used"],
+                             f"{fmt(sk)} ({sk / fl['skate']:.2f}×)" if fl else fmt(sk),
+                             f"{fmt(jj)} ({jj / fl['jump']:.2f}×)" if fl else fmt(jj),
+                             fmt(e["route_mean_m"], "route_mean_m"), fmt(e["route_end_m"], "route_end_m"),
+                             fmt(e["route_coverage"], "route_coverage"), fmt(ins["cost"])])
+        w(f"### {lib}")
+        w("")
+        w(table(["route, costs", "natural", "clip switches", "clips used",
+                 "skate m/s (× sources used)", "max joint jump rad (× sources used)",
+                 "route mean m", "route end m", "coverage", "plan cost"], rows))
+        w("")
+
 
 def picture(st, w, name):
     if f"{name}.svg" not in st["pictures"]:
@@ -196,27 +247,43 @@ def paper_section(st, w):
       "analogues in the Bandai Namco set, `dataset-1_walk_normal_001.bvh` and "
       "`dataset-1_walk_feminine_001.bvh` (30 fps).")
     w("")
-    w("**Table 1** (paper) beside ours (`mps inspect LIB.mpslib --json`, default extract "
-      "settings):")
+    pre = st["libs"].get("paper@paper", {}).get("inspect")
+    w("**Table 1** (paper) beside ours (`mps inspect LIB.mpslib --json`), with the paper "
+      "preset's segmentation (`mps extract --paper`: fitting threshold 0.35) and with our "
+      "default (0.15):")
     w("")
     rows = []
-    for (pname, pf, pp), c in zip(PAPER_TABLE1, ins["clip_summaries"]):
-        rows.append([pname, pf, pp, f"`{c['name']}`", c["frames"], c["primitives"],
-                     f"{c['frames'] / c['primitives']:.1f}"])
-    w(table(["paper clip", "frames", "primitives", "our clip", "frames", "primitives",
-             "frames / primitive"], rows))
+    for k, ((pname, pf, pp), c) in enumerate(zip(PAPER_TABLE1, ins["clip_summaries"])):
+        p = pre["clip_summaries"][k] if pre else None
+        rows.append([pname, pf, pp, f"{pf / pp:.1f}", f"`{c['name']}`", c["frames"],
+                     p["primitives"] if p else "–",
+                     f"{c['frames'] / p['primitives']:.1f}" if p else "–",
+                     c["primitives"], f"{c['frames'] / c['primitives']:.1f}"])
+    w(table(["paper clip", "frames", "primitives", "frames / primitive", "our clip", "frames",
+             "primitives, --paper", "frames / primitive, --paper", "primitives, default",
+             "frames / primitive, default"], rows))
     w("")
     per_prim = ins["frames"] / ins["primitives"]
-    w(f"Our clips are longer (the paper's frame rate is not stated) and are cut finer: "
-      f"{per_prim:.1f} frames per primitive against the paper's ≈ 17. That is our "
-      f"default fitting threshold (0.15), chosen for half-step primitives that give the "
-      f"planner more places to turn; `--threshold 0.3` gives about the paper's size "
-      f"(`docs/DECISIONS.md`, greedy segmentation).")
+    paper_len = sum(f for _, f, _ in PAPER_TABLE1) / sum(n for _, _, n in PAPER_TABLE1)
+    if pre:
+        w(f"The preset's threshold is the one (in steps of 0.05) whose mean primitive on "
+          f"these two clips is nearest the paper's pooled {paper_len:.1f} frames: "
+          f"{pre['mean_primitive_frames']:.1f} frames. Our default cuts finer, "
+          f"{per_prim:.1f} frames per primitive, for half-step primitives that give the "
+          f"planner more places to turn — and so about twice the paper's junctions "
+          f"(`docs/DECISIONS.md`, greedy segmentation). Our clips are longer than the paper's "
+          f"(the paper's frame rate is not stated).")
     w("")
+    gp = st["graphs"].get(("paper@paper", "preset"), {}).get("build")
     g = st["graphs"][("paper", "default")]["build"]
-    w(f"Motion graph (defaults): {g['primitives_before']} primitives, {g['vertices']} "
-      f"vertices after dead-end pruning, {g['edges']} edges ({g['cross_clip_edges']} "
-      f"between the two clips).")
+    if gp:
+        w(f"Motion graphs. The paper's rows below use the preset's graph: "
+          f"{gp['primitives_before']} primitives, all {gp['vertices']} kept (no pruning), "
+          f"{gp['edges']} edges — every successor of every vertex (`top_k` all, exact "
+          f"scoring), rows normalised over all N as the paper's Σ_j e_ij = 1. The defaults' "
+          f"graph: {g['primitives_before']} primitives, {g['vertices']} vertices after "
+          f"dead-end pruning, {g['edges']} edges ({g['cross_clip_edges']} between the two "
+          f"clips).")
     w("")
     w("**The routes** (paper: Fig. 3; frames of the synthesized motion):")
     w("")
@@ -230,9 +297,11 @@ def paper_section(st, w):
     w(table(["route", "paper's frames", "ours, paper's method: frames", "s",
              "ours, everything: frames", "s", "route length m"], rows))
     w("")
-    w("Frame counts depend on the clips' walking speed and frame rate, so they are "
-      "comparable only in size: like the paper's, each motion is several times longer "
-      "than the whole library (472 frames) and reuses primitives many times.")
+    w("The paper does not give its routes' sizes: the circle's radius and the sine's "
+      "amplitude, wavelength and length above are ours, so the frame counts are "
+      "comparable only in size, not in number. They also depend on the clips' walking "
+      "speed and frame rate. Like the paper's, each motion is several times longer than "
+      "the whole library (472 frames) and reuses primitives many times.")
     w("")
     w("**Pictures** (our SVG preview, like the paper's Fig. 3: top view of route, root "
       "path, footprints and junctions coloured by source clip; below, a side-view strip of "
@@ -254,7 +323,7 @@ def comparison_section(st, w, cmp_lib):
     w("")
     w(table(["method", "what it is"], [[f"**{m[0]}**", m[5]] for m in METHODS]))
     w("")
-    w("Each `+` row is the paper with that one change. The source rows are the clips' own "
+    w("Each `+` row is **paper, our cut** with that one change. The source rows are the clips' own "
       "figures (`mps eval clip.bvh --json`): the floor a synthesized motion is judged "
       "against. † plan time is machine-dependent. The last column counts the plan's "
       "primitives, how many distinct ones it uses, and the longest run of one short cycle "
@@ -281,7 +350,7 @@ def comparison_section(st, w, cmp_lib):
 def best_single(st, lib, rn, key, lower=True):
     """The one-change method that improves `key` most over the paper's, and its value."""
     best = None
-    for m in METHODS[1:-1]:
+    for m in ONE_CHANGE:
         r = st["comparison"][(lib, rn, m[0])]
         if not r.get("ok"):
             continue
@@ -305,19 +374,27 @@ def findings(st, w, lib):
             w(f"- {rn}: a plan is missing, no comparison.")
             continue
         ps, es = p["eval"]["foot_skate_m_per_s"], e["eval"]["foot_skate_m_per_s"]
+        pc = p["eval"]["contact_fraction"]
+        src_c = sum(x["contact_fraction"] for x in f) / len(f)
         pr, er = p["eval"]["foot_skate_ratio"], e["eval"]["foot_skate_ratio"]
         bs = best_single(st, lib, rn, "foot_skate_m_per_s")
         times = ps / skate_floor if skate_floor > 0 else float("inf")
         verdict = ("skates: its planted feet slide" if times > 1.5 else
                    "keeps its planted feet about as still as the source clips do")
         w(f"- **Foot skating, {rn}.** The paper's motion {verdict} at "
-          f"{fmt(ps)} m/s on average ({times:.1f}× the worst source clip's {fmt(skate_floor)}), "
+          f"{fmt(ps)} m/s on average over the frames where a foot is detected in contact "
+          f"({pc:.0%} of its frames, against {src_c:.0%} in the sources: a foot counts as in "
+          f"contact over two consecutive frames within 2 cm of its lowest level, so a "
+          f"pinned pelvis that lifts the feet leaves few contacts to average over) — "
+          f"{times:.1f}× the worst source clip's {fmt(skate_floor)}, "
           f"{pr:.0%} of frames with a contact foot faster than 0.5 m/s (sources ≤ "
           f"{ratio_floor:.0%}). The single change that helps most is **{bs[0]}** "
           f"({fmt(bs[1])} m/s); everything together gives {fmt(es)} m/s, {er:.0%} of frames"
           f"{' — within the sources’ own range' if es <= skate_floor else ''}."
           f"{SKATE_NOTE.get((lib, rn), '')}")
+        base = c[(lib, rn, "paper, our cut")]
         ins_p, ins_e = p["plan"]["inspect"], e["plan"]["inspect"]
+        ins_b = base["plan"]["inspect"] if base.get("ok") else ins_p
         dp, rp = plan_shape(ins_p)
         de, re_ = plan_shape(ins_e)
         if es > 2 * bs[1] and es - bs[1] > 0.02:
@@ -325,14 +402,16 @@ def findings(st, w, lib):
               f"{fmt(bs[1])} m/s): the combination plans differently (A* on the default "
               f"graph) and its plan gives the lock feet it does not hold.{LOCK_NOTE.get((lib, rn), '')}")
         a = c[(lib, rn, "+A*")]["plan"]["inspect"]
-        more = "more" if a.get("expanded", 0) > ins_p.get("expanded", 0) else "fewer"
+        more = "more" if a.get("expanded", 0) > ins_b.get("expanded", 0) else "fewer"
         w(f"- **Transitions, {rn}.** The paper's search plays {ins_p['primitives']} "
           f"primitives from {dp} distinct ones (one short cycle repeated up to {rp} times "
-          f"in a row); everything: {ins_e['primitives']} from {de} (up to {re_}). On the "
-          f"same graph A* finds a cheaper plan than the paper's search ({fmt(a['cost'])} vs "
-          f"{fmt(ins_p['cost'])}), expanding {more} states ({fmt(a.get('expanded'))} vs "
-          f"{fmt(ins_p.get('expanded'))})"
-          f"{'; its plan has fewer primitives, so fewer junctions' if a['primitives'] < ins_p['primitives'] else ''}.")
+          f"in a row), {share(ins_p)} of its transitions natural, {ins_p['clip_switches']} "
+          f"clip switches; everything: {ins_e['primitives']} from {de} (up to {re_}), "
+          f"{share(ins_e)} natural, {ins_e['clip_switches']} clip switches. On the sparse "
+          f"paper graph A* finds a cheaper plan than the paper's search ({fmt(a['cost'])} vs "
+          f"{fmt(ins_b['cost'])}), expanding {more} states ({fmt(a.get('expanded'))} vs "
+          f"{fmt(ins_b.get('expanded'))})"
+          f"{'; its plan has fewer primitives, so fewer junctions' if a['primitives'] < ins_b['primitives'] else ''}.")
         pj, ej = p["eval"]["max_joint_jump_rad"], e["eval"]["max_joint_jump_rad"]
         w(f"- **Jumps, {rn}.** Largest per-frame joint rotation change: paper {fmt(pj)} rad, "
           f"everything {fmt(ej)} rad, sources up to {fmt(jump_floor)} rad; largest root "
@@ -349,7 +428,7 @@ def findings(st, w, lib):
         same = [rn for rn in ("circle", "sine")
                 if c[(lib, rn, m)].get("ok") and c[(lib, rn, "paper")].get("ok")
                 and c[(lib, rn, m)]["plan"]["inspect"].get("vertices")
-                == c[(lib, rn, "paper")]["plan"]["inspect"].get("vertices")]
+                == c[(lib, rn, "paper, our cut")]["plan"]["inspect"].get("vertices")]
         if m != "+sway" and same:
             w(f"- **{m}** alone leaves the paper search's plan unchanged on the "
               f"{' and '.join(same)}: the paper's search does not use the loops or clip "

@@ -5,7 +5,7 @@
 //!   and the root's path with a margin, over a metre grid with a scale bar. The route is a
 //!   thick light-grey band (start ●, end ■, arrows along its direction); the root's path
 //!   is the hips' ground projection, drawn one polyline per primitive segment in its
-//!   source clip's colour, with a tick across the path at every junction; footprints
+//!   source clip's colour, with a tick across the path at every junction (a jump, not a natural continuation: the caller merges those into one segment); footprints
 //!   mark where each foot's contact runs start, oriented along the body's facing.
 //! - **Side view.** Stick figures every N frames (N chosen for 12–20 figures), each in
 //!   its own facing frame: the hips' ground position is subtracted and the figure rotated
@@ -686,7 +686,7 @@ impl Legend {
                 )?,
                 LegendRow::Junction => writeln!(
                     out,
-                    r#"<path d="M{xs} {ys}h22M{} {}v12" stroke="{MUTED}" stroke-width="2.6"/><path d="M{} {}v12" stroke="{TEXT}" stroke-width="1.6"/><text x="{tx}" y="{ty}">junction between primitives</text>"#,
+                    r#"<path d="M{xs} {ys}h22M{} {}v12" stroke="{MUTED}" stroke-width="2.6"/><path d="M{} {}v12" stroke="{TEXT}" stroke-width="1.6"/><text x="{tx}" y="{ty}">junction (a jump)</text>"#,
                     Num(x + 11.0),
                     Num(y - 10.0),
                     Num(x + 11.0),

@@ -106,10 +106,15 @@ pub fn render<'a>(out: &'a Assembled, graph: &GraphFile, kinds: &[OutKind], titl
 
 fn svg_preview(out: &Assembled, graph: &GraphFile, title: &str) -> String {
     use mps_assemble::svg::{render_svg, SvgInput, SvgSegment};
+    // A segment runs while the source clip plays on in order: a natural continuation
+    // (the next primitive of the same clip) is no junction and gets no tick.
     let mut segments: Vec<SvgSegment> = Vec::new();
     for (i, src) in out.sources.iter().enumerate() {
+        let continues = |p: &mps_assemble::place::FrameSource| {
+            p.step == src.step || (p.clip == src.clip && p.frame + 1 == src.frame)
+        };
         match segments.last_mut() {
-            Some(s) if i > 0 && out.sources[i - 1].step == src.step => s.end_frame = i + 1,
+            Some(s) if i > 0 && continues(&out.sources[i - 1]) => s.end_frame = i + 1,
             _ => segments.push(SvgSegment {
                 start_frame: i,
                 end_frame: i + 1,
