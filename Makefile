@@ -120,14 +120,14 @@ $(BENCH_DATA)/synthetic-%/lib.mpslib: | build
 
 bench-data: $(foreach n,$(BENCH_SIZES),$(BENCH_DATA)/synthetic-$(n)/lib.mpslib)
 
-bench: build bench-data
+bench: build bench-data bench-tiled
 	$(CARGO) bench -p mps-bench --bench kernels
-	$(BENCH_TARGET)/release/mps-bench --data $(BENCH_DATA) --sizes "$(BENCH_SIZES)" --runs $(BENCH_RUNS) \
+	$(BENCH_TARGET)/release/mps-bench --data $(BENCH_DATA) --sizes "$(BENCH_SIZES)" --tiled "$(TILED_COPIES)" --runs $(BENCH_RUNS) \
 		--plan-timeout $(BENCH_PLAN_TIMEOUT) --criterion $(BENCH_TARGET)/criterion $(if $(BENCH_README),--readme $(BENCH_README))
 
 # Tiled real-clip libraries (scripts/make-tiled-library.sh): TILED_COPIES varied copies of
 # the 35 Bandai Namco clips; 20 copies ≈ 12k primitives, 165 ≈ 100k (several minutes).
-TILED_COPIES       ?= 20
+TILED_COPIES       ?= 2 20
 .PHONY: bench-tiled
 $(BENCH_DATA)/tiled-%/lib.mpslib: | build
 	scripts/make-tiled-library.sh $* 1 $(BENCH_DATA)/tiled-$*

@@ -18,43 +18,41 @@ from results import (COST_METHODS, GEN_BUDGET, METHODS, METRICS, ONE_CHANGE, PAP
 # What the renders showed (looked at with an image viewer; see the report of issue #10).
 CAPTIONS = {
     "paper-circle-paper": (
-        "The paper's method on the circle: 63 segments, all from the normal walk (one "
-        "colour), junction ticks evenly spaced round the circle: the plan is one cycle of "
-        "three primitives played over and over. The root path sits exactly on the route "
-        "(the pelvis is pinned). The footprints look regular from above; the skating eval "
-        "measures does not show as smeared prints. `probe_assembly` shows where it is: at "
-        "every pass through the cycle's junction from the clip's last frames back to frame "
-        "9, both feet, in contact, jump at 3–9 m/s for a frame."),
+        "The paper as written (`--paper`) on the circle: 31 segments alternating between the "
+        "two clips (blue, orange), a junction tick at every primitive: the paper's search "
+        "never continues a clip naturally here (0 % natural transitions). The root path sits "
+        "exactly on the route (the pelvis is pinned); left and right prints alternate, and "
+        "the side view switches gait every second or so."),
     "paper-circle-everything": (
-        "Everything (the defaults) on the circle: 44 segments, two of them from the "
-        "feminine walk (orange); the root path wobbles slightly either side of the route "
-        "(the kept sway) and left and right footprints alternate evenly."),
+        "Everything (the defaults) on the circle: the normal walk alone (one colour), two "
+        "junction ticks (the two loops back within the clip); the root path wobbles slightly "
+        "either side of the route (the kept sway) and left and right footprints alternate "
+        "evenly round the whole circle."),
     "paper-sine-paper": (
-        "The paper's method on the sine: at this scale the junction ticks merge into a "
-        "black band along the whole route (157 segments, about one every 8 frames); the "
-        "side-view strip alternates between the two clips' colours."),
+        "The paper as written on the sine: a tick at every junction along the whole route "
+        "(72 segments), the side-view strip alternating between the feminine (orange) and "
+        "normal (blue) walks."),
     "paper-sine-everything": (
-        "Everything on the sine: visibly fewer junction ticks along the route, and the "
-        "strip is mostly the normal walk (blue)."),
+        "Everything on the sine: the normal walk alone, seven junction ticks (loops back "
+        "within the clip, each near the same phase of the sine), footprints alternating "
+        "along the route."),
     "paper-sine-closeup": (
-        "The sine's first 30 %, the paper's method (left) beside everything (right), cut "
-        "from the two previews above at one scale. Left: a junction tick about every 0.3 m, "
-        "the two clips (blue, orange) alternating in short runs, and footprints bunched — "
-        "in several places two prints overlap or sit side by side instead of alternating "
-        "along the path. Right: fewer ticks (about 0.5 m apart), nearly all one clip, "
-        "prints alternating left, right at even spacing."),
+        "The sine's first 30 %, the paper as written (left) beside everything (right), cut "
+        "from the two previews above at one scale. Left: a junction tick at every primitive "
+        "(about every 0.5 m), the two clips alternating in short runs, prints bunched in "
+        "places. Right: two ticks, one clip, prints alternating left, right along the path "
+        "(a few pairs sit close where the feet cross the bends)."),
     "bandai-walks-figure8-paper": (
-        "All Bandai walks, figure-eight, the paper's method: 99 segments from ten clips, 63 "
-        "of them the old person's walk (red), whose short steps crowd the footprints along "
-        "both lobes; at the lobe ends prints lie side by side across the route band. The "
-        "side-view strip changes style every few figures (old, angry, childish, a musical "
-        "walk with raised arms)."),
+        "All Bandai walks, figure-eight, the paper as written: 89 segments from five clips "
+        "— the old person's walk (purple, 51 segments) for most of the route, the feminine "
+        "left-turn walk (orange) on the upper left lobe, childish, happy and musical walks in "
+        "between — so the gait changes style several times in 28 s; ticks crowd the route "
+        "and the left prints bunch along the upper lobe."),
     "bandai-walks-figure8-everything": (
-        "All Bandai walks, figure-eight, everything: 31 segments, 21 of them the masculine "
-        "walk (grey), and the captured 90° turn clips (orange, green, olive) at the lobe "
-        "ends. Footprints are evenly spaced, but at the tight lobe ends (top left, lower "
-        "right) a few prints lie outside the grey route band: the feet step wide of the "
-        "turn while the pelvis stays within 0.11 m of it."),
+        "All Bandai walks, figure-eight, everything: five segments in one style (feminine): "
+        "the feminine straight walk (pink) with its captured right turn (blue) on the upper "
+        "right lobe end and left turn (grey) on the lower left, four junction ticks in all; "
+        "the side view keeps one gait, footprints evenly spaced inside the route band."),
     # Made only without the mocap (the fixture library stands in for the paper's).
     "fixture-circle-paper": (
         "Fixture library, circle, the paper's method: 40 segments, all but the last from "
@@ -82,44 +80,24 @@ CAPTIONS = {
         "the way round."),
     "cmu-walks-wander200-everything": (
         "CMU walks on the 200 m wandering path, everything: the root path follows the "
-        "whole route; 249 segments from only two clips (08_01 ×225, 07_12 ×24); at this "
-        "scale footprints and junctions cannot be judged (see the numbers)."),
+        "whole route, but in one short clip (07_01, green) looped 133 times with a tick at "
+        "each loop, plus one segment of 07_12 at the end: one gait throughout, and a "
+        "visibly repeated one — natural continuations are free, so the planner loops the "
+        "clip whose loop junction is cheapest rather than visiting the others. At this "
+        "scale footprints cannot be judged (see the numbers)."),
 }
 
 
 # What probe_assembly (crates/assemble/examples) showed where everything lost to one change.
-LOCK_NOTE = {
-    ("fixture", "circle"): (
-        " Looked at with `probe_assembly`: the A* plan loops one 30-frame stretch of "
-        "`walk_arc_left`, and in every loop the right foot is in contact for the two frames "
-        "just before the loop's junction and slides at 1–1.5 m/s there, unheld — probably "
-        "because a contact run cut to two frames by the junction is shorter than the lock's "
-        "0.1 s minimum (`docs/DECISIONS.md`, foot lock: when). Not fixed here."),
-}
+LOCK_NOTE = {}  # none: the plans these notes explained (with probe_assembly) changed
 
 
 # Observations from probe_assembly that explain a row (shown after the skate finding).
-SKATE_NOTE = {
-    ("paper", "circle"): (
-        " Why foot lock alone does not do it here: the paper's plan is one three-primitive "
-        "cycle whose junction jumps from the clip's last frames back to frame 9, and at "
-        "every pass both feet, in contact, jump at 3–9 m/s for a frame (`probe_assembly`); "
-        "a lock cannot hold a foot across a jump of that size and drags it instead. A* "
-        "picks a different, cheaper three-primitive cycle, again from the clip's end "
-        "back into it, whose junction moves the feet far less; everything adds the lock on top "
-        "of such a plan."),
-}
+SKATE_NOTE = {}  # none: the plans these notes explained (with probe_assembly) changed
 
 
 # What probe_assembly showed about the largest joint jump of a generalisation run.
-JUMP_NOTE = {
-    "bandai-walks": (
-        " Looked at with `probe_assembly` (wander200, everything): 5,830 of the 6,434 "
-        "frames are the childish walk; in the last metres the plan switches to the musical "
-        "walk, and a junction inside that clip (its frame 141 to 175) turns the left upper "
-        "arm 1.03 rad in one frame — a theatrical arm pose that the transition does not "
-        "match. Long routes give more junctions, so more chances at one bad one."),
-}
+JUMP_NOTE = {}  # none: the plans these notes explained (with probe_assembly) changed
 
 
 def write_page(st):
@@ -383,9 +361,9 @@ def findings(st, w, lib):
                    "keeps its planted feet about as still as the source clips do")
         w(f"- **Foot skating, {rn}.** The paper's motion {verdict} at "
           f"{fmt(ps)} m/s on average over the frames where a foot is detected in contact "
-          f"({pc:.0%} of its frames, against {src_c:.0%} in the sources: a foot counts as in "
-          f"contact over two consecutive frames within 2 cm of its lowest level, so a "
-          f"pinned pelvis that lifts the feet leaves few contacts to average over) — "
+          f"({pc:.0%} of its frames, against {src_c:.0%} in the sources; a foot counts as in "
+          f"contact over two consecutive frames within 2 cm of its lowest level"
+          f"{', so the figure averages over few contacts' if pc < 0.5 * src_c else ''}) — "
           f"{times:.1f}× the worst source clip's {fmt(skate_floor)}, "
           f"{pr:.0%} of frames with a contact foot faster than 0.5 m/s (sources ≤ "
           f"{ratio_floor:.0%}). The single change that helps most is **{bs[0]}** "

@@ -1,13 +1,14 @@
 //! `mps-bench`: the whole-stage benchmarks of `make bench` (SPEC §6, docs/BENCHMARKS.md).
 //!
-//! Runs the release `mps` on the real clips and on synthetic libraries of the given sizes
-//! (made beforehand by `make bench-data`), collects the kernel figures criterion left
+//! Runs the release `mps` on the real clips, on synthetic libraries of the given sizes
+//! (made beforehand by `make bench-data`) and on tiled real-clip libraries of the given
+//! copy counts (`--tiled`, made by `make bench-tiled`), collects the kernel figures criterion left
 //! behind, and prints one markdown report; writes it, with a JSON twin, to
 //! `bench/<date>-<time>-<commit>.{md,json}`, and with `--readme` into the README's
 //! "Benchmarks" section.
 //!
 //! ```text
-//! mps-bench [--mps PATH] [--data DIR] [--sizes 1000,10000] [--runs 3] [--plan-timeout 20]
+//! mps-bench [--mps PATH] [--data DIR] [--sizes 1000,10000] [--tiled 20,165] [--runs 3] [--plan-timeout 20]
 //!           [--record DIR] [--criterion DIR] [--readme README.md] [--work DIR]
 //! ```
 
@@ -38,6 +39,7 @@ struct Args {
     mps: PathBuf,
     data: PathBuf,
     sizes: Vec<u64>,
+    tiled: Vec<u64>,
     runs: usize,
     plan_timeout_s: f64,
     record: PathBuf,
@@ -52,6 +54,7 @@ fn parse_args() -> Result<Args, String> {
         mps: target.join("release/mps"),
         data: PathBuf::from("bench/cache"),
         sizes: vec![1000, 10_000],
+        tiled: Vec::new(),
         runs: 3,
         plan_timeout_s: 20.0,
         record: PathBuf::from("bench"),
@@ -70,6 +73,13 @@ fn parse_args() -> Result<Args, String> {
                     .split([',', ' '])
                     .filter(|s| !s.is_empty())
                     .map(|s| s.parse().map_err(|_| format!("--sizes: not a number: {s}")))
+                    .collect::<Result<_, _>>()?
+            }
+            "--tiled" => {
+                a.tiled = value()?
+                    .split([',', ' '])
+                    .filter(|s| !s.is_empty())
+                    .map(|s| s.parse().map_err(|_| format!("--tiled: not a number: {s}")))
                     .collect::<Result<_, _>>()?
             }
             "--runs" => a.runs = value()?.parse().map_err(|_| "--runs: not a number")?,
@@ -109,11 +119,12 @@ fn main() {
         eprintln!("error: no mocap folder (../shared/mocap beside the repository, or MPS_MOCAP_DIR)");
         std::process::exit(2)
     };
-    let libraries: Vec<(u64, PathBuf)> =
-        args.sizes.iter().map(|&n| (n, args.data.join(format!("synthetic-{n}")))).collect();
-    for (n, dir) in &libraries {
+    let mut libraries: Vec<(String, PathBuf)> =
+        args.sizes.iter().map(|&n| (format!("synthetic-{n}"), args.data.join(format!("synthetic-{n}")))).collect();
+    libraries.extend(args.tiled.iter().map(|&c| (format!("tiled-{c}"), args.data.join(format!("tiled-{c}")))));
+    for (case, dir) in &libraries {
         if !dir.join("clips").is_dir() {
-            eprintln!("error: {}: no synthetic library of {n} primitives (make bench-data)", dir.display());
+            eprintln!("error: {}: no library {case} (make bench-data, make bench-tiled)", dir.display());
             std::process::exit(2);
         }
     }
@@ -136,7 +147,7 @@ fn say(what: &str) {
     eprintln!("mps-bench: {what}");
 }
 
-fn measure(s: &Setup, args: &Args, libraries: &[(u64, PathBuf)]) -> Report {
+fn measure(s: &Setup, args: &Args, libraries: &[(String, PathBuf)]) -> Report {
     let machine = Machine::this();
     let commit = commit();
     let date_utc = report::command_line("date", &["-u", "+%Y-%m-%d %H:%M UTC"]);
@@ -154,16 +165,20 @@ fn measure(s: &Setup, args: &Args, libraries: &[(u64, PathBuf)]) -> Report {
     let mut graph = Vec::new();
     say("graph paper");
     graph.push(stages::graph(s, "paper", &paper_lib, &s.scratch("paper.mpsgraph")));
-    for (n, dir) in libraries {
-        let case = format!("synthetic-{n}");
+    for (case, dir) in libraries {
         let lib = s.scratch(&format!("{case}.mpslib"));
         say(&format!("extract {case}"));
-        extract.push(stages::extract(s, &case, &[dir.join("clips").display().to_string()], &lib));
+        extract.push(stages::extract(s, case, &[dir.join("clips").display().to_string()], &lib));
         say(&format!("graph {case}"));
-        graph.push(stages::graph(s, &case, &lib, &s.scratch(&format!("{case}.mpsgraph"))));
+        graph.push(stages::graph(s, case, &lib, &s.scratch(&format!("{case}.mpsgraph"))));
     }
-    let synthetic: Vec<&Graph> = graph.iter().filter(|g| g.case.starts_with("synthetic")).collect();
-    let growth = report::growth(&synthetic);
+    let growth: Vec<(String, report::Growth)> = [("synthetic", "walkgen's synthetic"), ("tiled", "tiled real-clip")]
+        .iter()
+        .filter_map(|(prefix, label)| {
+            let builds: Vec<&Graph> = graph.iter().filter(|g| g.case.starts_with(prefix)).collect();
+            report::growth(&builds).map(|g| (label.to_string(), g))
+        })
+        .collect();
     let (mut plan, mut assemble) = (Vec::new(), Vec::new());
     for g in &graph {
         for route in ROUTES {

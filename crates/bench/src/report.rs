@@ -110,7 +110,8 @@ pub struct Report {
     pub parse: Parse,
     pub extract: Vec<Extract>,
     pub graph: Vec<Graph>,
-    pub growth: Option<Growth>,
+    /// Per family of libraries (its label), the growth exponents.
+    pub growth: Vec<(String, Growth)>,
     pub plan: Vec<Plan>,
     pub assemble: Vec<Assemble>,
     pub synthesis: Vec<Synthesis>,
@@ -233,10 +234,10 @@ impl Report {
                 secs(g.cpu_s)
             );
         }
-        if let Some(gr) = &self.growth {
+        for (label, gr) in &self.growth {
             let _ = writeln!(
                 md,
-                "| graph-build growth | {} → {} primitives ({} sizes), log-log slope | **time ∝ N^{:.2}, peak memory ∝ N^{:.2}** |",
+                "| graph-build growth | {label} libraries, {} → {} primitives ({} sizes), log-log slope | **time ∝ N^{:.2}, peak memory ∝ N^{:.2}** |",
                 thousands(gr.from_primitives),
                 thousands(gr.to_primitives),
                 gr.points,

@@ -246,10 +246,11 @@ pub fn build(
         min_loop_frames: cfg.min_loop_frames(library.fps),
     };
     let natural = rows.natural();
-    let mut scored = rows.all(cfg.search, progress)?;
+    let (mut scored, describer) = rows.all_and_describer(cfg.search, progress)?;
     if cfg.prune == Prune::Connect {
-        rows.connect(&mut scored, progress)?;
+        rows.connect(&mut scored, describer.as_ref(), progress)?;
     }
+    drop(describer);
     let pruned = prune::prune(&scored, cfg.prune)?;
     let costs = edge_costs(&rows, &pruned, &natural, cfg);
     drop(motion);

@@ -82,6 +82,16 @@ impl<'a> Rows<'a> {
 
     /// Every vertex's kept successors (unnormalised, sorted by similarity).
     pub fn all(&self, search: Search, progress: &dyn Progress) -> Result<Vec<Vec<Scored>>, GraphError> {
+        Ok(self.all_and_describer(search, progress)?.0)
+    }
+
+    /// [`Rows::all`], and the window describer the nearest-neighbour search fitted (for
+    /// [`Rows::connect`] to reuse; `None` with [`Search::Exact`]).
+    pub fn all_and_describer(
+        &self,
+        search: Search,
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Vec<Scored>>, Option<Describer<'a>>), GraphError> {
         let natural = self.natural();
         let starts: Vec<u32> = (0..self.primitives.len() as u32)
             .filter(|&j| self.primitives[j as usize].start == 0)
@@ -111,7 +121,7 @@ impl<'a> Rows<'a> {
             progress.advance((end - block) as u64);
         }
         progress.finish();
-        Ok(rows)
+        Ok((rows, index.map(|(ix, _)| ix.describer)))
     }
 
     /// Descriptors of every in-window, in a kd-tree.
@@ -190,7 +200,12 @@ impl<'a> Rows<'a> {
     /// into one component per family of takes and the largest component alone keeps a
     /// fraction of it; one edge out and one edge in per vertex puts every family back on
     /// a cycle with the rest, and the planner prices those edges like any other.
-    pub fn connect(&self, rows: &mut [Vec<Scored>], progress: &dyn Progress) -> Result<usize, GraphError> {
+    pub fn connect(
+        &self,
+        rows: &mut [Vec<Scored>],
+        fitted: Option<&Describer<'a>>,
+        progress: &dyn Progress,
+    ) -> Result<usize, GraphError> {
         let Some(largest) = crate::prune::largest_component(rows) else { return Ok(0) };
         let mut inside = vec![false; rows.len()];
         for &v in &largest {
@@ -202,11 +217,18 @@ impl<'a> Rows<'a> {
         }
         let l = self.window;
         let natural = self.natural();
-        let windows: Vec<Window> = (0..self.primitives.len())
-            .filter_map(|j| Window::in_of(&self.primitives[j], l))
-            .chain(self.primitives.iter().map(|p| Window::out_of(p, l)))
-            .collect();
-        let describer = Describer::fit(self.motion, &windows, l, self.params);
+        let owned;
+        let describer = match fitted {
+            Some(d) => d,
+            None => {
+                let windows: Vec<Window> = (0..self.primitives.len())
+                    .filter_map(|j| Window::in_of(&self.primitives[j], l))
+                    .chain(self.primitives.iter().map(|p| Window::out_of(p, l)))
+                    .collect();
+                owned = Describer::fit(self.motion, &windows, l, self.params);
+                &owned
+            }
+        };
         let tree = |items: &[(u32, Window)]| -> Result<Option<ImmutableKdTree<f32, DIMS>>, GraphError> {
             if items.is_empty() {
                 return Ok(None);
