@@ -255,13 +255,39 @@ impl<'a> Rows<'a> {
                 .map(|r| items[r.item as usize].0)
                 .collect()
         };
+        // The best pair by exact similarity, most promising bound first, each later pair
+        // cut short once it cannot beat the best so far (as in `best`).
+        let pose_max = 1.0 - self.params.beta;
         let best = |pairs: Vec<(u32, u32)>| -> Option<(u32, u32, f64)> {
-            pairs
+            let mut parts: Vec<(f64, u32, u32, Part)> = pairs
                 .into_iter()
                 .filter(|&(i, j)| !self.short_loop(i as usize, j, natural[i as usize]))
-                .map(|(i, j)| (i, j, self.similarity(i as usize, j as usize)))
-                .filter(|e| e.2 >= MIN_SIMILARITY)
-                .max_by(|a, b| a.2.total_cmp(&b.2).then(b.0.cmp(&a.0)).then(b.1.cmp(&a.1)))
+                .map(|(i, j)| {
+                    let part = self.first_part(Window::out_of(&self.primitives[i as usize], l), j as usize);
+                    let bound = match part {
+                        Part::Exact(s) => s,
+                        Part::Trajectory(_, st) => st + pose_max,
+                    };
+                    (bound, i, j, part)
+                })
+                .collect();
+            parts.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+            let mut found: Option<(u32, u32, f64)> = None;
+            for (bound, i, j, part) in parts {
+                let floor = found.map_or(MIN_SIMILARITY, |f| f.2);
+                if bound < floor {
+                    break;
+                }
+                let a = Window::out_of(&self.primitives[i as usize], l);
+                let sim = match part {
+                    Part::Exact(s) => Some(s),
+                    Part::Trajectory(b, st) => bounded_similarity(self.motion, a, b, &self.params, st, floor),
+                };
+                if let Some(s) = sim.filter(|s| *s >= floor && found.is_none_or(|f| *s > f.2)) {
+                    found = Some((i, j, s));
+                }
+            }
+            found
         };
         progress.start("connecting", outside.len() as u64);
         let added: Vec<[Option<(u32, u32, f64)>; 2]> = outside
