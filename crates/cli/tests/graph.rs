@@ -181,12 +181,38 @@ fn bandai_walks_link_across_clips() {
     }
 }
 
+/// On the paper-analogue clips the junction costs walk the circle and the sine in long
+/// natural runs of one clip, where the paper's −lg P costs patch the two clips together.
+#[test]
+fn junction_costs_play_clips_on_and_paper_costs_patch_them() {
+    let Some(mocap) = mps_io::mocap_dir() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let b = mocap.join("bandai_namco_1");
+    library(d, &[b.join("dataset-1_walk_normal_001.bvh"), b.join("dataset-1_walk_feminine_001.bvh")]);
+    json_of(&mps(d, &["graph", "lib.mpslib", "-o", "junction.mpsgraph", "--json"]));
+    json_of(&mps(d, &["graph", "lib.mpslib", "-o", "paper.mpsgraph", "--costs", "paper", "--json"]));
+    for route in ["circle:radius=3", "sine:amplitude=1,wavelength=8,length=40"] {
+        let shape = |graph: &str| {
+            json_of(&mps(d, &["plan", graph, "--route", route, "-o", "p.mpsplan", "--json"]));
+            let p = json_of(&mps(d, &["inspect", "p.mpsplan", "--json"]));
+            (p["natural_share"].as_f64().unwrap(), p["clip_switches"].as_u64().unwrap())
+        };
+        let (junction, paper) = (shape("junction.mpsgraph"), shape("paper.mpsgraph"));
+        eprintln!("{route}: natural share and clip switches, junction {junction:?}, paper {paper:?}");
+        assert!(junction.0 >= 0.8 && junction.1 <= 2, "{route}: {junction:?}");
+        assert!(paper.0 < junction.0 - 0.3 && paper.1 > junction.1, "{route}: {paper:?} vs {junction:?}");
+    }
+}
+
 #[test]
 fn bad_flags_exit_2_and_write_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     library(d, &[repo().join("fixtures/walks/walk_normal.bvh")]);
-    let cases: [(&[&str], &str); 10] = [
+    let cases: [(&[&str], &str); 12] = [
+        (&["--jump-cost", "-1"], "--jump-cost must be a non-negative number, got -1"),
+        (&["--style-cost", "nan"], "--style-cost must be a non-negative number, got NaN"),
         (&["--window", "0"], "--window must be between 1"),
         (&["--alpha", "1.5"], "--alpha must be in [0, 1], got 1.5"),
         (&["--beta", "-0.1"], "--beta must be in [0, 1], got -0.1"),
