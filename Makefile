@@ -38,6 +38,15 @@ test-lapack:
 	$(CARGO) clippy -p mps-extract --features lapack --all-targets -- -D warnings
 	OPENBLAS_NUM_THREADS=1 $(CARGO) test -p mps-extract --features lapack
 
+# A real single-node Slurm cluster (munged, slurmctld, slurmd in a temporary folder; Debian's
+# slurm-wlm and munge installed when missing) runs a routes file as a 4-task array job, one
+# `--shard` a task, and checks every plan against the one-process batch (docs/CLUSTER.md).
+# It uses the dev-profile mps that `make check` has already built (about 20 s in all).
+.PHONY: test-slurm
+test-slurm:
+	$(CARGO) build -p mps-cli
+	MPS=$(CURDIR)/$(or $(CARGO_TARGET_DIR),target)/debug/mps scripts/test-slurm.sh
+
 $(MPS) $(WALKGEN): build
 
 # The embedded default library: procedural walks made by walkgen (committed under

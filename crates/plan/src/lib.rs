@@ -17,6 +17,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod batch;
 pub mod fitness;
 pub mod heuristic;
 pub mod motion;

@@ -12,14 +12,21 @@ use std::path::{Path, PathBuf};
 /// `mps assemble`.
 #[derive(Args, Debug)]
 pub struct AssembleArgs {
-    /// The plan (.mpsplan).
-    pub plan: PathBuf,
+    /// The plan (.mpsplan); several plans need --out-dir and --format.
+    #[arg(required = true, value_name = "PLAN")]
+    pub plan: Vec<PathBuf>,
     /// The motion graph the plan was made on (.mpsgraph).
     #[arg(long)]
     pub graph: PathBuf,
     /// Outputs: .bvh, .glb or .svg, by extension; may repeat.
-    #[arg(short, long, required = true)]
+    #[arg(short, long, required_unless_present = "out_dir", conflicts_with = "out_dir")]
     pub output: Vec<PathBuf>,
+    /// Many plans: write OUT_DIR/STEM.EXT for every plan and every --format.
+    #[arg(long, requires = "format")]
+    pub out_dir: Option<PathBuf>,
+    /// With --out-dir: the output kinds, by extension, comma-separated (bvh,glb,svg).
+    #[arg(long, value_delimiter = ',', requires = "out_dir")]
+    pub format: Vec<String>,
     #[command(flatten)]
     pub knobs: AssembleKnobs,
     #[command(flatten)]
@@ -157,9 +164,15 @@ pub fn assemble_files(plan_path: &Path, graph_path: &Path, cfg: &Config) -> Resu
 
 /// Runs `mps assemble`.
 pub fn run(a: &AssembleArgs, out: &Output) -> Result<()> {
+    if let Some(dir) = &a.out_dir {
+        return super::assemble_batch::run(a, dir, out);
+    }
+    let [plan] = a.plan.as_slice() else {
+        return Err(bad("several plans: give --out-dir DIR and --format bvh[,glb,svg] instead of -o"));
+    };
     let kinds = output_kinds(&a.output)?;
-    let (assembled, graph) = assemble_files(&a.plan, &a.graph, &a.preset.assemble(a.knobs.config()))?;
-    let title = a.plan.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let (assembled, graph) = assemble_files(plan, &a.graph, &a.preset.assemble(a.knobs.config()))?;
+    let title = plan.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let bytes = render(&assembled, &graph, &kinds, &title);
     write_all(&a.output, &bytes)?;
     let clip = &assembled.clip;

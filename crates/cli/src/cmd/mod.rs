@@ -1,12 +1,14 @@
 //! One module per subcommand; [`run`] dispatches.
 
 pub mod assemble;
+mod assemble_batch;
 mod convert;
 mod eval;
 pub mod extract;
 pub mod graph;
 mod inspect;
 pub mod plan;
+mod plan_batch;
 pub mod run;
 
 use crate::args::{Cli, Command};

@@ -2,10 +2,11 @@
 
 use crate::cmd::Output;
 use crate::failure::{bad, Failure, Result};
-use clap::Args;
+use clap::{ArgGroup, Args};
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::plan::PlanFile;
 use mps_model::route::Route;
+use mps_plan::batch::Shard;
 use mps_plan::{Config, PlanError, Search, Start};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -13,15 +14,25 @@ use std::time::Instant;
 
 /// `mps plan`.
 #[derive(Args, Debug)]
+#[command(group(ArgGroup::new("routes_input").required(true).args(["route", "routes"])))]
 pub struct PlanArgs {
     /// The motion graph (.mpsgraph).
     pub graph: PathBuf,
     /// The route: line:…, circle:…, sine:…, polyline:… or a JSON file.
     #[arg(long)]
-    pub route: String,
-    /// The plan to write (.mpsplan).
+    pub route: Option<String>,
+    /// Many routes: a file of lines `NAME ROUTE` (`#` comments); writes OUTPUT/NAME.mpsplan.
+    #[arg(long)]
+    pub routes: Option<PathBuf>,
+    /// The plan to write (.mpsplan); with --routes, the folder for the plans.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// With --routes: only the route lines whose index (0-based) is K modulo N.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
+    /// With --routes: plan this many routes at once (default: one per core).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
     #[command(flatten)]
     pub knobs: PlanKnobs,
     #[command(flatten)]
@@ -72,7 +83,14 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
 /// Runs `mps plan`.
 pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
     let cfg = a.preset.plan(config(&a.knobs)?);
-    let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
+    if let Some(file) = &a.routes {
+        return super::plan_batch::run(a, file, cfg, out);
+    }
+    if a.shard.is_some() || a.jobs.is_some() {
+        return Err(bad("--shard and --jobs go with --routes FILE (many routes), not --route"));
+    }
+    let spec = a.route.as_deref().ok_or_else(|| bad("give --route ROUTE or --routes FILE"))?;
+    let route = Route::parse(spec).map_err(|e| bad(format!("--route: {e}")))?;
     let (header, graph) = GraphFile::load(&a.graph).map_err(bad)?;
     let t0 = Instant::now();
     let planned = mps_plan::plan(&graph, &header.fingerprint, &route, &cfg).map_err(|e| match e {
@@ -106,7 +124,7 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
     out.emit(&summary, &human)
 }
 
-fn plan_json(p: &PlanFile) -> Value {
+pub(crate) fn plan_json(p: &PlanFile) -> Value {
     json!({
         "primitives": p.steps.len(),
         "frames": p.frames,
