@@ -71,11 +71,11 @@ $(OUT)/demo-%.mpsplan: $(OUT)/demo.mpsgraph
 	$(MPS) plan $< --route $(ROUTE_$*) -o $@
 
 $(OUT)/demo-%.bvh: $(OUT)/demo-%.mpsplan $(OUT)/demo.mpsgraph
-	$(MPS) assemble $< --graph $(OUT)/demo.mpsgraph -o $@ -o $(OUT)/demo-$*.glb -o $(OUT)/demo-$*.svg
+	$(MPS) assemble $< --graph $(OUT)/demo.mpsgraph -o $@ -o $(OUT)/demo-$*.glb -o $(OUT)/demo-$*.svg -o $(OUT)/demo-$*.html
 	$(MPS) eval $@ --route $(ROUTE_$*)
 
 demo: build $(foreach r,$(ROUTES),$(OUT)/demo-$(r).bvh)
-	@echo "demo outputs in $(OUT)/: $(foreach r,$(ROUTES),demo-$(r).bvh demo-$(r).glb demo-$(r).svg)"
+	@echo "demo outputs in $(OUT)/: $(foreach r,$(ROUTES),demo-$(r).bvh demo-$(r).glb demo-$(r).svg demo-$(r).html)"
 
 # The same on the paper-analogue clips (Bandai Namco "walk normal" and "walk feminine").
 MOCAP ?= ../shared/mocap
@@ -92,11 +92,11 @@ $(OUT)/paper-%.mpsplan: $(OUT)/paper.mpsgraph
 	$(MPS) plan $< --route $(ROUTE_$*) -o $@
 
 $(OUT)/paper-%.bvh: $(OUT)/paper-%.mpsplan $(OUT)/paper.mpsgraph
-	$(MPS) assemble $< --graph $(OUT)/paper.mpsgraph -o $@ -o $(OUT)/paper-$*.glb -o $(OUT)/paper-$*.svg
+	$(MPS) assemble $< --graph $(OUT)/paper.mpsgraph -o $@ -o $(OUT)/paper-$*.glb -o $(OUT)/paper-$*.svg -o $(OUT)/paper-$*.html
 	$(MPS) eval $@ --route $(ROUTE_$*)
 
 demo-real: build $(foreach r,$(ROUTES),$(OUT)/paper-$(r).bvh)
-	@echo "outputs in $(OUT)/: $(foreach r,$(ROUTES),paper-$(r).bvh paper-$(r).glb paper-$(r).svg)"
+	@echo "outputs in $(OUT)/: $(foreach r,$(ROUTES),paper-$(r).bvh paper-$(r).glb paper-$(r).svg paper-$(r).html)"
 
 # docs/RESULTS.md and its pictures (docs/results/) regenerated from scratch by
 # scripts/results.py (python3 standard library; rsvg-convert for the PNGs, skipped without

@@ -7,7 +7,8 @@
 //! each switchable off to reproduce the paper exactly: `sway` keeps the pelvis' natural
 //! side-to-side motion about the route, and `foot_lock` holds planted feet still with
 //! two-bone leg IK ([`footlock`]). The result is a [`Clip`] on the graph's reference
-//! skeleton, in metres, which the caller writes as BVH, GLB or an SVG preview ([`svg`]).
+//! skeleton, in metres, which the caller writes as BVH, GLB, an SVG preview ([`svg`]) or
+//! an animated viewer page ([`html`]).
 //!
 //! ```no_run
 //! use mps_model::formats::{graph::GraphFile, plan::PlanFile};
@@ -19,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod footlock;
+pub mod html;
 pub mod place;
 pub mod smooth;
 /// The SVG preview: a top view of route, path and footprints, and a strip of stick figures.

@@ -259,6 +259,18 @@ fn footprints(track: &Track, contacts: &[u8]) -> Vec<Footprint> {
     out
 }
 
+/// The hips' ground path and the footprints (ground position, heading from +z towards +x,
+/// left foot?) as this preview places them, for the other views of a motion (the HTML page).
+pub(crate) fn ground_marks(
+    motion: &Clip,
+    feet: Option<[usize; 2]>,
+    contacts: &[u8],
+) -> (Vec<DVec2>, Vec<(DVec2, f64, bool)>) {
+    let track = Track::new(motion, feet);
+    let prints = footprints(&track, contacts).into_iter().map(|p| (p.at, p.heading_rad, p.left)).collect();
+    (track.hips, prints)
+}
+
 /// SPEC §5's contact rule per foot ([`mps_model::contact::planted`]) as contact bits.
 fn derive_contacts(feet: &[[DVec3; 2]]) -> Vec<u8> {
     let mut out = vec![0u8; feet.len()];

@@ -1,4 +1,4 @@
-//! `mps assemble`: plan + graph → motion (BVH, GLB) and preview (SVG).
+//! `mps assemble`: plan + graph → motion (BVH, GLB), preview (SVG) and viewer page (HTML).
 
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
@@ -18,7 +18,7 @@ pub struct AssembleArgs {
     /// The motion graph the plan was made on (.mpsgraph).
     #[arg(long)]
     pub graph: PathBuf,
-    /// Outputs: .bvh, .glb or .svg, by extension; may repeat.
+    /// Outputs: .bvh, .glb, .svg or .html (an animated viewer page), by extension; may repeat.
     #[arg(short, long, required_unless_present = "out_dir", conflicts_with = "out_dir")]
     pub output: Vec<PathBuf>,
     /// Many plans: write OUT_DIR/STEM.EXT for every plan and every --format.
@@ -75,6 +75,8 @@ pub enum OutKind {
     Glb,
     /// SVG preview.
     Svg,
+    /// The animated viewer page (HTML, self-contained).
+    Html,
 }
 
 /// The kind of each output path, or a bad-input failure naming the first unknown one.
@@ -85,7 +87,8 @@ pub fn output_kinds(outputs: &[PathBuf]) -> Result<Vec<OutKind>> {
             Some("bvh") => Ok(OutKind::Bvh),
             Some("glb") => Ok(OutKind::Glb),
             Some("svg") => Ok(OutKind::Svg),
-            _ => Err(bad(format!("{}: unknown output format: expected .bvh, .glb or .svg", p.display()))),
+            Some("html") => Ok(OutKind::Html),
+            _ => Err(bad(format!("{}: unknown output format: expected .bvh, .glb, .svg or .html", p.display()))),
         })
         .collect()
 }
@@ -107,8 +110,22 @@ pub fn render<'a>(out: &'a Assembled, graph: &GraphFile, kinds: &[OutKind], titl
             OutKind::Bvh => Rendered::Bvh(&out.clip),
             OutKind::Glb => Rendered::Bytes(mps_io::gltf::write_glb(&out.clip, 1.0)),
             OutKind::Svg => Rendered::Bytes(svg_preview(out, graph, title).into_bytes()),
+            OutKind::Html => Rendered::Bytes(html_page(out, graph, title).into_bytes()),
         })
         .collect()
+}
+
+/// The viewer page around the GLB of the motion (the same bytes a `.glb` output gets).
+fn html_page(out: &Assembled, graph: &GraphFile, title: &str) -> String {
+    let glb = mps_io::gltf::write_glb(&out.clip, 1.0);
+    mps_assemble::html::render_html(&mps_assemble::html::HtmlInput {
+        glb: &glb,
+        motion: &out.clip,
+        route: Some(&out.route),
+        feet: graph.feet.map(|f| [f[0] as usize, f[1] as usize]),
+        contacts: &out.contacts,
+        title,
+    })
 }
 
 fn svg_preview(out: &Assembled, graph: &GraphFile, title: &str) -> String {

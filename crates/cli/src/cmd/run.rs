@@ -33,7 +33,7 @@ pub struct RunArgs {
     /// The route: line:…, circle:…, sine:…, polyline:… or a JSON file.
     #[arg(long)]
     pub route: String,
-    /// Outputs: .bvh, .glb or .svg, by extension; may repeat.
+    /// Outputs: .bvh, .glb, .svg or .html (an animated viewer page), by extension; may repeat.
     #[arg(short, long, required = true)]
     pub output: Vec<PathBuf>,
     /// Cache folder for the library, graph and plan, keyed by content fingerprints.
