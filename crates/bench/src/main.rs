@@ -48,6 +48,14 @@ struct Args {
     work: PathBuf,
 }
 
+/// A list of numbers separated by commas or spaces.
+fn numbers(flag: &str, list: &str) -> Result<Vec<u64>, String> {
+    list.split([',', ' '])
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse().map_err(|_| format!("{flag}: not a number: {s}")))
+        .collect()
+}
+
 fn parse_args() -> Result<Args, String> {
     let target = PathBuf::from(std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into()));
     let mut a = Args {
@@ -68,20 +76,8 @@ fn parse_args() -> Result<Args, String> {
         match flag.as_str() {
             "--mps" => a.mps = value()?.into(),
             "--data" => a.data = value()?.into(),
-            "--sizes" => {
-                a.sizes = value()?
-                    .split([',', ' '])
-                    .filter(|s| !s.is_empty())
-                    .map(|s| s.parse().map_err(|_| format!("--sizes: not a number: {s}")))
-                    .collect::<Result<_, _>>()?
-            }
-            "--tiled" => {
-                a.tiled = value()?
-                    .split([',', ' '])
-                    .filter(|s| !s.is_empty())
-                    .map(|s| s.parse().map_err(|_| format!("--tiled: not a number: {s}")))
-                    .collect::<Result<_, _>>()?
-            }
+            "--sizes" => a.sizes = numbers(&flag, &value()?)?,
+            "--tiled" => a.tiled = numbers(&flag, &value()?)?,
             "--runs" => a.runs = value()?.parse().map_err(|_| "--runs: not a number")?,
             "--plan-timeout" => a.plan_timeout_s = value()?.parse().map_err(|_| "--plan-timeout: not a number")?,
             "--record" => a.record = value()?.into(),

@@ -119,36 +119,27 @@ pub struct Preset {
     pub paper: bool,
 }
 
+/// A stage configuration that has the paper preset (each stage crate's `paper_preset`).
+pub trait PaperPreset: Sized {
+    /// The configuration with the paper's items set.
+    fn paper_preset(self) -> Self;
+}
+
+macro_rules! paper_preset {
+    ($($config:ty),*) => {$(
+        impl PaperPreset for $config {
+            fn paper_preset(self) -> Self {
+                <$config>::paper_preset(self)
+            }
+        }
+    )*};
+}
+paper_preset!(mps_extract::Config, mps_graph_build::Config, mps_plan::Config, mps_assemble::Config);
+
 impl Preset {
-    /// The extract configuration under the preset.
-    pub fn extract(self, c: mps_extract::Config) -> mps_extract::Config {
-        if self.paper {
-            c.paper_preset()
-        } else {
-            c
-        }
-    }
-
-    /// The graph configuration under the preset.
-    pub fn graph(self, c: mps_graph_build::Config) -> mps_graph_build::Config {
-        if self.paper {
-            c.paper_preset()
-        } else {
-            c
-        }
-    }
-
-    /// The planner configuration under the preset.
-    pub fn plan(self, c: mps_plan::Config) -> mps_plan::Config {
-        if self.paper {
-            c.paper_preset()
-        } else {
-            c
-        }
-    }
-
-    /// The assembly configuration under the preset.
-    pub fn assemble(self, c: mps_assemble::Config) -> mps_assemble::Config {
+    /// A stage configuration under the preset: the paper's items set with `--paper`,
+    /// unchanged without.
+    pub fn apply<C: PaperPreset>(self, c: C) -> C {
         if self.paper {
             c.paper_preset()
         } else {
@@ -221,10 +212,10 @@ mod tests {
     #[test]
     fn the_paper_preset_sets_every_item() {
         let a = run_args(&["--paper", "--top-k", "5", "--prune", "scc", "--search", "astar", "--tmin", "7"]);
-        let extract = a.preset.extract(crate::cmd::extract::config(&a.extract).unwrap());
-        let graph = a.preset.graph(crate::cmd::graph::config(&a.graph).unwrap());
-        let plan = a.preset.plan(crate::cmd::plan::config(&a.plan).unwrap());
-        let assemble = a.preset.assemble(a.assemble.config());
+        let extract = a.preset.apply(crate::cmd::extract::config(&a.extract).unwrap());
+        let graph = a.preset.apply(crate::cmd::graph::config(&a.graph).unwrap());
+        let plan = a.preset.apply(crate::cmd::plan::config(&a.plan).unwrap());
+        let assemble = a.preset.apply(a.assemble.config());
         assert_eq!(extract.threshold, mps_extract::PAPER_THRESHOLD);
         assert_eq!(extract.t_min, 7, "T_min is left open by the paper: the flag stays");
         assert_eq!(graph.search, Search::Exact);
@@ -241,10 +232,10 @@ mod tests {
 
         let plain = run_args(&[]);
         assert_eq!(
-            plain.preset.graph(crate::cmd::graph::config(&plain.graph).unwrap()),
+            plain.preset.apply(crate::cmd::graph::config(&plain.graph).unwrap()),
             mps_graph_build::Config::default()
         );
-        assert_eq!(plain.preset.plan(crate::cmd::plan::config(&plain.plan).unwrap()), mps_plan::Config::default());
+        assert_eq!(plain.preset.apply(crate::cmd::plan::config(&plain.plan).unwrap()), mps_plan::Config::default());
     }
 
     #[test]

@@ -188,7 +188,7 @@ pub fn run(a: &AssembleArgs, out: &Output) -> Result<()> {
         return Err(bad("several plans: give --out-dir DIR and --format bvh[,glb,svg] instead of -o"));
     };
     let kinds = output_kinds(&a.output)?;
-    let (assembled, graph) = assemble_files(plan, &a.graph, &a.preset.assemble(a.knobs.config()))?;
+    let (assembled, graph) = assemble_files(plan, &a.graph, &a.preset.apply(a.knobs.config()))?;
     let title = plan.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let bytes = render(&assembled, &graph, &kinds, &title);
     write_all(&a.output, &bytes)?;

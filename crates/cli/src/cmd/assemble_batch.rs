@@ -37,7 +37,7 @@ pub fn run(a: &AssembleArgs, dir: &Path, out: &Output) -> Result<()> {
         plans.push(PlanFile::load(p).map_err(bad)?.1);
     }
     let (gh, graph) = GraphFile::load(&a.graph).map_err(bad)?;
-    let cfg = a.preset.assemble(a.knobs.config());
+    let cfg = a.preset.apply(a.knobs.config());
     // The wrong graph is refused before any output, with assemble's own words.
     if let Some((path, plan)) = a.plan.iter().zip(&plans).find(|(_, p)| p.graph_fingerprint != gh.fingerprint.0) {
         let e = mps_assemble::assemble(&graph, &gh.fingerprint, plan, &cfg)

@@ -89,7 +89,7 @@ pub fn config(a: &ExtractKnobs) -> Result<Config> {
 
 /// Runs `mps extract`.
 pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
-    let cfg = a.preset.extract(config(&a.knobs)?);
+    let cfg = a.preset.apply(config(&a.knobs)?);
     let files = expand_inputs(&a.inputs)?;
     let bar = Bar::new(out.quiet || out.json);
     let (lib, fp) = mps_extract::extract(&files, &cfg, &bar).map_err(bad)?;

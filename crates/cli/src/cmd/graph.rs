@@ -110,7 +110,7 @@ pub fn config(a: &GraphKnobs) -> Result<Config> {
 /// Runs `mps graph`.
 pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
     let started = Instant::now();
-    let cfg = a.preset.graph(config(&a.knobs)?);
+    let cfg = a.preset.apply(config(&a.knobs)?);
     cfg.validate().map_err(bad)?;
     let (header, library) = LibraryFile::load(&a.library).map_err(bad)?;
     let bar = Bar::new(out.quiet || out.json);

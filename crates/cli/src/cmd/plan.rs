@@ -82,7 +82,7 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
 
 /// Runs `mps plan`.
 pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
-    let cfg = a.preset.plan(config(&a.knobs)?);
+    let cfg = a.preset.apply(config(&a.knobs)?);
     if let Some(file) = &a.routes {
         return super::plan_batch::run(a, file, cfg, out);
     }

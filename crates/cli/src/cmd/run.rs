@@ -102,11 +102,11 @@ fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> 
 pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let kinds = output_kinds(&a.output)?;
     let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
-    let extract_cfg = a.preset.extract(crate::cmd::extract::config(&a.extract)?);
-    let graph_cfg = a.preset.graph(crate::cmd::graph::config(&a.graph)?);
+    let extract_cfg = a.preset.apply(crate::cmd::extract::config(&a.extract)?);
+    let graph_cfg = a.preset.apply(crate::cmd::graph::config(&a.graph)?);
     graph_cfg.validate().map_err(bad)?;
-    let plan_cfg = a.preset.plan(crate::cmd::plan::config(&a.plan)?);
-    let assemble_cfg = a.preset.assemble(a.assemble.config());
+    let plan_cfg = a.preset.apply(crate::cmd::plan::config(&a.plan)?);
+    let assemble_cfg = a.preset.apply(a.assemble.config());
     let cache = a.cache.as_deref();
     let bar = Bar::new(out.quiet || out.json);
     let mut reused: Vec<&str> = Vec::new();
