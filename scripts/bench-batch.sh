@@ -36,6 +36,7 @@ n=$(grep -c . "$work/routes.txt")
 
 now() { date +%s.%N; }
 echo "graph: $graph; $n routes; $(nproc) cores; work in $work"
+echo "load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 t0=$(now)
 while read -r name route; do
@@ -50,6 +51,7 @@ for k in 0 1 2; do
 done
 for p in "${pids[@]}"; do wait "$p" || true; done
 t3=$(now)
+echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 same=0; differ=0
 while read -r name route; do
