@@ -62,9 +62,38 @@ pub struct Rows<'a> {
 /// A kd-tree over the in-window descriptors, with the vertex of each tree item.
 struct Index<'a> {
     describer: Describer<'a>,
-    /// `None` when no vertex has an in-window.
+    tree: Tree,
+}
+
+/// A kd-tree over window descriptors, with the vertex of each window.
+struct Tree {
+    /// `None` when there are no windows.
     tree: Option<ImmutableKdTree<f32, DIMS>>,
     vertex: Vec<u32>,
+}
+
+impl Tree {
+    /// The descriptors of `items` (vertex, window), in a kd-tree.
+    fn build(describer: &Describer, items: &[(u32, Window)]) -> Result<Tree, GraphError> {
+        let points: Vec<[f32; DIMS]> = items.par_iter().map(|(_, w)| describer.describe(*w)).collect();
+        let tree = match points.is_empty() {
+            true => None,
+            false => Some(
+                ImmutableKdTree::new_from_slice(&points)
+                    .map_err(|e| GraphError::Library(format!("cannot index the windows: {e}")))?,
+            ),
+        };
+        Ok(Tree { tree, vertex: items.iter().map(|(j, _)| *j).collect() })
+    }
+
+    /// The vertices of the `count` windows whose descriptors lie nearest to `w`'s.
+    fn nearest(&self, describer: &Describer, w: Window, count: usize) -> Vec<u32> {
+        let (Some(tree), Some(count)) = (&self.tree, NonZeroUsize::new(count.min(self.vertex.len()))) else {
+            return Vec::new();
+        };
+        let found = tree.query(&describer.describe(w)).nearest_n::<SquaredEuclidean<f32>>(count).execute();
+        found.into_iter().filter_map(|r| self.vertex.get(r.item as usize).copied()).collect()
+    }
 }
 
 impl<'a> Rows<'a> {
@@ -134,27 +163,15 @@ impl<'a> Rows<'a> {
         fit_on.extend(self.primitives.iter().map(|p| Window::out_of(p, l)));
         progress.start("descriptors", ins.len() as u64);
         let describer = Describer::fit(self.motion, &fit_on, l, self.params);
-        let points: Vec<[f32; DIMS]> = ins.par_iter().map(|(_, w)| describer.describe(*w)).collect();
+        let tree = Tree::build(&describer, &ins)?;
         progress.advance(ins.len() as u64);
         progress.finish();
-        let tree = match points.is_empty() {
-            true => None,
-            false => Some(
-                ImmutableKdTree::new_from_slice(&points)
-                    .map_err(|e| GraphError::Library(format!("cannot index the windows: {e}")))?,
-            ),
-        };
-        Ok(Index { describer, tree, vertex: ins.iter().map(|(j, _)| *j).collect() })
+        Ok(Index { describer, tree })
     }
 
     /// The `count` vertices whose in-windows look most like vertex i's out-window.
     fn nearest(&self, ix: &Index, i: usize, count: usize) -> Vec<u32> {
-        let (Some(tree), Some(count)) = (&ix.tree, NonZeroUsize::new(count.min(ix.vertex.len()))) else {
-            return Vec::new();
-        };
-        let q = ix.describer.describe(Window::out_of(&self.primitives[i], self.window));
-        let found = tree.query(&q).nearest_n::<SquaredEuclidean<f32>>(count).execute();
-        found.into_iter().filter_map(|r| ix.vertex.get(r.item as usize).copied()).collect()
+        ix.tree.nearest(&ix.describer, Window::out_of(&self.primitives[i], self.window), count)
     }
 
     /// The exact similarity P(MP_j | MP_i) before normalisation.
@@ -229,32 +246,11 @@ impl<'a> Rows<'a> {
                 &owned
             }
         };
-        let tree = |items: &[(u32, Window)]| -> Result<Option<ImmutableKdTree<f32, DIMS>>, GraphError> {
-            if items.is_empty() {
-                return Ok(None);
-            }
-            let points: Vec<[f32; DIMS]> = items.par_iter().map(|(_, w)| describer.describe(*w)).collect();
-            ImmutableKdTree::new_from_slice(&points)
-                .map(Some)
-                .map_err(|e| GraphError::Library(format!("cannot index the windows: {e}")))
-        };
         let ins: Vec<(u32, Window)> =
             largest.iter().filter_map(|&v| Window::in_of(&self.primitives[v as usize], l).map(|w| (v, w))).collect();
         let outs: Vec<(u32, Window)> =
             largest.iter().map(|&v| (v, Window::out_of(&self.primitives[v as usize], l))).collect();
-        let (in_tree, out_tree) = (tree(&ins)?, tree(&outs)?);
-        let nearest = |t: &Option<ImmutableKdTree<f32, DIMS>>, items: &[(u32, Window)], w: Window| -> Vec<u32> {
-            let (Some(t), Some(n)) = (t, NonZeroUsize::new(CONNECT_CANDIDATES.min(items.len()))) else {
-                return Vec::new();
-            };
-            let q = describer.describe(w);
-            t.query(&q)
-                .nearest_n::<SquaredEuclidean<f32>>(n)
-                .execute()
-                .into_iter()
-                .map(|r| items[r.item as usize].0)
-                .collect()
-        };
+        let (in_tree, out_tree) = (Tree::build(describer, &ins)?, Tree::build(describer, &outs)?);
         // The best pair by exact similarity, most promising bound first, each later pair
         // cut short once it cannot beat the best so far (as in `best`).
         let pose_max = 1.0 - self.params.beta;
@@ -294,9 +290,16 @@ impl<'a> Rows<'a> {
             .par_iter()
             .map(|&v| {
                 let p = &self.primitives[v as usize];
-                let out = best(nearest(&in_tree, &ins, Window::out_of(p, l)).into_iter().map(|t| (v, t)).collect());
-                let into = Window::in_of(p, l)
-                    .and_then(|w| best(nearest(&out_tree, &outs, w).into_iter().map(|s| (s, v)).collect()));
+                let out = best(
+                    in_tree
+                        .nearest(describer, Window::out_of(p, l), CONNECT_CANDIDATES)
+                        .into_iter()
+                        .map(|t| (v, t))
+                        .collect(),
+                );
+                let into = Window::in_of(p, l).and_then(|w| {
+                    best(out_tree.nearest(describer, w, CONNECT_CANDIDATES).into_iter().map(|s| (s, v)).collect())
+                });
                 [out, into]
             })
             .collect();
