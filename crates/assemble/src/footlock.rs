@@ -59,6 +59,13 @@ pub const DRAG_SPEED_LEGS_PER_S: f64 = 2.0;
 /// second at most (a release takes longer when the foot has further to go).
 pub const RELEASE_SPEED_LEGS_PER_S: f64 = 1.0;
 
+/// The shortest time a release takes, seconds, whatever `blend` asks: the foot leaves
+/// the ground as the knee flexes fastest (toe-off), and an offset faded out quicker than
+/// this adds its own turn to the knee's. Measured on all 31 Bandai walks, four routes: a
+/// 0.1 s release made the sine's largest knee step 1.11× the sources' largest, 0.2 s
+/// 1.05×, with foot skate unchanged (docs/DECISIONS.md, "Foot lock").
+pub const MIN_RELEASE_S: f64 = 0.2;
+
 /// The fraction of the leg's length at which IK starts to soften its reach.
 pub const SOFT_REACH_FROM: f64 = 0.95;
 
@@ -123,13 +130,13 @@ pub struct LockParams {
 
 impl LockParams {
     /// The defaults for a leg of `leg_m` at `fps`, with releases of at least `blend`
-    /// frames and feet no faster than `max_speed_m_per_s`.
+    /// frames (and at least [`MIN_RELEASE_S`]) and feet no faster than `max_speed_m_per_s`.
     pub fn for_leg(leg_m: f64, fps: f64, blend: usize, max_speed_m_per_s: f64) -> LockParams {
         LockParams {
             hold_m: HOLD_LEGS * leg_m,
             drag_m_per_frame: DRAG_SPEED_LEGS_PER_S * leg_m / fps,
             release_m_per_frame: RELEASE_SPEED_LEGS_PER_S * leg_m / fps,
-            min_release_frames: blend.max(1),
+            min_release_frames: blend.max((MIN_RELEASE_S * fps).ceil() as usize).max(1),
             max_step_m: max_speed_m_per_s / fps,
         }
     }

@@ -46,19 +46,24 @@ pub struct Config {
     pub smooth_sigma: f64,
     /// The fewest frames over which a released foot lock eases onto the source motion.
     pub lock_blend: usize,
+    /// End at the route's end: play the last primitive's clip on, or trim it, to the frame
+    /// nearest the end ([`place::finish_at_end`]; off: stop where the plan's last primitive
+    /// ends, anywhere within the end tolerance, as in the paper).
+    pub finish: bool,
 }
 
 impl Default for Config {
     fn default() -> Self {
-        Config { sway: true, foot_lock: true, smooth_frames: 3, smooth_sigma: 1.0, lock_blend: 3 }
+        Config { sway: true, foot_lock: true, smooth_frames: 3, smooth_sigma: 1.0, lock_blend: 3, finish: true }
     }
 }
 
 impl Config {
-    /// The paper preset (`--paper`): the pelvis pinned to the route and feet not locked,
-    /// as paper §4.2 joins frames; the smoothing window stays as given.
+    /// The paper preset (`--paper`): the pelvis pinned to the route, feet not locked and
+    /// the motion ending where the plan's last primitive ends, as paper §4.2 joins frames;
+    /// the smoothing window stays as given.
     pub fn paper_preset(self) -> Config {
-        Config { sway: false, foot_lock: false, ..self }
+        Config { sway: false, foot_lock: false, finish: false, ..self }
     }
 }
 
@@ -287,7 +292,10 @@ pub fn assemble(
     let sk = graph.skeleton.to_skeleton().map_err(|e| AssembleError::Invalid(e.to_string()))?;
     let nj = sk.len();
     let locos = place::clip_locomotion(graph);
-    let (sources, replaced) = place::frame_sources(plan, graph, &locos);
+    let (mut sources, mut replaced) = place::frame_sources(plan, graph, &locos);
+    if cfg.finish {
+        place::finish_at_end(&mut sources, &mut replaced, graph, &locos, route.length_m());
+    }
     let hips = graph.hips as usize;
     let on_hips_path: Vec<bool> = (0..nj).map(|j| sk.is_in_subtree(hips, j)).collect();
     let leg_scale = leg_scales(graph, &sk);

@@ -69,6 +69,41 @@ pub fn frame_sources(
     (out, replaced)
 }
 
+/// Ends the motion as near the route's end `end_m` as its last clip allows.
+///
+/// A plan ends anywhere within its end tolerance of the route's end, and the cheapest plan
+/// usually ends as early as the tolerance lets it, a step or so short. Here the last
+/// primitive's clip plays on, frame by frame, while that brings the route position closer
+/// to `end_m`; and frames of the last primitive that overshoot are dropped while the frame
+/// before is closer. Only the last primitive's own clip, in order: no new junction.
+pub fn finish_at_end(
+    out: &mut Vec<FrameSource>,
+    replaced: &mut Vec<Option<FrameSource>>,
+    graph: &GraphFile,
+    locos: &[Locomotion],
+    end_m: f64,
+) {
+    let Some(&last) = out.last() else { return };
+    let gap = |s: &FrameSource| (s.s_m - end_m).abs();
+    let frames = graph.clips[last.clip].frames as usize;
+    let mut cur = last;
+    while cur.frame + 1 < frames {
+        let next = FrameSource { frame: cur.frame + 1, s_m: cur.s_m + locos[cur.clip].forward_m[cur.frame + 1], ..cur };
+        if gap(&next) >= gap(&cur) {
+            break;
+        }
+        out.push(next);
+        replaced.push(None);
+        cur = next;
+    }
+    // Never drop the last primitive's first frame (its junction) or anything before it.
+    let first_of_last = out.iter().rposition(|s| s.step != last.step).map_or(0, |i| i + 1);
+    while out.len() > first_of_last + 1 && gap(&out[out.len() - 2]) < gap(&out[out.len() - 1]) {
+        out.pop();
+        replaced.pop();
+    }
+}
+
 /// The route point and heading at `s`, continued straight beyond the ends.
 pub fn route_pose(route: &Route, s_m: f64) -> (DVec2, f64) {
     let len = route.length_m();

@@ -51,6 +51,10 @@ pub struct AssembleKnobs {
     /// The fewest frames over which a released foot lock eases back onto the source motion.
     #[arg(long, default_value_t = Config::default().lock_blend)]
     pub lock_blend: usize,
+    /// Stop where the plan's last primitive ends (anywhere within the end tolerance), as the
+    /// paper does, instead of playing its clip on or trimming it to end at the route's end.
+    #[arg(long)]
+    pub no_finish: bool,
 }
 
 impl AssembleKnobs {
@@ -62,6 +66,7 @@ impl AssembleKnobs {
             smooth_frames: self.smooth_frames,
             smooth_sigma: self.smooth_sigma,
             lock_blend: self.lock_blend,
+            finish: !self.no_finish,
         }
     }
 }
