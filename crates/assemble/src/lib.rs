@@ -294,7 +294,7 @@ pub fn assemble(
     let locos = place::clip_locomotion(graph);
     let (mut sources, mut replaced) = place::frame_sources(plan, graph, &locos);
     if cfg.finish {
-        place::finish_at_end(&mut sources, &mut replaced, graph, &locos, route.length_m());
+        place::finish_at_end(&mut sources, &mut replaced, &locos, route.length_m());
     }
     let hips = graph.hips as usize;
     let on_hips_path: Vec<bool> = (0..nj).map(|j| sk.is_in_subtree(hips, j)).collect();

@@ -79,13 +79,12 @@ pub fn frame_sources(
 pub fn finish_at_end(
     out: &mut Vec<FrameSource>,
     replaced: &mut Vec<Option<FrameSource>>,
-    graph: &GraphFile,
     locos: &[Locomotion],
     end_m: f64,
 ) {
     let Some(&last) = out.last() else { return };
     let gap = |s: &FrameSource| (s.s_m - end_m).abs();
-    let frames = graph.clips[last.clip].frames as usize;
+    let frames = locos[last.clip].forward_m.len();
     let mut cur = last;
     while cur.frame + 1 < frames {
         let next = FrameSource { frame: cur.frame + 1, s_m: cur.s_m + locos[cur.clip].forward_m[cur.frame + 1], ..cur };
@@ -218,5 +217,40 @@ mod tests {
         assert!(steps.iter().all(|d| (0.0..=peak + 1e-12).contains(d)), "{steps:?}");
         // No kink: the first and last steps of the fade are small.
         assert!(steps[10] < 0.2 * peak && steps[9 + SWAY_FADE_FRAMES] < 0.2 * peak, "{steps:?}");
+    }
+
+    /// Clip 0 advances 0.1 m a frame over 30 frames; the plan played frames 0..=9 of it
+    /// as step 0 and frames 10..=19 as step 1, from s = 0.
+    fn played(end_frame: usize) -> (Vec<FrameSource>, Vec<Option<FrameSource>>, Vec<Locomotion>) {
+        let locos = vec![Locomotion { forward_m: vec![0.1; 30], ..Default::default() }];
+        let src = |f: usize| FrameSource { clip: 0, frame: f, step: usize::from(f >= 10), s_m: 0.1 * f as f64 };
+        let out: Vec<FrameSource> = (0..=end_frame).map(src).collect();
+        let replaced = vec![None; out.len()];
+        (out, replaced, locos)
+    }
+
+    #[test]
+    fn a_motion_short_of_the_end_plays_its_last_clip_on_to_the_frame_nearest_the_end() {
+        let (mut out, mut replaced, locos) = played(19);
+        finish_at_end(&mut out, &mut replaced, &locos, 2.32);
+        assert_eq!(out.len(), 24, "frames 20..=23 added: s = 2.3 is the nearest to 2.32");
+        assert_eq!(replaced.len(), out.len());
+        assert!(out[20..].iter().enumerate().all(|(i, s)| s.frame == 20 + i && s.step == 1 && s.clip == 0));
+        assert!((out[23].s_m - 2.3).abs() < 1e-9);
+        // The clip's last frame is as far as it goes.
+        let (mut out, mut replaced, locos) = played(19);
+        finish_at_end(&mut out, &mut replaced, &locos, 9.0);
+        assert_eq!(out.last().unwrap().frame, 29);
+    }
+
+    #[test]
+    fn a_motion_past_the_end_is_trimmed_but_never_into_its_last_junction() {
+        let (mut out, mut replaced, locos) = played(19);
+        finish_at_end(&mut out, &mut replaced, &locos, 1.52);
+        assert_eq!(out.last().unwrap().frame, 15, "s = 1.5 is the nearest to 1.52");
+        assert_eq!(replaced.len(), out.len());
+        let (mut out, mut replaced, locos) = played(19);
+        finish_at_end(&mut out, &mut replaced, &locos, 0.3);
+        assert_eq!(out.last().unwrap().frame, 10, "the last primitive's first frame stays");
     }
 }
