@@ -159,9 +159,9 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
     let span_s = (work.frames() - 1) as f64 * work.frame_time_s;
     Ok(Report {
         name: clip.name.clone(),
-        frames: clip.frames(),
+        frames: work.frames(),
         fps: clip.fps(),
-        duration_s: clip.duration_s(),
+        duration_s: work.duration_s(),
         skipped_frames: skipped,
         scale,
         unit,

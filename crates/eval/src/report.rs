@@ -7,13 +7,14 @@
 pub struct Report {
     /// The clip's name.
     pub name: String,
-    /// Number of frames.
+    /// Frames measured: the clip's frames less the `skipped_frames` rest-pose frames.
     pub frames: usize,
     /// Frames per second.
     pub fps: f64,
-    /// Frames × frame time, seconds.
+    /// The measured frames × frame time, seconds.
     pub duration_s: f64,
-    /// Leading rest-pose frames left out of every other figure.
+    /// Leading rest-pose frames left out of every figure (the file has `frames +
+    /// skipped_frames` frames).
     pub skipped_frames: usize,
     /// Metres per unit of the clip, as used.
     pub scale: f64,

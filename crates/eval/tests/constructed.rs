@@ -378,12 +378,13 @@ fn a_leading_t_pose_is_left_out() {
     });
     let r = eval(&c, None);
     assert_eq!(r.skipped_frames, 1);
-    assert_eq!(r.frames, 31);
+    assert_eq!(r.frames, 30, "the frames measured, beside the one skipped");
+    assert!(near(r.duration_s, 30.0 / FPS, 1e-12));
     assert!(r.max_root_step_m < 0.05, "{r:?}");
     assert!(r.max_joint_jump_rad < 1e-12);
     assert!(r.notes.iter().any(|n| n.contains("rest pose")), "{:?}", r.notes);
     let keep = EvalConfig { skip_rest_pose_frames: false, ..EvalConfig::default() };
     let r = evaluate(&c, None, &keep).unwrap();
-    assert_eq!(r.skipped_frames, 0);
+    assert_eq!((r.skipped_frames, r.frames), (0, 31));
     assert!(near(r.max_root_step_m, (0.81f64 + 1.0 / 900.0).sqrt(), 1e-9) && r.max_root_step_frame == 1);
 }
