@@ -236,6 +236,11 @@ mod tests {
             mps_graph_build::Config::default()
         );
         assert_eq!(plain.preset.apply(crate::cmd::plan::config(&plain.plan).unwrap()), mps_plan::Config::default());
+        assert_eq!(
+            plain.preset.apply(crate::cmd::extract::config(&plain.extract).unwrap()),
+            mps_extract::Config::default()
+        );
+        assert_eq!(plain.preset.apply(plain.assemble.config()), mps_assemble::Config::default());
     }
 
     #[test]

@@ -38,7 +38,7 @@
 //! ```
 #![deny(missing_docs)]
 
-pub mod feet;
+pub use mps_model::body::feet;
 pub mod metrics;
 pub mod motion;
 mod report;

@@ -11,7 +11,7 @@ pub fn find_feet(sk: &Skeleton, names: Option<&(String, String)>) -> Result<Opti
             Ok(Some([find(l)?, find(r)?]))
         }
         None => {
-            let found = mps_eval::feet::find_feet(sk);
+            let found = mps_model::body::feet::find_feet(sk);
             Ok(found.left.zip(found.right).map(|(l, r)| [l, r]))
         }
     }
@@ -19,13 +19,11 @@ pub fn find_feet(sk: &Skeleton, names: Option<&(String, String)>) -> Result<Opti
 
 /// Per frame, the contact bits of both feet of a canonical (metres, y up) clip.
 pub fn contact_flags(clip: &Clip, feet: [usize; 2]) -> Vec<u8> {
-    use mps_model::formats::library::{CONTACT_LEFT, CONTACT_RIGHT};
     let heights: Vec<[f64; 2]> = (0..clip.frames())
         .map(|f| {
             let xf = clip.world_transforms(f);
             [xf[feet[0]].1.y, xf[feet[1]].1.y]
         })
         .collect();
-    let [l, r] = [0, 1].map(|s| mps_model::contact::planted(&heights.iter().map(|h| h[s]).collect::<Vec<_>>()));
-    l.iter().zip(&r).map(|(a, b)| (u8::from(*a) * CONTACT_LEFT) | (u8::from(*b) * CONTACT_RIGHT)).collect()
+    mps_model::body::contact_bits(&heights)
 }

@@ -59,9 +59,7 @@ pub fn ground_track(clip: &Clip, hips: usize, facing: Facing) -> Vec<Ground> {
         let (q, p) = xf[hips];
         let raw = match facing {
             Facing::HipJoints { left, right } => {
-                let lateral = xf[left].1 - xf[right].1;
-                let fwd = lateral.cross(DVec3::Y);
-                fwd.x.atan2(fwd.z)
+                mps_model::body::facing_from_hips(xf[left].1, xf[right].1).unwrap_or(0.0)
             }
             Facing::HipsYaw { offset_rad } => mps_model::rotation::yaw_of(q) + offset_rad,
         };

@@ -31,6 +31,7 @@
 #![deny(missing_docs)]
 
 pub mod artifact;
+pub mod body;
 pub mod clip;
 pub mod codec;
 pub mod contact;

@@ -23,12 +23,7 @@ impl Track {
             let (q, p) = xf[hips_joint];
             hips.push(DVec2::new(p.x, p.z));
             yaw.push(yaw_of(q));
-            // forward = (left − right) × up, on the ground: (−lateral.z, lateral.x).
-            facing.push(hip_joints.and_then(|[l, r]| {
-                let lateral = xf[l].1 - xf[r].1;
-                let fwd = lateral.cross(DVec3::Y);
-                (fwd.x.hypot(fwd.z) > 1e-9).then(|| fwd.x.atan2(fwd.z))
-            }));
+            facing.push(hip_joints.and_then(|[l, r]| mps_model::body::facing_from_hips(xf[l].1, xf[r].1)));
             if let (Some(v), Some([l, r])) = (feet_pos.as_mut(), feet) {
                 v.push([xf[l].1, xf[r].1]);
             }
@@ -116,14 +111,5 @@ pub(crate) fn ground_marks(
 
 /// SPEC §5's contact rule per foot ([`mps_model::contact::planted`]) as contact bits.
 pub(super) fn derive_contacts(feet: &[[DVec3; 2]]) -> Vec<u8> {
-    let mut out = vec![0u8; feet.len()];
-    for side in 0..2 {
-        let heights: Vec<f64> = feet.iter().map(|p| p[side].y).collect();
-        for (f, planted) in mps_model::contact::planted(&heights).into_iter().enumerate() {
-            if planted {
-                out[f] |= 1 << side;
-            }
-        }
-    }
-    out
+    mps_model::body::contact_bits(&feet.iter().map(|p| [p[0].y, p[1].y]).collect::<Vec<_>>())
 }

@@ -16,7 +16,7 @@
 //! Each side takes its best-ranked joint: toe, then foot, then ankle, then a toe/foot end
 //! marker; among equals the first in the hierarchy.
 
-use mps_model::Skeleton;
+use crate::Skeleton;
 
 /// Left or right.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -128,7 +128,7 @@ pub fn find_joint(skeleton: &Skeleton, name: &str) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mps_model::{DVec3, Joint};
+    use crate::{DVec3, Joint};
 
     fn skeleton(names: &[&str]) -> Skeleton {
         let joints = names
