@@ -40,24 +40,11 @@ pub enum Command {
     Inspect(InspectArgs),
 }
 
-/// A length unit: `auto` (detected from the standing height) or metres per file unit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Scale {
-    /// Detect from the skeleton's standing height.
-    Auto,
-    /// This many metres per file unit.
-    MetresPerUnit(f64),
-}
+pub use mps_model::units::Scale;
 
 /// Parses `auto` or a positive number.
 pub fn parse_scale(s: &str) -> Result<Scale, String> {
-    if s.eq_ignore_ascii_case("auto") {
-        return Ok(Scale::Auto);
-    }
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(Scale::MetresPerUnit(x)),
-        _ => Err(format!("expected `auto` or a positive number of metres per unit, got {s:?}")),
-    }
+    s.parse()
 }
 
 /// `mps convert`.

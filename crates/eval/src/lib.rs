@@ -50,15 +50,7 @@ use mps_model::units::{detect_unit, standing_height, UNITS};
 use mps_model::{Clip, DVec3};
 use std::borrow::Cow;
 
-/// How long one unit of the clip is.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum Scale {
-    /// Detected from the standing height ([`mps_model::units::detect_unit`]).
-    #[default]
-    Auto,
-    /// Given: metres per unit.
-    MetresPerUnit(f64),
-}
+pub use mps_model::units::Scale;
 
 /// The knobs of [`evaluate`].
 #[derive(Debug, Clone, PartialEq)]

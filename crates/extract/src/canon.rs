@@ -21,14 +21,7 @@ pub enum Up {
     Z,
 }
 
-/// Metres per source unit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Scale {
-    /// From the standing height ([`units::detect_unit`]).
-    Auto,
-    /// Given.
-    MetresPerUnit(f64),
-}
+pub use mps_model::units::Scale;
 
 /// How to canonicalise.
 #[derive(Debug, Clone, PartialEq)]

@@ -103,21 +103,57 @@ pub fn mocap_dir() -> Option<PathBuf> {
     None
 }
 
-/// Every `.bvh` file below `dir`, sorted by path.
-pub fn bvh_files_in(dir: &Path) -> Vec<PathBuf> {
+/// Every motion file (by [`Format::of_path`]) below `dir`, sorted by path.
+///
+/// Links are followed, but a link back up the tree is entered once only (walkdir's loop
+/// detection), so such a tree cannot make the walk endless; a folder that cannot be read
+/// is an error naming it.
+pub fn motion_files_in(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let Ok(entries) = std::fs::read_dir(&d) else { continue };
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if Format::of_path(&p) == Some(Format::Bvh) {
-                out.push(p);
+    for entry in walkdir::WalkDir::new(dir).follow_links(true) {
+        let entry = match entry {
+            Ok(e) => e,
+            Err(e) if e.loop_ancestor().is_some() => continue,
+            Err(e) => {
+                let at = e.path().unwrap_or(dir).to_path_buf();
+                let why = e.io_error().map_or_else(|| e.to_string(), ToString::to_string);
+                return Err(Error::file(&at, format!("cannot read folder: {why}")));
             }
+        };
+        if entry.file_type().is_file() && Format::of_path(entry.path()).is_some() {
+            out.push(entry.into_path());
         }
     }
     out.sort();
-    out
+    Ok(out)
+}
+
+/// The motion files that `inputs` name: each folder expanded ([`motion_files_in`]), each
+/// file kept as given; a folder without motion files, a file of another format or a
+/// missing path is an error naming it.
+pub fn motion_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let mut files = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let found = motion_files_in(p)?;
+            if found.is_empty() {
+                return Err(Error::file(p, "folder holds no .bvh, .gltf or .glb files"));
+            }
+            files.extend(found);
+        } else if p.exists() {
+            if Format::of_path(p).is_none() {
+                return Err(Error::file(p, "unknown motion format: expected a .bvh, .gltf or .glb file"));
+            }
+            files.push(p.clone());
+        } else {
+            return Err(Error::file(p, "no such file or folder"));
+        }
+    }
+    Ok(files)
+}
+
+/// Every `.bvh` file below `dir`, sorted by path (none if it cannot be read).
+pub fn bvh_files_in(dir: &Path) -> Vec<PathBuf> {
+    let all = motion_files_in(dir).unwrap_or_default();
+    all.into_iter().filter(|p| Format::of_path(p) == Some(Format::Bvh)).collect()
 }

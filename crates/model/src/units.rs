@@ -81,6 +81,32 @@ pub fn detect_unit(height: f64) -> (f64, &'static str) {
     best
 }
 
+/// How long one unit of a clip is: detected from the standing height ([`detect_unit`]) or
+/// given in metres per unit. The one definition extract, eval and the command line share.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Scale {
+    /// Detected from the standing height.
+    #[default]
+    Auto,
+    /// Given: metres per unit.
+    MetresPerUnit(f64),
+}
+
+impl std::str::FromStr for Scale {
+    type Err = String;
+
+    /// `auto` (any case) or a positive number of metres per unit.
+    fn from_str(s: &str) -> Result<Scale, String> {
+        if s.eq_ignore_ascii_case("auto") {
+            return Ok(Scale::Auto);
+        }
+        match s.parse::<f64>() {
+            Ok(x) if x.is_finite() && x > 0.0 => Ok(Scale::MetresPerUnit(x)),
+            _ => Err(format!("expected `auto` or a positive number of metres per unit, got {s:?}")),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -70,48 +70,12 @@ fn render(motion: &Clip, route: Option<&Route>, contacts: &[u8], segments: &[Svg
     render_svg(&SvgInput { motion, route, feet, contacts, segments, title: "test & <title>" })
 }
 
-/// Checks that every tag is closed in order, attributes are quoted, `&` starts an
-/// entity and there is one root element. Returns the element names in order.
+/// Parses the SVG as XML (roxmltree: tags closed in order, attributes quoted, entities
+/// valid, one root) and returns the element names in document order.
 fn check_xml(svg: &str) -> Vec<String> {
-    let mut stack: Vec<String> = Vec::new();
-    let mut names = Vec::new();
-    let mut rest = svg.trim();
-    let mut roots = 0;
-    while let Some(open) = rest.find('<') {
-        check_text(&rest[..open]);
-        let close = rest[open..].find('>').expect("unterminated tag") + open;
-        let tag = &rest[open + 1..close];
-        if let Some(name) = tag.strip_prefix('/') {
-            assert_eq!(stack.pop().as_deref(), Some(name.trim()), "mismatched </{name}>");
-        } else {
-            let self_closing = tag.ends_with('/');
-            let body = tag.trim_end_matches('/');
-            let name: String = body.chars().take_while(|c| !c.is_whitespace()).collect();
-            assert!(!name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric()), "bad tag <{tag}>");
-            assert_eq!(body.matches('"').count() % 2, 0, "unbalanced quotes in <{tag}>");
-            check_text(body);
-            if stack.is_empty() {
-                roots += 1;
-            }
-            names.push(name.clone());
-            if !self_closing {
-                stack.push(name);
-            }
-        }
-        rest = &rest[close + 1..];
-    }
-    assert!(stack.is_empty(), "unclosed {stack:?}");
-    assert_eq!(roots, 1);
-    assert!(rest.trim().is_empty());
-    names
-}
-
-fn check_text(text: &str) {
-    assert!(!text.contains('<') && !text.contains('>'), "raw bracket in {text:?}");
-    for (i, _) in text.match_indices('&') {
-        let entity = &text[i..text[i..].find(';').map_or(text.len(), |k| i + k + 1)];
-        assert!(["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"].contains(&entity), "raw & in {text:?}");
-    }
+    let doc = roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("not well-formed XML: {e}"));
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    doc.descendants().filter(|n| n.is_element()).map(|n| n.tag_name().name().to_string()).collect()
 }
 
 /// Runs `xmllint --noout` on the SVG when xmllint is installed.

@@ -1,6 +1,6 @@
 //! `mps eval`: the quality metrics of SPEC §5 for one motion, source clip or synthesized.
 
-use crate::args::{EvalArgs, Scale};
+use crate::args::EvalArgs;
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use mps_model::route::Route;
@@ -10,14 +10,7 @@ pub fn run(a: &EvalArgs, out: &Output) -> Result<()> {
     let route = a.route.as_deref().map(Route::parse).transpose().map_err(|e| bad(format!("--route: {e}")))?;
     let feet = a.feet.as_deref().map(crate::args::parse_feet).transpose().map_err(bad)?;
     let clip = mps_io::read_clip(&a.motion).map_err(bad)?;
-    let cfg = mps_eval::EvalConfig {
-        scale: match a.scale {
-            Scale::Auto => mps_eval::Scale::Auto,
-            Scale::MetresPerUnit(s) => mps_eval::Scale::MetresPerUnit(s),
-        },
-        feet,
-        ..Default::default()
-    };
+    let cfg = mps_eval::EvalConfig { scale: a.scale, feet, ..Default::default() };
     let report =
         mps_eval::evaluate(&clip, route.as_ref(), &cfg).map_err(|e| bad(format!("{}: {e}", a.motion.display())))?;
     let json = serde_json::to_value(&report).map_err(bad)?;

@@ -1,6 +1,6 @@
 //! `mps extract`: clips → primitive library.
 
-use crate::args::{parse_feet, ExtractArgs, ExtractKnobs, Scale};
+use crate::args::{parse_feet, ExtractArgs, ExtractKnobs};
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
@@ -8,66 +8,16 @@ use mps_extract::{Backend, CanonConfig, Components, Config, Up};
 use serde_json::json;
 use std::path::PathBuf;
 
-/// Expands folders (recursively, sorted) into motion files; files are kept as given.
+/// Expands folders (recursively, sorted) into motion files; files are kept as given
+/// ([`mps_io::motion_files`]).
 pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    for p in inputs {
-        if p.is_dir() {
-            let mut found: Vec<PathBuf> =
-                walk(p)?.into_iter().filter(|f| mps_io::Format::of_path(f).is_some()).collect();
-            found.sort();
-            if found.is_empty() {
-                return Err(bad(format!("{}: folder holds no .bvh, .gltf or .glb files", p.display())));
-            }
-            files.extend(found);
-        } else if p.exists() {
-            if mps_io::Format::of_path(p).is_none() {
-                return Err(bad(format!(
-                    "{}: unknown motion format: expected a .bvh, .gltf or .glb file",
-                    p.display()
-                )));
-            }
-            files.push(p.clone());
-        } else {
-            return Err(bad(format!("{}: no such file or folder", p.display())));
-        }
-    }
-    Ok(files)
+    mps_io::motion_files(inputs).map_err(|e| bad(e.to_string()))
 }
 
-/// Every file below `dir`, following links to folders but entering each folder once
-/// (by its canonical path), so that a link back up the tree cannot make the walk endless
-/// (two links to `.` used to make it 2⁴⁰ paths long).
-fn walk(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    let mut seen = std::collections::HashSet::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let canonical = d.canonicalize().map_err(|e| bad(format!("{}: cannot read folder: {e}", d.display())))?;
-        if !seen.insert(canonical) {
-            continue;
-        }
-        let entries = std::fs::read_dir(&d).map_err(|e| bad(format!("{}: cannot read folder: {e}", d.display())))?;
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.push(p);
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// The extract configuration from the flags.
 pub fn config(a: &ExtractKnobs) -> Result<Config> {
     Ok(Config {
         canon: CanonConfig {
-            scale: match a.scale {
-                Scale::Auto => mps_extract::Scale::Auto,
-                Scale::MetresPerUnit(s) => mps_extract::Scale::MetresPerUnit(s),
-            },
+            scale: a.scale,
             up: match a.up.as_str() {
                 "y" => Up::Y,
                 "z" => Up::Z,
