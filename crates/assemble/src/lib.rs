@@ -96,6 +96,42 @@ pub struct Assembled {
     pub route: Route,
 }
 
+impl Assembled {
+    /// The primitives of the motion as the SVG preview draws them: a segment runs while
+    /// the source clip plays on in order, so a natural continuation (the next primitive of
+    /// the same clip) is no junction and gets no tick.
+    pub fn svg_segments(&self, graph: &GraphFile) -> Vec<svg::SvgSegment> {
+        let mut segments: Vec<svg::SvgSegment> = Vec::new();
+        for (i, src) in self.sources.iter().enumerate() {
+            let continues =
+                |p: &place::FrameSource| p.step == src.step || (p.clip == src.clip && p.frame + 1 == src.frame);
+            match segments.last_mut() {
+                Some(s) if i > 0 && continues(&self.sources[i - 1]) => s.end_frame = i + 1,
+                _ => segments.push(svg::SvgSegment {
+                    start_frame: i,
+                    end_frame: i + 1,
+                    clip: src.clip,
+                    clip_name: graph.clips[src.clip].name.clone(),
+                }),
+            }
+        }
+        segments
+    }
+}
+
+/// The SVG preview of an assembled motion made on `graph` ([`svg::render_svg`]).
+pub fn preview_svg(out: &Assembled, graph: &GraphFile, title: &str) -> String {
+    let segments = out.svg_segments(graph);
+    svg::render_svg(&svg::SvgInput {
+        motion: &out.clip,
+        route: Some(&out.route),
+        feet: graph.feet.map(|f| [f[0] as usize, f[1] as usize]),
+        contacts: &out.contacts,
+        segments: &segments,
+        title,
+    })
+}
+
 /// Per clip, the reference skeleton's leg length over the clip's own: clips of another
 /// performer are played on the reference skeleton, so their hips height is scaled by this
 /// ratio to keep the feet on the ground (1 where no legs are known).

@@ -114,7 +114,7 @@ pub fn render<'a>(out: &'a Assembled, graph: &GraphFile, kinds: &[OutKind], titl
         .map(|k| match k {
             OutKind::Bvh => Rendered::Bvh(&out.clip),
             OutKind::Glb => Rendered::Bytes(mps_io::gltf::write_glb(&out.clip, 1.0)),
-            OutKind::Svg => Rendered::Bytes(svg_preview(out, graph, title).into_bytes()),
+            OutKind::Svg => Rendered::Bytes(mps_assemble::preview_svg(out, graph, title).into_bytes()),
             OutKind::Html => Rendered::Bytes(html_page(out, graph, title).into_bytes()),
         })
         .collect()
@@ -131,36 +131,6 @@ fn html_page(out: &Assembled, graph: &GraphFile, title: &str) -> String {
         contacts: &out.contacts,
         title,
     })
-}
-
-fn svg_preview(out: &Assembled, graph: &GraphFile, title: &str) -> String {
-    use mps_assemble::svg::{render_svg, SvgInput, SvgSegment};
-    // A segment runs while the source clip plays on in order: a natural continuation
-    // (the next primitive of the same clip) is no junction and gets no tick.
-    let mut segments: Vec<SvgSegment> = Vec::new();
-    for (i, src) in out.sources.iter().enumerate() {
-        let continues = |p: &mps_assemble::place::FrameSource| {
-            p.step == src.step || (p.clip == src.clip && p.frame + 1 == src.frame)
-        };
-        match segments.last_mut() {
-            Some(s) if i > 0 && continues(&out.sources[i - 1]) => s.end_frame = i + 1,
-            _ => segments.push(SvgSegment {
-                start_frame: i,
-                end_frame: i + 1,
-                clip: src.clip,
-                clip_name: graph.clips[src.clip].name.clone(),
-            }),
-        }
-    }
-    let input = SvgInput {
-        motion: &out.clip,
-        route: Some(&out.route),
-        feet: graph.feet.map(|f| [f[0] as usize, f[1] as usize]),
-        contacts: &out.contacts,
-        segments: &segments,
-        title,
-    };
-    render_svg(&input)
 }
 
 /// Writes every output atomically (all were computed first, so a bad input writes none).
