@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates crates/assemble/assets/viewer/three.min.js and THREE-LICENSE from npm:
+# Regenerates vendor/three/three.min.js and THREE-LICENSE from npm:
 # three.js and esbuild at the versions pinned in package-lock.json, the exports listed in
 # entry.js, one minified classic script that defines the global MPS_THREE. Run once after
 # changing entry.js or the pinned three; the output is committed, so neither building mps
@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 npm ci --no-audit --no-fund --silent
-out=../../crates/assemble/assets/viewer
+out=../../vendor/three
 version=$(node -p "require('./node_modules/three/package.json').version")
 node_modules/.bin/esbuild entry.js --bundle --minify --format=iife --global-name=MPS_THREE \
   --target=es2020 --legal-comments=eof --outfile="$out/three.min.js" \

@@ -9,9 +9,10 @@
 //! - **ground marks** as JSON: the route's polyline, the hips' ground path, the footprints
 //!   (where each contact run of a foot starts, as the SVG preview places them), one contact
 //!   digit per frame (bit 1 left, bit 2 right) and the foot joints' names;
-//! - **the renderer**: three.js (npm `three`, MIT licence in `assets/viewer/THREE-LICENSE`),
-//!   the classes the page uses bundled once into `assets/viewer/three.min.js` by
-//!   `scripts/viewer-bundle/bundle.sh` (pinned by its package-lock.json) and committed;
+//! - **the renderer**: three.js (npm `three`, MIT licence in `vendor/three/THREE-LICENSE`
+//!   at the repository root), the classes the page uses bundled once into
+//!   `vendor/three/three.min.js` by `scripts/viewer-bundle/bundle.sh` (pinned by its
+//!   package-lock.json) and committed: third-party code, kept apart from the crates;
 //! - **the page's own code**, `assets/viewer/viewer.js` and the template `page.html`:
 //!   the skeleton's bones and joints, the route band, the footprints and a 1 m grid;
 //!   play/pause, a frame scrubber, playback speed, orbit and follow camera, whole-route
@@ -33,7 +34,7 @@ use std::fmt::Write;
 /// The page template: `{{NAME}}` marks where each part goes.
 const TEMPLATE: &str = include_str!("../assets/viewer/page.html");
 /// three.js, bundled (see the module docs).
-pub const THREE_JS: &str = include_str!("../assets/viewer/three.min.js");
+pub const THREE_JS: &str = include_str!("../../../vendor/three/three.min.js");
 /// The page's own script.
 pub const VIEWER_JS: &str = include_str!("../assets/viewer/viewer.js");
 
