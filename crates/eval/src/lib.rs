@@ -40,8 +40,8 @@
 
 pub use mps_model::body::feet;
 pub mod metrics;
-pub mod motion;
 mod report;
+pub mod tracks;
 
 pub use mps_model::route::Route;
 pub use report::Report;
@@ -67,7 +67,7 @@ pub struct EvalConfig {
     /// `route_coverage` (1 m: well beyond a walk's sway, well short of cutting across).
     pub route_near_m: f64,
     /// Leave out leading frames in the rest pose (the T-pose converters add; see
-    /// [`motion::leading_rest_frames`]), with a note. Default on.
+    /// [`tracks::leading_rest_frames`]), with a note. Default on.
     pub skip_rest_pose_frames: bool,
 }
 
@@ -131,7 +131,7 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
     let (work, skipped) = trim_rest_frames(clip, cfg, &mut notes);
     let work = work.as_ref();
     let feet = choose_feet(work, cfg, &mut notes)?;
-    let tracks = motion::sample(work, feet);
+    let tracks = tracks::sample(work, feet);
     let height = standing_height(work);
     let (scale, unit) = resolve_scale(cfg.scale, height)?;
     let tracks = tracks.into_metres(scale);
@@ -186,7 +186,7 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
 /// The clip without its leading rest-pose frames (when configured and found), and how
 /// many were left out.
 fn trim_rest_frames<'a>(clip: &'a Clip, cfg: &EvalConfig, notes: &mut Vec<String>) -> (Cow<'a, Clip>, usize) {
-    let skipped = if cfg.skip_rest_pose_frames { motion::leading_rest_frames(clip) } else { 0 };
+    let skipped = if cfg.skip_rest_pose_frames { tracks::leading_rest_frames(clip) } else { 0 };
     if skipped == 0 {
         return (Cow::Borrowed(clip), 0);
     }

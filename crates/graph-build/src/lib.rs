@@ -110,11 +110,8 @@
 //! Time and memory grow linearly: no pair table is ever built, each row keeps k + 1
 //! entries, and the work per row is one kd-tree query and about `per_k·k` window
 //! comparisons, many of them cut short by the bound of [`similarity::bounded_similarity`].
-//! `mps graph` on synthetic walks (`scripts/make-synthetic-library.sh`, 2 cores shared
-//! with other work, wall time / peak memory): 1,058 primitives 0.26 s / 42 MB, 10,278
-//! primitives 2.2–3.2 s / 261 MB, 103,490 primitives 30–39 s / 2.4 GiB, most of the memory
-//! being the library's frames, which the graph carries, held while the artifact is
-//! encoded.
+//! The measured growth (time and peak memory from 1k to 100k primitives, synthetic and
+//! tiled real-clip libraries) is in docs/BENCHMARKS.md.
 //!
 //! # Example
 //!
