@@ -73,3 +73,21 @@ fn damaged_artifacts_are_refused_with_advice() {
     std::fs::write(tmp.path().join("p.mpsplan"), &art[..100]).unwrap();
     assert_bad_input(&mps(tmp.path(), &["inspect", "p.mpsplan"]), "p.mpsplan: truncated");
 }
+
+#[test]
+fn convert_prints_json_and_assemble_refuses_format_without_out_dir() {
+    let tmp = tempfile::tempdir().unwrap();
+    let clip = repo().join("fixtures/walks/walk_normal.bvh");
+    let o = mps(tmp.path(), &["--json", "convert", clip.to_str().unwrap(), "-o", "w.glb"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("convert --json prints one JSON object");
+    assert!(v["frames"].as_u64().unwrap() > 0 && v["joints"].as_u64().unwrap() > 0, "{v}");
+    // `--format` picks the outputs of `--out-dir`; with `-o` it would be ignored silently.
+    let d = tmp.path();
+    mps(d, &["extract", repo().join("fixtures/walks").to_str().unwrap(), "-o", "l.mpslib", "-q"]);
+    mps(d, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]);
+    mps(d, &["plan", "g.mpsgraph", "--route", "line:length=3", "-o", "p.mpsplan", "-q"]);
+    let o = mps(d, &["assemble", "p.mpsplan", "--graph", "g.mpsgraph", "--format", "bvh", "-o", "a.bvh"]);
+    assert_bad_input(&o, "--format chooses the outputs of --out-dir");
+    assert!(!d.join("a.bvh").exists());
+}

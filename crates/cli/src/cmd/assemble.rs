@@ -159,6 +159,9 @@ pub fn run(a: &AssembleArgs, out: &Output) -> Result<()> {
     if let Some(dir) = &a.out_dir {
         return super::assemble_batch::run(a, dir, out);
     }
+    if !a.format.is_empty() {
+        return Err(bad("--format chooses the outputs of --out-dir; with -o the outputs' extensions choose"));
+    }
     let [plan] = a.plan.as_slice() else {
         return Err(bad("several plans: give --out-dir DIR and --format bvh[,glb,svg] instead of -o"));
     };

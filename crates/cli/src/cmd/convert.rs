@@ -31,11 +31,20 @@ pub fn run(a: &ConvertArgs, out: &Output) -> Result<()> {
     };
     mps_model::artifact::write_atomic(&a.output, &bytes)
         .map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;
-    out.say(&format!(
+    let json = serde_json::json!({
+        "input": a.input.display().to_string(),
+        "output": a.output.display().to_string(),
+        "frames": clip.frames(),
+        "joints": clip.skeleton.len(),
+        "fps": clip.fps(),
+        "metres_per_unit": metres_per_unit,
+    });
+    let human = format!(
         "{} → {}: {} frames, {} joints",
         a.input.display(),
         a.output.display(),
         clip.frames(),
         clip.skeleton.len()
-    ))
+    );
+    out.emit(&json, &human)
 }

@@ -39,14 +39,6 @@ pub struct Output {
 }
 
 impl Output {
-    /// Prints a human summary line unless quiet or JSON.
-    pub fn say(&self, text: &str) -> Result<()> {
-        if !self.quiet && !self.json {
-            writeln!(std::io::stdout().lock(), "{text}")?;
-        }
-        Ok(())
-    }
-
     /// Prints the JSON object (when `--json`), else the human text (unless quiet).
     pub fn emit(&self, json: &serde_json::Value, human: &str) -> Result<()> {
         let mut out = std::io::stdout().lock();
