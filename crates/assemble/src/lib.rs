@@ -95,7 +95,6 @@ pub struct Assembled {
 /// performer are played on the reference skeleton, so their hips height is scaled by this
 /// ratio to keep the feet on the ground (1 where no legs are known).
 fn leg_scales(graph: &GraphFile, sk: &mps_model::Skeleton) -> Vec<f64> {
-    let nj = sk.len();
     let Some(feet) = graph.feet else { return vec![1.0; graph.clips.len()] };
     let hips = graph.hips as usize;
     // The joints from just below the hips down to a foot.
@@ -117,17 +116,8 @@ fn leg_scales(graph: &GraphFile, sk: &mps_model::Skeleton) -> Vec<f64> {
         .clips
         .iter()
         .map(|c| {
-            if c.translations.len() < nj {
-                return 1.0;
-            }
-            let own: f64 = chains
-                .iter()
-                .flatten()
-                .map(|&j| {
-                    let t = c.translations[j];
-                    (t[0] as f64).hypot(t[1] as f64).hypot(t[2] as f64)
-                })
-                .sum();
+            // The clip's own leg length, computed once when the library was made.
+            let own = c.facts.leg_length_m;
             if own > 1e-6 && reference > 1e-6 {
                 reference / own
             } else {
@@ -187,41 +177,12 @@ fn carry_ground_motion_on_root(
 pub const FOOT_SPEED_MARGIN: f64 = 1.15;
 
 /// The fastest horizontal speed of either foot's contact point in the clips that `sources`
-/// uses, each clip in its own world (infinite if unknown).
-fn source_foot_speed(
-    graph: &GraphFile,
-    sk: &mps_model::Skeleton,
-    sources: &[place::FrameSource],
-    feet: [usize; 2],
-) -> f64 {
-    let nj = sk.len();
+/// uses, each clip in its own world (infinite if unknown): the clips' stored facts.
+fn source_foot_speed(graph: &GraphFile, sources: &[place::FrameSource]) -> f64 {
     let mut used: Vec<usize> = sources.iter().map(|s| s.clip).collect();
     used.sort_unstable();
     used.dedup();
-    let mut fastest: f64 = 0.0;
-    let mut world = Vec::with_capacity(nj);
-    for c in used {
-        let clip = &graph.clips[c];
-        let mut last: Option<[DVec3; 2]> = None;
-        for f in 0..clip.frames as usize {
-            let t: Vec<DVec3> = clip.translations[f * nj..(f + 1) * nj]
-                .iter()
-                .map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
-                .collect();
-            let r: Vec<DQuat> = clip.rotations[f * nj..(f + 1) * nj]
-                .iter()
-                .map(|q| DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize())
-                .collect();
-            mps_model::clip::forward_kinematics(sk, &t, &r, &mut world);
-            let now = [world[feet[0]].1, world[feet[1]].1];
-            if let Some(before) = last {
-                for (a, b) in before.iter().zip(&now) {
-                    fastest = fastest.max((b.x - a.x).hypot(b.z - a.z) * graph.fps);
-                }
-            }
-            last = Some(now);
-        }
-    }
+    let fastest = used.iter().map(|&c| graph.clips[c].facts.foot_speed_max_m_per_s).fold(0.0, f64::max);
     if fastest > 0.0 {
         fastest
     } else {
@@ -283,7 +244,7 @@ pub fn assemble(
     if !(cfg.smooth_sigma.is_finite() && cfg.smooth_sigma > 0.0) {
         return Err(AssembleError::Invalid(format!("--smooth-sigma must be positive, got {}", cfg.smooth_sigma)));
     }
-    let route = Route::parse(&plan.route).map_err(|e| AssembleError::Invalid(format!("the plan's route: {e}")))?;
+    let route = Route::parse_spec(&plan.route).map_err(|e| AssembleError::Invalid(format!("the plan's route: {e}")))?;
     let sk = graph.skeleton.to_skeleton().map_err(|e| AssembleError::Invalid(e.to_string()))?;
     let nj = sk.len();
     let locos = place::clip_locomotion(graph);
@@ -337,7 +298,7 @@ pub fn assemble(
                     footlock::leg_of(&sk, j as usize).map(|leg| (leg, contacts.iter().map(|c| c & bit != 0).collect()))
                 })
                 .collect();
-            let cap = FOOT_SPEED_MARGIN * source_foot_speed(graph, &sk, &sources, [feet[0] as usize, feet[1] as usize]);
+            let cap = FOOT_SPEED_MARGIN * source_foot_speed(graph, &sources);
             footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, graph.fps, cfg.lock_blend, cap);
         }
     }

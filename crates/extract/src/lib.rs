@@ -22,7 +22,7 @@ pub mod segment;
 pub mod svd;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
-use mps_model::formats::library::{self, ClipFile, GroundFrame, LibraryFile, PrimitiveFile};
+use mps_model::formats::library::{self, ClipFacts, ClipFile, GroundFrame, LibraryFile, PrimitiveFile};
 use mps_model::formats::skeleton::SkeletonFile;
 use mps_model::progress::Progress;
 use mps_model::{Clip, Skeleton};
@@ -139,19 +139,30 @@ fn validate(cfg: &Config) -> Result<(), ExtractError> {
     Ok(())
 }
 
-/// The library's fingerprint: the format version, every parameter and every input's
-/// bytes in input order (never paths or times).
+/// The library's fingerprint: the producing code ([`mps_model::build`]), the format
+/// version, every parameter and every input's bytes in input order (never paths or times).
 pub fn fingerprint(cfg: &Config, inputs: &[Vec<u8>]) -> Fingerprint {
+    let hashes: Vec<Fingerprint> = inputs.iter().map(|b| mps_model::fingerprint::of_bytes(b)).collect();
+    fingerprint_of_hashes(cfg, &hashes)
+}
+
+/// [`fingerprint`] from the blake3 of each input's bytes.
+pub fn fingerprint_of_hashes(cfg: &Config, inputs: &[Fingerprint]) -> Fingerprint {
     let mut fp = FingerprintBuilder::new();
     fp.str("artifact", "mps library").u64("version", library::VERSION as u64);
+    fp.str("code", &mps_model::build::code_id());
     fp.str("config", &format!("{cfg:?}"));
-    for bytes in inputs {
-        fp.fingerprint("input", &mps_model::fingerprint::of_bytes(bytes));
+    for h in inputs {
+        fp.fingerprint("input", h);
     }
     fp.finish()
 }
 
 /// Reads the inputs, builds the library.
+///
+/// One clip at a time: a file is read, hashed, parsed and cut, and only its canonical
+/// clip record is kept, so memory holds the library's frames once (as the f32 arrays of
+/// its records) plus one source file and its parse.
 pub fn extract(
     files: &[PathBuf],
     cfg: &Config,
@@ -161,19 +172,25 @@ pub fn extract(
     if files.is_empty() {
         return Err(ExtractError::NoInput);
     }
-    progress.start("reading", files.len() as u64);
-    let mut bytes = Vec::with_capacity(files.len());
-    let mut clips = Vec::with_capacity(files.len());
+    progress.start("clips", files.len() as u64);
+    let mut hashes = Vec::with_capacity(files.len());
+    let mut builder: Option<Builder> = None;
     for path in files {
         let b = std::fs::read(path)
             .map_err(|e| ExtractError::Read(mps_io::Error::file(path, format!("cannot read: {e}"))))?;
-        clips.push(parse_clip(path, &b)?);
-        bytes.push(b);
+        let clip = parse_clip(path, &b)?;
+        hashes.push(mps_model::fingerprint::of_bytes(&b));
+        drop(b);
+        let builder = match &mut builder {
+            Some(bd) => bd,
+            None => builder.insert(Builder::new(path, &clip, cfg)?),
+        };
+        builder.add(path, &clip, hashes.last().copied().unwrap_or_default(), cfg)?;
         progress.advance(1);
     }
     progress.finish();
-    let fp = fingerprint(cfg, &bytes);
-    let lib = build_library(files, &clips, &bytes, cfg, progress)?;
+    let fp = fingerprint_of_hashes(cfg, &hashes);
+    let lib = builder.ok_or(ExtractError::NoInput)?.finish(cfg)?;
     Ok((lib, fp))
 }
 
@@ -194,42 +211,76 @@ pub fn build_library(
     cfg: &Config,
     progress: &dyn Progress,
 ) -> Result<LibraryFile, ExtractError> {
-    let reference = &clips[0];
-    for (path, c) in files.iter().zip(clips).skip(1) {
-        if let Some(difference) = reference.skeleton.hierarchy_difference(&c.skeleton) {
-            return Err(ExtractError::Hierarchy { first: files[0].clone(), other: path.clone(), difference });
-        }
-    }
-    let clip_err = |path: &Path, message: String| ExtractError::Clip { path: path.to_path_buf(), message };
-    let sk = &reference.skeleton;
-    let hips = sk.hips();
-    let feet = contacts::find_feet(sk, cfg.feet.as_ref()).map_err(|m| clip_err(&files[0], m))?;
-    let hip_joints = feet.and_then(|f| sk.hip_joints(hips, f));
-    let facing = match hip_joints {
-        Some([left, right]) => pose::Facing::HipJoints { left, right },
-        None => pose::Facing::HipsYaw { offset_rad: 0.0 },
-    };
-    let mut out_clips = Vec::with_capacity(clips.len());
-    let mut primitives = Vec::new();
-    let mut ref_skeleton: Option<Skeleton> = None;
+    let (Some(first), Some(reference)) = (files.first(), clips.first()) else { return Err(ExtractError::NoInput) };
+    let mut builder = Builder::new(first, reference, cfg)?;
     progress.start("clips", clips.len() as u64);
-    for (ci, (path, clip)) in files.iter().zip(clips).enumerate() {
-        let canon = canon::canonicalize(clip, &cfg.canon).map_err(|m| clip_err(path, m))?;
-        let c = &canon.clip;
-        if ref_skeleton.is_none() {
-            ref_skeleton = Some(c.skeleton.clone());
+    for ((path, clip), b) in files.iter().zip(clips).zip(bytes) {
+        builder.add(path, clip, mps_model::fingerprint::of_bytes(b), cfg)?;
+        progress.advance(1);
+    }
+    progress.finish();
+    builder.finish(cfg)
+}
+
+/// A library being built, clip by clip: the first clip fixes the hierarchy, the hips,
+/// the feet and the facing.
+struct Builder {
+    first: PathBuf,
+    reference: Skeleton,
+    hips: usize,
+    feet: Option<[usize; 2]>,
+    hip_joints: Option<[usize; 2]>,
+    facing: pose::Facing,
+    clips: Vec<ClipFile>,
+    primitives: Vec<PrimitiveFile>,
+    ref_skeleton: Option<Skeleton>,
+}
+
+impl Builder {
+    fn new(first: &Path, reference: &Clip, cfg: &Config) -> Result<Builder, ExtractError> {
+        let sk = &reference.skeleton;
+        let hips = sk.hips();
+        let feet = contacts::find_feet(sk, cfg.feet.as_ref())
+            .map_err(|message| ExtractError::Clip { path: first.to_path_buf(), message })?;
+        let hip_joints = feet.and_then(|f| sk.hip_joints(hips, f));
+        let facing = match hip_joints {
+            Some([left, right]) => pose::Facing::HipJoints { left, right },
+            None => pose::Facing::HipsYaw { offset_rad: 0.0 },
+        };
+        Ok(Builder {
+            first: first.to_path_buf(),
+            reference: sk.clone(),
+            hips,
+            feet,
+            hip_joints,
+            facing,
+            clips: Vec::new(),
+            primitives: Vec::new(),
+            ref_skeleton: None,
+        })
+    }
+
+    /// Canonicalises and cuts one clip, keeping only its record.
+    fn add(&mut self, path: &Path, clip: &Clip, source_hash: Fingerprint, cfg: &Config) -> Result<(), ExtractError> {
+        if let Some(difference) = self.reference.hierarchy_difference(&clip.skeleton) {
+            return Err(ExtractError::Hierarchy { first: self.first.clone(), other: path.to_path_buf(), difference });
         }
-        let ground = pose::ground_track(c, hips, facing);
+        let clip_err = |message: String| ExtractError::Clip { path: path.to_path_buf(), message };
+        let (hips, feet) = (self.hips, self.feet);
+        let ci = self.clips.len();
+        let canon = canon::canonicalize(clip, &cfg.canon).map_err(clip_err)?;
+        let c = &canon.clip;
+        let ref_skeleton = self.ref_skeleton.get_or_insert_with(|| c.skeleton.clone());
+        let ground = pose::ground_track(c, hips, self.facing);
         let height = mps_model::units::standing_height(c);
         let (m, dims) = pose::pose_matrix(c, hips, &ground, height);
-        let matrix =
-            ndarray::Array2::from_shape_vec((c.frames(), dims), m).map_err(|e| clip_err(path, e.to_string()))?;
-        let principal = svd::principal(matrix.view(), cfg.components, cfg.backend).map_err(|m| clip_err(path, m))?;
+        let matrix = ndarray::Array2::from_shape_vec((c.frames(), dims), m).map_err(|e| clip_err(e.to_string()))?;
+        let principal = svd::principal(matrix.view(), cfg.components, cfg.backend).map_err(clip_err)?;
         let q = principal.scores.ncols();
         let scores: Vec<f64> = principal.scores.iter().copied().collect();
         let threshold = cfg.threshold * segment::score_scale(&scores, q);
         for s in segment::segment(&scores, q, cfg.t_min, threshold) {
-            primitives.push(PrimitiveFile {
+            self.primitives.push(PrimitiveFile {
                 clip: ci as u32,
                 start: s.start as u32,
                 end: s.end as u32,
@@ -240,28 +291,34 @@ pub fn build_library(
             Some(f) => contacts::contact_flags(c, f),
             None => vec![0; c.frames()],
         };
-        out_clips.push(clip_file(path, c, &canon, &bytes[ci], clip, &ground, flags));
-        progress.advance(1);
+        let mut record = clip_file(path, c, &canon, source_hash, clip, &ground, flags);
+        let feet32 = feet.map(|f| [f[0] as u32, f[1] as u32]);
+        record.facts =
+            ClipFacts::of(ref_skeleton, hips, feet32, cfg.canon.fps, &record.translations, &record.rotations);
+        self.clips.push(record);
+        Ok(())
     }
-    progress.finish();
-    let skeleton = ref_skeleton.map(|s| SkeletonFile::from_skeleton(&s)).ok_or(ExtractError::NoInput)?;
-    Ok(LibraryFile {
-        skeleton,
-        fps: cfg.canon.fps,
-        hips: hips as u32,
-        hip_joints: hip_joints.map(|h| [h[0] as u32, h[1] as u32]),
-        feet: feet.map(|f| [f[0] as u32, f[1] as u32]),
-        params: params(cfg),
-        clips: out_clips,
-        primitives,
-    })
+
+    fn finish(self, cfg: &Config) -> Result<LibraryFile, ExtractError> {
+        let skeleton = self.ref_skeleton.map(|s| SkeletonFile::from_skeleton(&s)).ok_or(ExtractError::NoInput)?;
+        Ok(LibraryFile {
+            skeleton,
+            fps: cfg.canon.fps,
+            hips: self.hips as u32,
+            hip_joints: self.hip_joints.map(|h| [h[0] as u32, h[1] as u32]),
+            feet: self.feet.map(|f| [f[0] as u32, f[1] as u32]),
+            params: params(cfg),
+            clips: self.clips,
+            primitives: self.primitives,
+        })
+    }
 }
 
 fn clip_file(
     path: &Path,
     c: &Clip,
     canon: &canon::Canonical,
-    bytes: &[u8],
+    source_hash: Fingerprint,
     source: &Clip,
     ground: &[pose::Ground],
     contacts: Vec<u8>,
@@ -269,7 +326,7 @@ fn clip_file(
     let f32x3 = |v: mps_model::DVec3| [v.x as f32, v.y as f32, v.z as f32];
     ClipFile {
         name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
-        source_fingerprint: mps_model::fingerprint::of_bytes(bytes).0,
+        source_fingerprint: source_hash.0,
         source_frames: source.frames() as u32,
         skipped_frames: canon.skipped as u32,
         source_fps: source.fps(),
@@ -287,6 +344,7 @@ fn clip_file(
             })
             .collect(),
         contacts,
+        facts: ClipFacts::default(),
     }
 }
 

@@ -145,7 +145,7 @@ pub use cost::{CostModel, JunctionCosts};
 pub use stats::GraphStats;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
-use mps_model::formats::graph::{self, GraphFile, PruningFile, VertexFile, NO_VERTEX};
+use mps_model::formats::graph::{self, GraphFile, PruningFile, VertexFile, VertexSteps, NO_VERTEX};
 use mps_model::formats::library::LibraryFile;
 use mps_model::progress::Progress;
 
@@ -213,6 +213,7 @@ pub fn params(cfg: &Config, fps: f64) -> Vec<(String, String)> {
 pub fn fingerprint(library: &Fingerprint, params: &[(String, String)]) -> Fingerprint {
     let mut fp = FingerprintBuilder::new();
     fp.str("artifact", "mps graph").u64("version", graph::VERSION as u64);
+    fp.str("code", &mps_model::build::code_id());
     fp.fingerprint("library", library);
     for (k, v) in params {
         fp.str(k, v);
@@ -294,7 +295,9 @@ fn assemble(
         .map(|&old| natural[old as usize].and_then(|n| pruned.new_index[n as usize]).unwrap_or(NO_VERTEX))
         .collect();
     let pruning = pruning_file(&library, pruned);
+    let steps = VertexSteps::derive(&library.clips, &vertices, library.fps);
     GraphFile {
+        steps,
         library_fingerprint: library_fingerprint.0,
         skeleton: library.skeleton,
         fps: library.fps,

@@ -30,8 +30,9 @@ use std::path::{Path, PathBuf};
 pub const MAGIC: [u8; 8] = *b"\x89MPS\r\n\x1a\n";
 /// Size of the fixed header.
 pub const HEADER_LEN: usize = 128;
-/// The producer string written by this build.
-pub const PRODUCER: &str = concat!("mps ", env!("CARGO_PKG_VERSION"));
+/// The producer string written by this build: `mps <version> <build id>` (at most 32 bytes,
+/// see `build.rs`).
+pub const PRODUCER: &str = env!("MPS_PRODUCER");
 
 /// The kinds of artifact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -163,7 +164,7 @@ pub enum ArtifactError {
         expected: ArtifactKind,
     },
     /// Another format version than this build reads.
-    #[error("{}: is {kind} format v{found}, this build reads v{expected}: rebuild it with `{}`", path.display(), kind.command())]
+    #[error("{}: is {kind} format v{found}, this build reads {}: rebuild it with `{}`", path.display(), versions(*oldest, *newest), kind.command())]
     Version {
         /// The file.
         path: PathBuf,
@@ -171,8 +172,20 @@ pub enum ArtifactError {
         kind: ArtifactKind,
         /// Its version.
         found: u32,
-        /// The version this build reads.
-        expected: u32,
+        /// The oldest version this build reads.
+        oldest: u32,
+        /// The newest version this build reads (and the one it writes).
+        newest: u32,
+    },
+    /// One section of a sectioned (v2 container) artifact does not match its checksum.
+    #[error("{}: the {section} section is damaged (checksum mismatch); rebuild it with `{}`", path.display(), kind.command())]
+    SectionDamaged {
+        /// The file.
+        path: PathBuf,
+        /// Its kind.
+        kind: ArtifactKind,
+        /// The section, in words.
+        section: String,
     },
     /// Payload shorter than the header says.
     #[error("{}: truncated: the header promises {expected} payload bytes, the file holds {found}; rebuild it with `{}`", path.display(), kind.command())]
@@ -224,6 +237,15 @@ pub enum ArtifactError {
         /// The broken rule.
         reason: String,
     },
+}
+
+/// `v3`, or `v2 to v3`.
+fn versions(oldest: u32, newest: u32) -> String {
+    if oldest == newest {
+        format!("v{newest}")
+    } else {
+        format!("v{oldest} to v{newest}")
+    }
 }
 
 fn header_checksum(bytes: &[u8]) -> [u8; 8] {
@@ -316,7 +338,13 @@ pub fn check_artifact<'a>(
         return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
     }
     if header.format_version != version {
-        return Err(ArtifactError::Version { path: path_buf(), kind, found: header.format_version, expected: version });
+        return Err(ArtifactError::Version {
+            path: path_buf(),
+            kind,
+            found: header.format_version,
+            oldest: version,
+            newest: version,
+        });
     }
     let payload = bytes.get(HEADER_LEN..).unwrap_or_default();
     let found = payload.len() as u64;
@@ -330,6 +358,29 @@ pub fn check_artifact<'a>(
         return Err(ArtifactError::PayloadDamaged { path: path_buf(), kind });
     }
     Ok((header, payload))
+}
+
+/// Reads the first [`HEADER_LEN`] bytes of a file (fewer if it is shorter), to branch on
+/// its header before reading the rest.
+pub fn read_head(path: &Path) -> Result<Vec<u8>, ArtifactError> {
+    use std::io::Read;
+    let io = |source| ArtifactError::Io { path: path.to_path_buf(), source };
+    let mut head = Vec::with_capacity(HEADER_LEN);
+    std::fs::File::open(path).map_err(io)?.take(HEADER_LEN as u64).read_to_end(&mut head).map_err(io)?;
+    Ok(head)
+}
+
+impl ArtifactError {
+    /// A version error that names the range of versions a reader accepts (`oldest` up
+    /// to the one it was raised with); any other error unchanged.
+    pub fn readable(self, oldest: u32) -> ArtifactError {
+        match self {
+            ArtifactError::Version { path, kind, found, newest, .. } => {
+                ArtifactError::Version { path, kind, found, oldest, newest }
+            }
+            e => e,
+        }
+    }
 }
 
 /// Reads a file whole, mapping failures to [`ArtifactError::Io`].
@@ -380,6 +431,23 @@ pub fn write_atomic_with(
     path: &Path,
     write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    write_atomic_file(path, &mut |f| write(f))
+}
+
+/// The prefix of every temporary file a writer makes; the writer's process id follows
+/// (`.mps-tmp-<pid>-<random>`), so that a later writer can tell a dead writer's leftover
+/// from a live writer's file.
+pub const TMP_PREFIX: &str = ".mps-tmp-";
+
+/// [`write_atomic`] for a writer that needs the file itself (to seek back and fill in a
+/// header once the sections after it are written, see [`crate::sections`]).
+///
+/// Before it starts, the writer removes the temporary files of writers that are gone
+/// from the target's folder ([`remove_stale_temporaries`]).
+pub fn write_atomic_file(
+    path: &Path,
+    write: &mut dyn FnMut(&mut std::fs::File) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     if let Ok(meta) = std::fs::metadata(path) {
         if !meta.is_file() && !meta.is_dir() {
             return Err(std::io::Error::new(
@@ -392,8 +460,10 @@ pub fn write_atomic_with(
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::Builder::new().prefix(".mps-tmp-").tempfile_in(dir)?;
-    write(&mut tmp)?;
+    remove_stale_temporaries(dir);
+    let prefix = format!("{TMP_PREFIX}{}-", std::process::id());
+    let mut tmp = tempfile::Builder::new().prefix(&prefix).tempfile_in(dir)?;
+    write(tmp.as_file_mut())?;
     // Temporary files are private (0600); a finished output is an ordinary file.
     #[cfg(unix)]
     {
@@ -403,6 +473,55 @@ pub fn write_atomic_with(
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+/// How old a temporary file without a process id in its name (written by a build before
+/// the id was added) must be before it counts as a dead writer's.
+const UNNAMED_TMP_AGE: std::time::Duration = std::time::Duration::from_secs(24 * 3600);
+
+/// Removes from `dir` the temporary files (`.mps-tmp-<pid>-…`) whose writer process is no
+/// longer running, and those without a process id that are over a day old. Best effort:
+/// a file that cannot be removed, or a folder that cannot be listed, is left as it is.
+/// A live writer's file is never touched (on a system where liveness cannot be asked, no
+/// file with a process id is removed).
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else { return 0 };
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(rest) = name.to_str().and_then(|n| n.strip_prefix(TMP_PREFIX)) else { continue };
+        let stale = match rest.split_once('-').and_then(|(pid, _)| pid.parse::<u32>().ok()) {
+            Some(pid) => pid != std::process::id() && process_is_gone(pid),
+            None => e
+                .metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age > UNNAMED_TMP_AGE),
+        };
+        if stale && e.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(e.path()).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// True if no process `pid` runs (signal 0 reports "no such process").
+#[cfg(unix)]
+fn process_is_gone(pid: u32) -> bool {
+    let Ok(pid) = libc::pid_t::try_from(pid) else { return false };
+    if pid <= 0 {
+        return false;
+    }
+    // SAFETY: kill with signal 0 sends nothing; it only checks that the process exists.
+    let r = unsafe { libc::kill(pid, 0) };
+    r != 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
+}
+
+/// Elsewhere liveness is not asked: no file with a process id is removed.
+#[cfg(not(unix))]
+fn process_is_gone(_pid: u32) -> bool {
+    false
 }
 
 #[cfg(test)]
@@ -459,6 +578,7 @@ mod tests {
         assert!(msg(check(&plan)).contains("is a plan artifact, but a graph is needed here; make one with `mps graph`"));
         let old = encode_artifact(ArtifactKind::Graph, 1, &Fingerprint::default(), b"x");
         assert!(msg(check(&old)).contains("is graph format v1, this build reads v3: rebuild it with `mps graph`"));
+        assert_eq!(versions(2, 3), "v2 to v3");
     }
 
     #[test]
@@ -469,5 +589,24 @@ mod tests {
         write_atomic(&p, b"two").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_dead_writers_temporary_is_removed_and_a_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        // A child that has exited (and been reaped) is a dead writer.
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let dead = child.id();
+        child.wait().unwrap();
+        let dead_file = dir.path().join(format!("{TMP_PREFIX}{dead}-abc"));
+        let live_file = dir.path().join(format!("{TMP_PREFIX}{}-def", std::process::id()));
+        let other = dir.path().join("keep.txt");
+        for f in [&dead_file, &live_file, &other] {
+            std::fs::write(f, b"x").unwrap();
+        }
+        write_atomic(&dir.path().join("a.bin"), b"one").unwrap();
+        assert!(!dead_file.exists(), "the dead writer's file stays");
+        assert!(live_file.exists() && other.exists());
+        assert_eq!(remove_stale_temporaries(dir.path()), 0);
     }
 }

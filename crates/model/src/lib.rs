@@ -31,6 +31,7 @@
 #![deny(missing_docs)]
 
 pub mod artifact;
+pub mod build;
 pub mod clip;
 pub mod codec;
 pub mod contact;
@@ -40,6 +41,7 @@ pub mod locomotion;
 pub mod progress;
 pub mod rotation;
 pub mod route;
+pub mod sections;
 pub mod skeleton;
 pub mod style;
 pub mod units;

@@ -117,6 +117,13 @@ impl Route {
         parse::parse(spec)
     }
 
+    /// Parses a built-in shape's spec only (never a file): for route text stored in an
+    /// artifact, which is always a canonical spec ([`Route::spec`]), so reading an
+    /// artifact never opens a file it names.
+    pub fn parse_spec(spec: &str) -> Result<Route, RouteError> {
+        parse::parse_spec(spec)
+    }
+
     /// Reads a JSON route file `{"points": [[x, z], ...], "closed": false}`.
     pub fn from_json_file(path: impl AsRef<Path>) -> Result<Route, RouteError> {
         parse::from_json_file(path.as_ref())

@@ -148,6 +148,7 @@ fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
 pub fn fingerprint(graph_fingerprint: &Fingerprint, route: &Route, cfg: &Config) -> Fingerprint {
     let mut fp = FingerprintBuilder::new();
     fp.str("artifact", "mps plan").u64("version", plan::VERSION as u64);
+    fp.str("code", &mps_model::build::code_id());
     fp.fingerprint("graph", graph_fingerprint).str("route", route.spec()).str("config", &format!("{cfg:?}"));
     fp.finish()
 }

@@ -1,16 +1,18 @@
 //! The graph as the planner sees it: per vertex, how far it carries the body along the
 //! route and how it turns, frame by frame; per edge, its transition cost.
 //!
-//! Everything here is derived once from the graph artifact (no search-time decoding). A
-//! vertex plays the frames of [`VertexFile::play_range`]; its first frame replaces the
-//! last frame of the motion so far (paper §4.2), so it contributes one step per further
-//! frame, each advancing the route position by the frame's forward progress
-//! ([`mps_model::locomotion`]).
+//! Everything here is derived once from the graph artifact (no search-time decoding) and
+//! from its per-vertex records only, never from frames: the graph stores each vertex's
+//! steps ([`VertexSteps`], computed when it was built). A vertex plays the frames of
+//! [`VertexFile::play_range`]; its first frame replaces the last frame of the motion so
+//! far (paper §4.2), so it contributes one step per further frame, each advancing the
+//! route position by the frame's forward progress ([`mps_model::locomotion`]).
+//!
+//! [`VertexSteps`]: mps_model::formats::graph::VertexSteps
 //!
 //! [`VertexFile::play_range`]: mps_model::formats::graph::VertexFile::play_range
 
 use mps_model::formats::graph::GraphFile;
-use mps_model::locomotion::locomotion;
 
 /// Per-vertex motion and per-edge costs.
 #[derive(Debug, Clone)]
@@ -39,7 +41,6 @@ pub struct PlanGraph {
 impl PlanGraph {
     /// Derives the planner's view of a (validated) graph.
     pub fn new(g: &GraphFile) -> PlanGraph {
-        let locos: Vec<_> = g.clips.iter().map(|c| locomotion(&c.ground, g.fps)).collect();
         let nv = g.vertices.len();
         let mut pg = PlanGraph {
             step_start: Vec::with_capacity(nv + 1),
@@ -52,19 +53,20 @@ impl PlanGraph {
             targets: Vec::with_capacity(g.targets.len()),
             cost: Vec::with_capacity(g.targets.len()),
         };
-        for v in &g.vertices {
-            pg.step_start.push(pg.forward_m.len() as u32);
-            let loco = &locos[v.clip as usize];
-            let frames = v.play_range(g.clips[v.clip as usize].frames);
+        let st = &g.steps;
+        pg.forward_m = st.forward_m.clone();
+        pg.turn_rad = st.turn_rad.clone();
+        pg.offset_m.reserve(st.forward_m.len());
+        for v in 0..nv {
+            let (a, b) = (st.start[v] as usize, st.start[v + 1] as usize);
+            pg.step_start.push(a as u32);
             let mut adv = 0.0;
-            for f in frames.start + 1..frames.end {
-                pg.forward_m.push(loco.forward_m[f]);
-                pg.turn_rad.push(loco.turn_rad[f]);
-                adv += loco.forward_m[f];
+            for &f in &st.forward_m[a..b] {
+                adv += f;
                 pg.offset_m.push(adv);
             }
             pg.advance_m.push(adv);
-            pg.added_frames.push((frames.len() - 1) as u32);
+            pg.added_frames.push((b - a) as u32);
         }
         pg.step_start.push(pg.forward_m.len() as u32);
         // Edges into vertices that do not move forward are dropped: no search uses them.

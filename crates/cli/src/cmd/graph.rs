@@ -173,6 +173,6 @@ pub fn stats_json(s: &GraphStats, g: &GraphFile) -> Value {
 
 /// The payload summary of a graph for `mps inspect`.
 pub fn summary(path: &Path) -> Result<Value> {
-    let (_, g) = GraphFile::load(path).map_err(bad)?;
+    let (_, g) = GraphFile::load_with(path, mps_model::formats::graph::Frames::None).map_err(bad)?;
     Ok(stats_json(&GraphStats::of(&g), &g))
 }

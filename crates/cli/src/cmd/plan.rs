@@ -3,7 +3,7 @@
 use crate::cmd::Output;
 use crate::failure::{bad, Failure, Result};
 use clap::{ArgGroup, Args};
-use mps_model::formats::graph::GraphFile;
+use mps_model::formats::graph::{Frames, GraphFile};
 use mps_model::formats::plan::PlanFile;
 use mps_model::route::Route;
 use mps_plan::batch::Shard;
@@ -91,7 +91,7 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
     }
     let spec = a.route.as_deref().ok_or_else(|| bad("give --route ROUTE or --routes FILE"))?;
     let route = Route::parse(spec).map_err(|e| bad(format!("--route: {e}")))?;
-    let (header, graph) = GraphFile::load(&a.graph).map_err(bad)?;
+    let (header, graph) = GraphFile::load_with(&a.graph, Frames::None).map_err(bad)?;
     let t0 = Instant::now();
     let planned = mps_plan::plan(&graph, &header.fingerprint, &route, &cfg).map_err(|e| match e {
         PlanError::Config(m) => bad(m),

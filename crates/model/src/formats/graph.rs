@@ -8,23 +8,55 @@
 //! target index, with the matching `weights` (the paper's P(MP_j | MP_i), each row summing
 //! to 1) and `costs` (what the transition costs the planner, in the graph's cost model:
 //! the paper's −lg P, or the visible junction; see the graph-build crate's `cost`
-//! module). Version 2 added `costs`.
+//! module). It also carries what the planner needs per vertex, computed once when the
+//! graph is built ([`VertexSteps`]), so that planning never reads a frame.
+//!
+//! Version 2 added `costs`. Version 3 is sectioned ([`crate::sections`]), each section
+//! verified on first use, so a reader maps the file and touches only what it needs:
+//!
+//! | section | content | read by |
+//! | --- | --- | --- |
+//! | `meta` | bincode [`GraphMeta`]: skeleton, fps, joints, parameters, pruning, counts | all |
+//! | `clip` | bincode clip records without frames ([`super::clips`]) | all |
+//! | `fram` #i | clip i's frames, ground track and contacts (little-endian arrays) | assemble (its plan's clips) |
+//! | `vert` | vertices: clip, start, end, primitive (u32 × 4 each) | all |
+//! | `offs`, `targ` | CSR row starts (vertices + 1) and edge targets (u32) | plan, inspect |
+//! | `wght`, `cost` | per-edge P(MP_j | MP_i) and transition cost (f32) | plan (cost), inspect |
+//! | `natu` | natural successor per vertex (u32) | inspect |
+//! | `stpi`, `stfw`, `sttu` | [`VertexSteps`]: step starts (u32), forward progress and own turning per step (f64) | plan |
+//!
+//! Version 2 (one bincode payload, [`super::compat::GraphFileV2`]) still reads.
 
+use super::clips;
 use super::library::ClipFile;
 use super::skeleton::SkeletonFile;
 use crate::artifact::{self, ArtifactError, ArtifactKind, Header};
 use crate::fingerprint::Fingerprint;
+use crate::sections::{write_le, SectionedFile, Tag};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The graph format version this build reads and writes.
-pub const VERSION: u32 = 2;
+/// The graph format version this build writes.
+pub const VERSION: u32 = 3;
+/// The oldest graph format version this build reads.
+pub const OLDEST_VERSION: u32 = 2;
+
+const META: Tag = Tag::one(*b"meta");
+const VERTICES: Tag = Tag::one(*b"vert");
+const OFFSETS: Tag = Tag::one(*b"offs");
+const TARGETS: Tag = Tag::one(*b"targ");
+const WEIGHTS: Tag = Tag::one(*b"wght");
+const COSTS: Tag = Tag::one(*b"cost");
+const NATURAL: Tag = Tag::one(*b"natu");
+const STEP_START: Tag = Tag::one(*b"stpi");
+const STEP_FORWARD: Tag = Tag::one(*b"stfw");
+const STEP_TURN: Tag = Tag::one(*b"sttu");
 
 /// "No natural successor" in [`GraphFile::natural`].
 pub const NO_VERTEX: u32 = u32::MAX;
 
-/// The whole graph.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The whole graph (the working form; on disk it is [`GraphMeta`] and sections).
+#[derive(Debug, Clone, PartialEq)]
 pub struct GraphFile {
     /// Fingerprint of the library it was built from.
     pub library_fingerprint: [u8; 32],
@@ -57,6 +89,81 @@ pub struct GraphFile {
     pub natural: Vec<u32>,
     /// What pruning removed.
     pub pruning: PruningFile,
+    /// Per vertex, the planner's steps ([`VertexSteps::derive`]).
+    pub steps: VertexSteps,
+}
+
+/// The graph's small fields: its `meta` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GraphMeta {
+    /// See [`GraphFile::library_fingerprint`].
+    pub library_fingerprint: [u8; 32],
+    /// See [`GraphFile::skeleton`].
+    pub skeleton: SkeletonFile,
+    /// See [`GraphFile::fps`].
+    pub fps: f64,
+    /// See [`GraphFile::hips`].
+    pub hips: u32,
+    /// See [`GraphFile::hip_joints`].
+    pub hip_joints: Option<[u32; 2]>,
+    /// See [`GraphFile::feet`].
+    pub feet: Option<[u32; 2]>,
+    /// See [`GraphFile::params`].
+    pub params: Vec<(String, String)>,
+    /// See [`GraphFile::pruning`].
+    pub pruning: PruningFile,
+    /// Number of vertices.
+    pub vertices: u64,
+    /// Number of edges.
+    pub edges: u64,
+    /// Number of planner steps ([`VertexSteps`]).
+    pub steps: u64,
+}
+
+/// What the planner needs of each vertex, computed once when the graph is built: the
+/// frames a vertex adds after its first ([`VertexFile::play_range`]: its first frame
+/// replaces the last frame so far, paper §4.2), each with the forward progress and the
+/// clip's own turning of [`crate::locomotion`] at that frame. The steps of vertex `v` are
+/// `start[v]..start[v + 1]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VertexSteps {
+    /// Where each vertex's steps start (vertices + 1 entries).
+    pub start: Vec<u32>,
+    /// Forward progress of each step, metres.
+    pub forward_m: Vec<f64>,
+    /// The clip's own turning in each step, radians.
+    pub turn_rad: Vec<f64>,
+}
+
+impl VertexSteps {
+    /// The steps of these vertices of these clips (whose ground tracks are loaded).
+    pub fn derive(clips: &[ClipFile], vertices: &[VertexFile], fps: f64) -> VertexSteps {
+        let locos: Vec<_> = clips.iter().map(|c| crate::locomotion::locomotion(&c.ground, fps)).collect();
+        let mut steps = VertexSteps { start: Vec::with_capacity(vertices.len() + 1), ..Default::default() };
+        for v in vertices {
+            steps.start.push(steps.forward_m.len() as u32);
+            let (Some(loco), Some(clip)) = (locos.get(v.clip as usize), clips.get(v.clip as usize)) else { continue };
+            let frames = v.play_range(clip.frames);
+            for f in frames.start + 1..frames.end {
+                steps.forward_m.push(loco.forward_m.get(f).copied().unwrap_or(0.0));
+                steps.turn_rad.push(loco.turn_rad.get(f).copied().unwrap_or(0.0));
+            }
+        }
+        steps.start.push(steps.forward_m.len() as u32);
+        steps
+    }
+}
+
+/// Which clips' frames a graph reader loads ([`GraphFile::load_with`]); the others keep
+/// their records with empty per-frame arrays.
+#[derive(Debug, Clone, Copy)]
+pub enum Frames<'a> {
+    /// Every clip's (graph v2 files always load all).
+    All,
+    /// None: what `mps plan` and `mps inspect` need.
+    None,
+    /// The clips of these vertices: what `mps assemble` needs for a plan.
+    OfVertices(&'a [u32]),
 }
 
 /// One vertex: a primitive, frames `start..end` of clip `clip`.
@@ -99,20 +206,120 @@ pub struct PruningFile {
 }
 
 impl GraphFile {
-    /// Reads and checks a graph file.
+    /// Reads and checks a graph file (format v2 or v3) with every clip's frames.
     pub fn load(path: &Path) -> Result<(Header, GraphFile), ArtifactError> {
-        let (h, g): (Header, GraphFile) = artifact::load(path, ArtifactKind::Graph, VERSION)?;
-        g.validate().map_err(|reason| ArtifactError::Invalid {
+        Self::load_with(path, Frames::All)
+    }
+
+    /// Reads and checks a graph file, loading the frames of the clips `frames` says.
+    pub fn load_with(path: &Path, frames: Frames) -> Result<(Header, GraphFile), ArtifactError> {
+        let head = artifact::read_head(path)?;
+        let header = artifact::decode_header(path, &head)?;
+        let (g, partial) = match header.format_version {
+            2 if header.kind == ArtifactKind::Graph => {
+                let (_, old): (Header, super::compat::GraphFileV2) = artifact::load(path, ArtifactKind::Graph, 2)?;
+                (old.upgrade(), false)
+            }
+            _ => {
+                let file = SectionedFile::open(path, ArtifactKind::Graph, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
+                (Self::read_sections(&file, frames)?, !matches!(frames, Frames::All))
+            }
+        };
+        g.validate_loaded(partial).map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Graph,
             reason,
         })?;
-        Ok((h, g))
+        Ok((header, g))
     }
 
-    /// Writes the graph atomically.
+    fn read_sections(file: &SectionedFile, frames: Frames) -> Result<GraphFile, ArtifactError> {
+        let meta: GraphMeta = file.decode(META)?;
+        let too_big = |what: &str| file.invalid(format!("{what} count does not fit in memory"));
+        let nv = usize::try_from(meta.vertices).map_err(|_| too_big("vertex"))?;
+        let ne = usize::try_from(meta.edges).map_err(|_| too_big("edge"))?;
+        let ns = usize::try_from(meta.steps).map_err(|_| too_big("step"))?;
+        let vertices: Vec<VertexFile> = file
+            .array(VERTICES, nv.checked_mul(4).ok_or_else(|| too_big("vertex"))?, u32::from_le_bytes)?
+            .chunks_exact(4)
+            .filter_map(|v| <[u32; 4]>::try_from(v).ok())
+            .map(|[clip, start, end, primitive]| VertexFile { clip, start, end, primitive })
+            .collect();
+        let mut wanted: Vec<bool> = Vec::new();
+        if let Frames::OfVertices(vs) = frames {
+            for &v in vs {
+                if let Some(c) = vertices.get(v as usize).map(|v| v.clip as usize) {
+                    if wanted.len() <= c {
+                        wanted.resize(c + 1, false);
+                    }
+                    if let Some(w) = wanted.get_mut(c) {
+                        *w = true;
+                    }
+                }
+            }
+        }
+        let load = |i: usize| match frames {
+            Frames::All => true,
+            Frames::None => false,
+            Frames::OfVertices(_) => wanted.get(i).copied().unwrap_or(false),
+        };
+        let clips = clips::read(file, meta.skeleton.joints.len(), &load)?;
+        let steps = VertexSteps {
+            start: file.array(STEP_START, nv + 1, u32::from_le_bytes)?,
+            forward_m: file.array(STEP_FORWARD, ns, f64::from_le_bytes)?,
+            turn_rad: file.array(STEP_TURN, ns, f64::from_le_bytes)?,
+        };
+        let GraphMeta { library_fingerprint, skeleton, fps, hips, hip_joints, feet, params, pruning, .. } = meta;
+        Ok(GraphFile {
+            library_fingerprint,
+            skeleton,
+            fps,
+            hips,
+            hip_joints,
+            feet,
+            params,
+            clips,
+            vertices,
+            offsets: file.array(OFFSETS, nv + 1, u32::from_le_bytes)?,
+            targets: file.array(TARGETS, ne, u32::from_le_bytes)?,
+            weights: file.array(WEIGHTS, ne, f32::from_le_bytes)?,
+            costs: file.array(COSTS, ne, f32::from_le_bytes)?,
+            natural: file.array(NATURAL, nv, u32::from_le_bytes)?,
+            pruning,
+            steps,
+        })
+    }
+
+    /// Writes the graph atomically (format v3), streaming the frames.
     pub fn save(&self, path: &Path, fingerprint: &Fingerprint) -> std::io::Result<()> {
-        artifact::save(path, ArtifactKind::Graph, VERSION, fingerprint, self)
+        let meta = GraphMeta {
+            library_fingerprint: self.library_fingerprint,
+            skeleton: self.skeleton.clone(),
+            fps: self.fps,
+            hips: self.hips,
+            hip_joints: self.hip_joints,
+            feet: self.feet,
+            params: self.params.clone(),
+            pruning: self.pruning.clone(),
+            vertices: self.vertices.len() as u64,
+            edges: self.targets.len() as u64,
+            steps: self.steps.forward_m.len() as u64,
+        };
+        let n = 10 + clips::section_count(&self.clips);
+        crate::sections::save(path, ArtifactKind::Graph, VERSION, fingerprint, n, &mut |s| {
+            s.bincode(META, &meta)?;
+            clips::write(s, &self.clips)?;
+            let vertices = self.vertices.iter().flat_map(|v| [v.clip, v.start, v.end, v.primitive]);
+            s.section(VERTICES, |w| write_le(w, vertices, u32::to_le_bytes))?;
+            s.section(OFFSETS, |w| write_le(w, self.offsets.iter().copied(), u32::to_le_bytes))?;
+            s.section(TARGETS, |w| write_le(w, self.targets.iter().copied(), u32::to_le_bytes))?;
+            s.section(WEIGHTS, |w| write_le(w, self.weights.iter().copied(), f32::to_le_bytes))?;
+            s.section(COSTS, |w| write_le(w, self.costs.iter().copied(), f32::to_le_bytes))?;
+            s.section(NATURAL, |w| write_le(w, self.natural.iter().copied(), u32::to_le_bytes))?;
+            s.section(STEP_START, |w| write_le(w, self.steps.start.iter().copied(), u32::to_le_bytes))?;
+            s.section(STEP_FORWARD, |w| write_le(w, self.steps.forward_m.iter().copied(), f64::to_le_bytes))?;
+            s.section(STEP_TURN, |w| write_le(w, self.steps.turn_rad.iter().copied(), f64::to_le_bytes))
+        })
     }
 
     /// The successors of vertex `i` and their weights.
@@ -123,7 +330,19 @@ impl GraphFile {
 
     /// Checks every index and length, so consumers may index without checks.
     pub fn validate(&self) -> Result<(), String> {
-        super::library::validate_body(&self.skeleton, self.fps, self.hips, [self.feet, self.hip_joints], &self.clips)?;
+        self.validate_loaded(false)
+    }
+
+    /// [`GraphFile::validate`]; with `partial`, clips may lack their frames.
+    fn validate_loaded(&self, partial: bool) -> Result<(), String> {
+        super::library::validate_body(
+            &self.skeleton,
+            self.fps,
+            self.hips,
+            [self.feet, self.hip_joints],
+            &self.clips,
+            partial,
+        )?;
         let nv = self.vertices.len();
         for (i, v) in self.vertices.iter().enumerate() {
             let Some(c) = self.clips.get(v.clip as usize) else {
@@ -156,6 +375,24 @@ impl GraphFile {
         }
         if self.costs.iter().any(|c| !(c.is_finite() && *c >= 0.0)) {
             return Err("an edge cost is not a non-negative number".into());
+        }
+        let st = &self.steps;
+        if st.start.len() != nv + 1
+            || st.start.first() != Some(&0)
+            || st.start.windows(2).any(|w| w[0] > w[1])
+            || st.start.last().map(|&e| e as usize) != Some(st.forward_m.len())
+            || st.turn_rad.len() != st.forward_m.len()
+        {
+            return Err("the planner's vertex steps do not match the vertices".into());
+        }
+        for (i, v) in self.vertices.iter().enumerate() {
+            let n = v.play_range(self.clips[v.clip as usize].frames).len().saturating_sub(1);
+            if (st.start[i + 1] - st.start[i]) as usize != n {
+                return Err(format!("vertex {i} has {} planner steps, its frames make {n}", st.start[i + 1] - st.start[i]));
+            }
+        }
+        if st.forward_m.iter().chain(&st.turn_rad).any(|x| !x.is_finite()) {
+            return Err("a planner step is not a finite number".into());
         }
         Ok(())
     }

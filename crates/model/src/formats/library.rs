@@ -2,27 +2,42 @@
 //!
 //! It holds the reference skeleton, every canonical clip (metres, y up, one frame rate),
 //! the per-frame data later stages need (the hips' ground position and heading, foot
-//! contacts) and the motion primitives (paper §3.1) as frame ranges of those clips.
+//! contacts), per-clip facts computed once ([`ClipFacts`]) and the motion primitives
+//! (paper §3.1) as frame ranges of those clips.
+//!
+//! Version 2 is sectioned ([`crate::sections`]): `meta` (bincode [`LibraryMeta`]), the
+//! clip sections the graph shares ([`super::clips`]: `clip`, the records, and one `fram`
+//! section of frames per clip) and `prim` (bincode primitives). Version 1 (one bincode
+//! payload, [`super::compat::LibraryFileV1`]) still reads, its facts computed on loading.
 
+use super::clips;
 use super::skeleton::SkeletonFile;
 use crate::artifact::{self, ArtifactError, ArtifactKind, Header};
 use crate::clip::Clip;
 use crate::fingerprint::Fingerprint;
+use crate::sections::{SectionedFile, Tag};
 use crate::skeleton::Skeleton;
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The library format version this build reads and writes.
-pub const VERSION: u32 = 1;
+/// The library format version this build writes.
+///
+/// v2: sectioned, memory-mapped; clips carry [`ClipFacts`].
+pub const VERSION: u32 = 2;
+/// The oldest library format version this build reads.
+pub const OLDEST_VERSION: u32 = 1;
+
+const META: Tag = Tag::one(*b"meta");
+const PRIMITIVES: Tag = Tag::one(*b"prim");
 
 /// Bit of [`ClipFile::contacts`] for the left foot.
 pub const CONTACT_LEFT: u8 = 1;
 /// Bit of [`ClipFile::contacts`] for the right foot.
 pub const CONTACT_RIGHT: u8 = 2;
 
-/// The whole library.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The whole library (the working form; on disk it is [`LibraryMeta`] and sections).
+#[derive(Debug, Clone, PartialEq)]
 pub struct LibraryFile {
     /// The reference skeleton (the first clip's, in metres): the output skeleton.
     pub skeleton: SkeletonFile,
@@ -43,7 +58,39 @@ pub struct LibraryFile {
     pub primitives: Vec<PrimitiveFile>,
 }
 
-/// One canonical clip.
+/// The library's small fields: its `meta` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LibraryMeta {
+    /// See [`LibraryFile::skeleton`].
+    pub skeleton: SkeletonFile,
+    /// See [`LibraryFile::fps`].
+    pub fps: f64,
+    /// See [`LibraryFile::hips`].
+    pub hips: u32,
+    /// See [`LibraryFile::hip_joints`].
+    pub hip_joints: Option<[u32; 2]>,
+    /// See [`LibraryFile::feet`].
+    pub feet: Option<[u32; 2]>,
+    /// See [`LibraryFile::params`].
+    pub params: Vec<(String, String)>,
+}
+
+/// Facts about one clip that later stages need, computed once when the library is made
+/// ([`ClipFacts::of`]) instead of by forward kinematics over the clip on every run.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ClipFacts {
+    /// The clip's leg length: the lengths of its bones from just below the hips down to
+    /// each foot, both legs summed, from its first frame's local translations, metres
+    /// (0 without feet). Assembly scales a clip's hips height by the reference skeleton's
+    /// over this.
+    pub leg_length_m: f64,
+    /// The fastest horizontal speed of either foot's contact point over the clip, in the
+    /// clip's own world, m/s (0 without feet or with one frame).
+    pub foot_speed_max_m_per_s: f64,
+}
+
+/// One canonical clip: the record in the shared `clip` section (every field but the
+/// per-frame arrays, which have a `fram` section per clip, see [`super::clips`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClipFile {
     /// File stem of the source.
@@ -68,6 +115,68 @@ pub struct ClipFile {
     pub ground: Vec<GroundFrame>,
     /// Foot contacts per frame: [`CONTACT_LEFT`] | [`CONTACT_RIGHT`] bits.
     pub contacts: Vec<u8>,
+    /// Facts computed once from the frames.
+    pub facts: ClipFacts,
+}
+
+impl ClipFacts {
+    /// The facts of a clip of `frames` frames with these local translations and
+    /// rotations (frames × joints) on `skeleton` (the reference hierarchy), with the hips
+    /// joint `hips` and the feet `feet`.
+    pub fn of(
+        skeleton: &Skeleton,
+        hips: usize,
+        feet: Option<[u32; 2]>,
+        fps: f64,
+        translations: &[[f32; 3]],
+        rotations: &[[f32; 4]],
+    ) -> ClipFacts {
+        let Some(feet) = feet else { return ClipFacts::default() };
+        let nj = skeleton.len();
+        if nj == 0 || translations.len() < nj {
+            return ClipFacts::default();
+        }
+        let feet = [feet[0] as usize, feet[1] as usize];
+        // The joints from a foot up to just below the hips.
+        let chain = |foot: usize| {
+            let mut c = Vec::new();
+            let mut j = foot;
+            while j != hips {
+                c.push(j);
+                match skeleton.joints().get(j).and_then(|jt| jt.parent) {
+                    Some(p) => j = p,
+                    None => break,
+                }
+            }
+            c
+        };
+        let leg_length_m = feet
+            .iter()
+            .flat_map(|&f| chain(f))
+            .filter_map(|j| translations.get(j))
+            .map(|t| (t[0] as f64).hypot(t[1] as f64).hypot(t[2] as f64))
+            .sum();
+        let mut fastest: f64 = 0.0;
+        let mut world = Vec::with_capacity(nj);
+        let mut last: Option<[DVec3; 2]> = None;
+        for (t, r) in translations.chunks_exact(nj).zip(rotations.chunks_exact(nj)) {
+            let t: Vec<DVec3> = t.iter().map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
+            let r: Vec<DQuat> = r
+                .iter()
+                .map(|q| DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize())
+                .collect();
+            crate::clip::forward_kinematics(skeleton, &t, &r, &mut world);
+            let (Some(a), Some(b)) = (world.get(feet[0]), world.get(feet[1])) else { break };
+            let now = [a.1, b.1];
+            if let Some(before) = last {
+                for (a, b) in before.iter().zip(&now) {
+                    fastest = fastest.max((b.x - a.x).hypot(b.z - a.z) * fps);
+                }
+            }
+            last = Some(now);
+        }
+        ClipFacts { leg_length_m, foot_speed_max_m_per_s: fastest }
+    }
 }
 
 /// The hips on the ground at one frame.
@@ -98,25 +207,54 @@ pub struct PrimitiveFile {
 }
 
 impl LibraryFile {
-    /// Reads and checks a library file.
+    /// Reads and checks a library file (format v1 or v2).
     pub fn load(path: &Path) -> Result<(Header, LibraryFile), ArtifactError> {
-        let (h, lib): (Header, LibraryFile) = artifact::load(path, ArtifactKind::Library, VERSION)?;
+        let bytes_head = artifact::read_head(path)?;
+        let header = artifact::decode_header(path, &bytes_head)?;
+        let lib = match header.format_version {
+            1 if header.kind == ArtifactKind::Library => {
+                let (_, old): (Header, super::compat::LibraryFileV1) = artifact::load(path, ArtifactKind::Library, 1)?;
+                old.upgrade()
+            }
+            _ => {
+                let file = SectionedFile::open(path, ArtifactKind::Library, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
+                let meta: LibraryMeta = file.decode(META)?;
+                let nj = meta.skeleton.joints.len();
+                let clips = clips::read(&file, nj, &|_| true)?;
+                let primitives = file.decode(PRIMITIVES)?;
+                let LibraryMeta { skeleton, fps, hips, hip_joints, feet, params } = meta;
+                LibraryFile { skeleton, fps, hips, hip_joints, feet, params, clips, primitives }
+            }
+        };
         lib.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Library,
             reason,
         })?;
-        Ok((h, lib))
+        Ok((header, lib))
     }
 
-    /// Writes the library atomically.
+    /// Writes the library atomically (format v2), streaming the frames.
     pub fn save(&self, path: &Path, fingerprint: &Fingerprint) -> std::io::Result<()> {
-        artifact::save(path, ArtifactKind::Library, VERSION, fingerprint, self)
+        let meta = LibraryMeta {
+            skeleton: self.skeleton.clone(),
+            fps: self.fps,
+            hips: self.hips,
+            hip_joints: self.hip_joints,
+            feet: self.feet,
+            params: self.params.clone(),
+        };
+        let n = 2 + clips::section_count(&self.clips);
+        crate::sections::save(path, ArtifactKind::Library, VERSION, fingerprint, n, &mut |s| {
+            s.bincode(META, &meta)?;
+            clips::write(s, &self.clips)?;
+            s.bincode(PRIMITIVES, &self.primitives)
+        })
     }
 
     /// Checks every cross-reference and array length.
     pub fn validate(&self) -> Result<(), String> {
-        validate_body(&self.skeleton, self.fps, self.hips, [self.feet, self.hip_joints], &self.clips)?;
+        validate_body(&self.skeleton, self.fps, self.hips, [self.feet, self.hip_joints], &self.clips, false)?;
         for (i, p) in self.primitives.iter().enumerate() {
             let Some(c) = self.clips.get(p.clip as usize) else {
                 return Err(format!("primitive {i} refers to a missing clip"));
@@ -136,12 +274,16 @@ impl LibraryFile {
 
 /// The checks a library and a graph share: a valid skeleton, a positive frame rate,
 /// joint references in range, and clip arrays of frames × joints.
+///
+/// With `partial`, a clip may also have no per-frame arrays at all (a graph loaded
+/// without the frames of that clip, see [`super::graph::Frames`]).
 pub(crate) fn validate_body(
     skeleton: &SkeletonFile,
     fps: f64,
     hips: u32,
     joint_pairs: [Option<[u32; 2]>; 2],
     clips: &[ClipFile],
+    partial: bool,
 ) -> Result<(), String> {
     let nj = skeleton.to_skeleton().map_err(|e| e.to_string())?.len();
     if !(fps.is_finite() && fps > 0.0) {
@@ -159,7 +301,8 @@ pub(crate) fn validate_body(
             && c.rotations.len() == n * nj
             && c.ground.len() == n
             && c.contacts.len() == n;
-        if !ok {
+        let absent = partial && !c.has_frames();
+        if !ok && !absent {
             return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
         }
     }
@@ -167,6 +310,12 @@ pub(crate) fn validate_body(
 }
 
 impl ClipFile {
+    /// False for a clip whose frames were not loaded (see [`super::graph::Frames`]).
+    pub fn has_frames(&self) -> bool {
+        !(self.translations.is_empty() && self.rotations.is_empty() && self.ground.is_empty() && self.contacts.is_empty())
+            || self.frames == 0
+    }
+
     /// The clip as a working [`Clip`] on the given skeleton (f32 → f64).
     pub fn to_clip(&self, skeleton: &Skeleton, fps: f64) -> Result<Clip, String> {
         let t = self.translations.iter().map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();

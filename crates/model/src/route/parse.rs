@@ -16,6 +16,16 @@ fn invalid(msg: impl Into<String>) -> RouteError {
 /// JSON file. Text with an unknown `name:` prefix that is not an existing file is an
 /// unknown shape, not a missing file.
 pub(super) fn parse(spec: &str) -> Result<Route, RouteError> {
+    parse_with(spec, true)
+}
+
+/// Parses a built-in shape only, never opening a file: what a reader of a stored route
+/// spec uses (a plan stores the canonical spec, [`Route::spec`]).
+pub(super) fn parse_spec(spec: &str) -> Result<Route, RouteError> {
+    parse_with(spec, false)
+}
+
+fn parse_with(spec: &str, files: bool) -> Result<Route, RouteError> {
     let text = spec.trim();
     if text.is_empty() {
         return Err(invalid(format!("empty route: {EXPECTED}")));
@@ -31,6 +41,9 @@ pub(super) fn parse(spec: &str) -> Result<Route, RouteError> {
         if let Some(shape) = shape {
             return shape.build();
         }
+        if !files {
+            return Err(invalid(format!("unknown route shape {name:?}: expected {SHAPES}")));
+        }
         let looks_like_file = Path::new(text).exists() || text.ends_with(".json");
         let is_word = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if is_word && !looks_like_file {
@@ -38,6 +51,9 @@ pub(super) fn parse(spec: &str) -> Result<Route, RouteError> {
                 "unknown route shape {name:?}: expected {SHAPES}, or a path to a JSON route file"
             )));
         }
+    }
+    if !files {
+        return Err(invalid(format!("not a route spec: {EXPECTED}")));
     }
     from_json_file(Path::new(text))
 }
