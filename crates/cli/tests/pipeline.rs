@@ -147,6 +147,43 @@ fn run_caches_by_fingerprint_and_is_deterministic() {
     assert_eq!(std::fs::read(d.join("a.bvh")).unwrap(), a);
 }
 
+/// `mps` run as another build: `MPS_BUILD_ID` stands in for the compiled-in build id.
+fn mps_as_build(dir: &std::path::Path, build: &str, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
+        .args(args)
+        .env("MPS_BUILD_ID", build)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn another_build_id_invalidates_the_cache_and_run_says_why() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let walks = repo().join("fixtures/walks");
+    let args = ["run", walks.to_str().unwrap(), "--route", "line:length=4", "-o", "a.bvh", "--cache", "c", "--json"];
+    let first = json_of(&mps_as_build(d, "build-one", &args));
+    assert_eq!(first["reused"], serde_json::json!([]));
+    assert_eq!(first["rebuilt"][0]["reason"].as_str().unwrap().contains("no cached library"), true, "{first}");
+    let same = json_of(&mps_as_build(d, "build-one", &args));
+    assert_eq!(same["reused"], serde_json::json!(["library", "graph", "plan"]));
+    // Another build: same inputs and parameters, nothing reused, and each reason names
+    // the other code.
+    let other = mps_as_build(d, "build-two", &args[..args.len() - 1]);
+    assert_eq!(other.status.code(), Some(0), "{}", stderr(&other));
+    let err = stderr(&other);
+    for kind in ["library", "graph", "plan"] {
+        let line = err.lines().find(|l| l.starts_with(&format!("mps run: building the {kind}: "))).unwrap_or_else(|| panic!("{err}"));
+        assert!(line.contains("made by other code (mps ") && line.contains("build-one") && line.contains("build-two"), "{line}");
+    }
+    assert!(String::from_utf8_lossy(&other.stdout).contains("nothing reused"));
+    let again = json_of(&mps_as_build(d, "build-two", &args));
+    assert_eq!(again["reused"], serde_json::json!(["library", "graph", "plan"]));
+    assert_eq!(again["library_fingerprint"] == first["library_fingerprint"], false);
+    assert_eq!(files_in(&d.join("c")).len(), 6);
+}
+
 #[test]
 fn two_runs_filling_one_cache_at_once_both_succeed() {
     let tmp = tempfile::tempdir().unwrap();

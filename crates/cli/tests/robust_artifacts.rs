@@ -15,6 +15,25 @@ fn compat(kind: ArtifactKind) -> PathBuf {
     repo().join("fixtures/compat").join(format!("walk.{}", kind.extension()))
 }
 
+/// The committed samples of the previous versions: library v1, graph v2 (one bincode
+/// payload each), and the plan made on that graph.
+fn previous(kind: ArtifactKind) -> PathBuf {
+    let dir = match kind {
+        ArtifactKind::Library => "fixtures/compat/v1",
+        _ => "fixtures/compat/v2",
+    };
+    repo().join(dir).join(format!("walk.{}", kind.extension()))
+}
+
+/// The sections of a sectioned artifact (library v2, graph v3), or none for a plan.
+fn sections_of(kind: ArtifactKind, path: &Path) -> Vec<mps_model::sections::Entry> {
+    let version = version_of(kind);
+    match kind {
+        ArtifactKind::Plan => Vec::new(),
+        _ => mps_model::sections::SectionedFile::open(path, kind, version).unwrap().entries().to_vec(),
+    }
+}
+
 fn version_of(kind: ArtifactKind) -> u32 {
     match kind {
         ArtifactKind::Library => library::VERSION,
@@ -41,6 +60,7 @@ fn class(e: &ArtifactError) -> &'static str {
         ArtifactError::TruncatedPayload { .. } => "short payload",
         ArtifactError::TrailingBytes { .. } => "trailing bytes",
         ArtifactError::PayloadDamaged { .. } => "payload checksum",
+        ArtifactError::SectionDamaged { .. } => "section checksum",
         ArtifactError::WrongKind { .. } => "kind",
         ArtifactError::Version { .. } => "version",
         ArtifactError::UnknownKind { .. } => "unknown kind",
@@ -75,8 +95,13 @@ fn damage_class(kind: ArtifactKind, file: &Path, bytes: &[u8]) -> &'static str {
 fn truncation_and_bit_flips_at_many_offsets_are_detected_by_class() {
     let tmp = tempfile::tempdir().unwrap();
     let mut checked = 0;
-    for kind in ArtifactKind::ALL {
-        let good = std::fs::read(compat(kind)).unwrap();
+    let current = ArtifactKind::ALL.map(|k| (k, compat(k)));
+    let old = [ArtifactKind::Library, ArtifactKind::Graph].map(|k| (k, previous(k)));
+    for (kind, path) in current.into_iter().chain(old) {
+        let good = std::fs::read(&path).unwrap();
+        let h = decode_header(&path, &good).unwrap();
+        // Sectioned files: the table right after the header, then the sections.
+        let sections = if h.format_version == version_of(kind) { sections_of(kind, &path) } else { Vec::new() };
         let file = tmp.path().join(format!("x.{}", kind.extension()));
         let len = good.len();
         // Truncation: every cut inside the header, 400 cuts spread over the payload.
@@ -93,23 +118,39 @@ fn truncation_and_bit_flips_at_many_offsets_are_detected_by_class() {
         let mut longer = good.clone();
         longer.extend_from_slice(b"\0\0\0");
         assert_eq!(damage_class(kind, &file, &longer), "trailing bytes", "{kind}");
-        // Bit flips: every bit of the header, 600 payload offsets (cycling through bits).
+        // Bit flips: every bit of the header, 600 payload offsets (cycling through bits),
+        // and in a sectioned file the first and last byte of every section and every
+        // padding byte between them.
         let header_bits = (0..HEADER_LEN).flat_map(|b| (0..8).map(move |bit| (b, bit)));
         let payload_bits = spread(HEADER_LEN..len, 600).into_iter().enumerate().map(|(i, b)| (b, i % 8));
-        for (byte, bit) in header_bits.chain(payload_bits) {
+        let mut edges: Vec<usize> = Vec::new();
+        let mut end = sections.first().map_or(0, |e| e.offset as usize);
+        for e in &sections {
+            edges.extend(end..e.offset as usize);
+            if e.len > 0 {
+                edges.extend([e.offset as usize, (e.offset + e.len - 1) as usize]);
+            }
+            end = (e.offset + e.len) as usize;
+        }
+        let edge_bits = edges.into_iter().map(|b| (b, 3));
+        for (byte, bit) in header_bits.chain(payload_bits).chain(edge_bits) {
             let mut d = good.clone();
             d[byte] ^= 1 << bit;
+            // A section owns its bytes and the padding after it; the table and the padding
+            // before the first section are checked at opening.
+            let in_section = sections.first().is_some_and(|e| byte as u64 >= e.offset);
             let want = match byte {
                 b if b < 8 => "magic",
                 b if b < HEADER_LEN => "header checksum",
+                _ if in_section => "section checksum",
                 _ => "payload checksum",
             };
-            assert_eq!(damage_class(kind, &file, &d), want, "{kind} flip at {byte}.{bit}");
+            assert_eq!(damage_class(kind, &file, &d), want, "{kind} {} flip at {byte}.{bit}", path.display());
             checked += 1;
         }
     }
     eprintln!("{checked} damaged artifacts checked");
-    assert!(checked > 5000);
+    assert!(checked > 5000, "{checked}");
 }
 
 /// The artifact `kind` re-wrapped with another header (tag and version), checksums valid.
@@ -125,8 +166,9 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
     let d = tmp.path();
     let [lib, gr, pl] = ArtifactKind::ALL.map(|k| std::fs::read(compat(k)).unwrap());
     let version_advice = format!(
-        "is library format v{}, this build reads v{}: rebuild it with `mps extract`",
+        "is library format v{}, this build reads v{} to v{}: rebuild it with `mps extract`",
         library::VERSION + 1,
+        library::OLDEST_VERSION,
         library::VERSION
     );
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
@@ -136,8 +178,9 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
         (
             "d.mpslib",
             flip(&lib, lib.len() - 7),
-            "the payload is damaged (checksum mismatch); rebuild it with `mps extract`",
+            "the `prim` section is damaged (checksum mismatch); rebuild it with `mps extract`",
         ),
+        ("h.mpslib", flip(&lib, HEADER_LEN + 9), "the payload is damaged (checksum mismatch)"),
         ("e.mpslib", flip(&lib, 3), "not an mps artifact"),
         ("f.mpslib", rewrapped(ArtifactKind::Library, ArtifactKind::Library, library::VERSION + 1), &version_advice),
         ("g.mpslib", [lib.as_slice(), b"x"].concat(), "1 unexpected bytes after the payload"),
@@ -151,7 +194,12 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
     }
     // Graph and plan: truncated, flipped and old versions through their consumers.
     std::fs::write(d.join("t.mpsgraph"), &gr[..gr.len() - 1]).unwrap();
-    std::fs::write(d.join("f.mpsgraph"), flip(&gr, gr.len() / 3)).unwrap();
+    // A flip in the edge targets (read by plan and assemble) and one in the first clip's
+    // frames (read by assemble only, for the plan's clips).
+    let entries = sections_of(ArtifactKind::Graph, &compat(ArtifactKind::Graph));
+    let at = |name: &[u8; 4]| entries.iter().find(|e| &e.tag.name == name).unwrap().offset as usize + 1;
+    std::fs::write(d.join("f.mpsgraph"), flip(&gr, at(b"targ"))).unwrap();
+    std::fs::write(d.join("fr.mpsgraph"), flip(&gr, at(b"fram"))).unwrap();
     std::fs::write(d.join("v0.mpsgraph"), rewrapped(ArtifactKind::Graph, ArtifactKind::Graph, 0)).unwrap();
     std::fs::write(d.join("t.mpsplan"), &pl[..pl.len() - 1]).unwrap();
     std::fs::write(d.join("f.mpsplan"), flip(&pl, HEADER_LEN + 5)).unwrap();
@@ -160,10 +208,14 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
     std::fs::write(d.join("good.mpsplan"), &pl).unwrap();
     let plan = |g: &'static str| vec!["plan", g, "--route", "line:length=2", "-o", "out.mpsplan"];
     assert_bad_input(&mps(d, &plan("t.mpsgraph")), "t.mpsgraph: truncated: the header promises");
-    assert_bad_input(&mps(d, &plan("f.mpsgraph")), "f.mpsgraph: the payload is damaged");
+    assert_bad_input(&mps(d, &plan("f.mpsgraph")), "f.mpsgraph: the `targ` section is damaged");
     assert_bad_input(
         &mps(d, &plan("v0.mpsgraph")),
-        &format!("v0.mpsgraph: is graph format v0, this build reads v{}: rebuild it with `mps graph`", graph::VERSION),
+        &format!(
+            "v0.mpsgraph: is graph format v0, this build reads v{} to v{}: rebuild it with `mps graph`",
+            graph::OLDEST_VERSION,
+            graph::VERSION
+        ),
     );
     let assemble = |p: &'static str, g: &'static str| vec!["assemble", p, "--graph", g, "-o", "out.bvh"];
     assert_bad_input(&mps(d, &assemble("t.mpsplan", "good.mpsgraph")), "t.mpsplan: truncated");
@@ -172,7 +224,8 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
         &mps(d, &assemble("v9.mpsplan", "good.mpsgraph")),
         &format!("v9.mpsplan: is plan format v9, this build reads v{}: rebuild it with `mps plan`", plan::VERSION),
     );
-    assert_bad_input(&mps(d, &assemble("good.mpsplan", "f.mpsgraph")), "f.mpsgraph: the payload is damaged");
+    assert_bad_input(&mps(d, &assemble("good.mpsplan", "f.mpsgraph")), "f.mpsgraph: the `targ` section is damaged");
+    assert_bad_input(&mps(d, &assemble("good.mpsplan", "fr.mpsgraph")), "fr.mpsgraph: the `fram` section is damaged");
     // A forged plan (valid checksums) whose route string claims 1 GiB: refused by the
     // decoder without allocating it (regression: bincode allocated the claimed length).
     let mut forged = vec![0u8; 32];
@@ -258,4 +311,34 @@ fn committed_artifacts_of_the_current_versions_still_read() {
     let (gh, _) = graph::GraphFile::load(&g).unwrap();
     let (_, plan) = plan::PlanFile::load(&p).unwrap();
     assert_eq!(plan.graph_fingerprint, gh.fingerprint.0);
+}
+
+#[test]
+fn the_previous_versions_still_read_with_the_same_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    for (kind, version) in [(ArtifactKind::Library, 1), (ArtifactKind::Graph, 2), (ArtifactKind::Plan, 2)] {
+        let path = previous(kind);
+        let h = decode_header(&path, &std::fs::read(&path).unwrap()).unwrap();
+        assert_eq!((h.kind, h.format_version), (kind, version), "{}", path.display());
+        load(kind, &path).unwrap_or_else(|e| panic!("{e}"));
+    }
+    // The v2 graph and the plan made on it assemble to the BVH the previous build wrote
+    // (fixtures/compat/v2/walk.bvh, written by commit f3ae697), byte for byte.
+    let (p, g) = (previous(ArtifactKind::Plan), previous(ArtifactKind::Graph));
+    let o = mps(d, &["assemble", p.to_str().unwrap(), "--graph", g.to_str().unwrap(), "-o", "w.bvh", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let want = std::fs::read(repo().join("fixtures/compat/v2/walk.bvh")).unwrap();
+    assert!(std::fs::read(d.join("w.bvh")).unwrap() == want, "the v2 graph's motion changed");
+    // The v1 library reads as the same library the current format holds.
+    let old = library::LibraryFile::load(&previous(ArtifactKind::Library)).unwrap().1;
+    let new = library::LibraryFile::load(&compat(ArtifactKind::Library)).unwrap().1;
+    assert_eq!(old.clips.len(), new.clips.len());
+    assert!(old == new, "the v1 library reads as the library v2 holds");
+    // Planning on the v2 graph again gives the plan the previous build made on it.
+    let o = mps(d, &["plan", g.to_str().unwrap(), "--route", "line:length=3", "-o", "again.mpsplan", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let before = plan::PlanFile::load(&p).unwrap().1;
+    let again = plan::PlanFile::load(&d.join("again.mpsplan")).unwrap().1;
+    assert_eq!((again.steps, again.cost.to_bits()), (before.steps, before.cost.to_bits()));
 }

@@ -34,6 +34,17 @@ pub const HEADER_LEN: usize = 128;
 /// see `build.rs`).
 pub const PRODUCER: &str = env!("MPS_PRODUCER");
 
+/// The producer string a writer puts in the header: [`PRODUCER`], or with the build id in
+/// effect ([`crate::build::build_id`]) when `MPS_BUILD_ID` stands in for it; at most 32
+/// bytes (cut at a character boundary).
+pub fn producer() -> String {
+    let mut p = format!("mps {} {}", env!("CARGO_PKG_VERSION"), crate::build::build_id());
+    while p.len() > 32 {
+        p.pop();
+    }
+    p
+}
+
 /// The kinds of artifact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ArtifactKind {
@@ -260,7 +271,7 @@ pub fn encode_artifact(kind: ArtifactKind, version: u32, fingerprint: &Fingerpri
     out.extend_from_slice(&kind.tag());
     out.extend_from_slice(&version.to_le_bytes());
     let mut producer = [0u8; 32];
-    for (d, s) in producer.iter_mut().zip(PRODUCER.as_bytes()) {
+    for (d, s) in producer.iter_mut().zip(self::producer().as_bytes()) {
         *d = *s;
     }
     out.extend_from_slice(&producer);
@@ -542,7 +553,7 @@ mod tests {
         let b = sample();
         let (h, p) = check(&b).unwrap();
         assert_eq!(p, b"payload bytes here");
-        assert_eq!(h.producer, PRODUCER);
+        assert_eq!(h.producer, producer());
         assert_eq!(h.fingerprint, Fingerprint([7; 32]));
     }
 

@@ -10,19 +10,21 @@
 //!
 //! All integers are little-endian. A reader ([`SectionedFile::open`]) maps the file and
 //! checks, before anything else, the header, the kind and version, the file's length
-//! against the header, the table against its checksum, and that the sections tile the
-//! file in order with zero padding only; all of this reads just the first bytes of the
-//! file and the padding. A section's own checksum is verified on its first use
-//! ([`SectionedFile::section`]), so a reader touches only the sections it needs, and
-//! every truncation and every flipped bit is still caught: in the header, the table or the
-//! padding when the file is opened, in a section before its first byte is used.
+//! against the header, the table against its checksum, and that the table's sections
+//! tile the file in order; all of this reads just the first bytes of the file. A
+//! section's own checksum, and that the padding after it is zero, are verified on its
+//! first use ([`SectionedFile::section`]), so a reader touches only the pages of the
+//! sections it needs (touching each section's padding at opening would map a page, and
+//! the kernel's fault-around its neighbours, for every clip), and every truncation and
+//! every flipped bit is still caught: in the header or the table when the file is opened,
+//! in a section or its padding before its first byte is used.
 //!
 //! Sections hold either bincode (small records decoded whole, [`crate::codec`]) or plain
 //! little-endian arrays ([`le_u32s`], [`le_f32s`], [`le_f64s`]); the 8-byte alignment
 //! lets a reader take arrays in place.
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
-use crate::artifact::{self, decode_header, ArtifactError, ArtifactKind, Header, HEADER_LEN, MAGIC, PRODUCER};
+use crate::artifact::{self, decode_header, ArtifactError, ArtifactKind, Header, HEADER_LEN, MAGIC};
 use crate::fingerprint::Fingerprint;
 use std::fs::File;
 use std::io::{Seek, SeekFrom, Write};
@@ -140,7 +142,7 @@ fn header_bytes(kind: ArtifactKind, version: u32, fingerprint: &Fingerprint, pay
     out.extend_from_slice(&kind.tag());
     out.extend_from_slice(&version.to_le_bytes());
     let mut producer = [0u8; 32];
-    for (d, s) in producer.iter_mut().zip(PRODUCER.as_bytes()) {
+    for (d, s) in producer.iter_mut().zip(artifact::producer().as_bytes()) {
         *d = *s;
     }
     out.extend_from_slice(&producer);
@@ -311,14 +313,17 @@ impl SectionedFile {
             let checksum: [u8; 32] = field(24, 56).try_into().unwrap_or_default();
             // Sections follow one another at the next multiple of ALIGN, with zero bytes
             // between them (checked here: the padding has no checksum of its own).
+            // The padding after the table is checked here, that after a section with it.
             let start = pos.div_ceil(ALIGN) * ALIGN;
             let end = start.checked_add(len).ok_or_else(damaged)?;
             if offset != start || end > bytes.len() as u64 {
                 return Err(damaged());
             }
-            let pad = bytes.get(pos as usize..start as usize).ok_or_else(damaged)?;
-            if pad.iter().any(|&b| b != 0) {
-                return Err(damaged());
+            if entries.is_empty() {
+                let pad = bytes.get(pos as usize..start as usize).ok_or_else(damaged)?;
+                if pad.iter().any(|&b| b != 0) {
+                    return Err(damaged());
+                }
             }
             entries.push(Entry { tag, offset, len, checksum });
             pos = end;
@@ -360,8 +365,13 @@ impl SectionedFile {
         let (Some(e), Some(ok)) = (self.entries.get(i), self.verified.get(i)) else {
             return Err(self.invalid(format!("no section {i}")));
         };
-        let bytes = self.bytes.get(e.offset as usize..(e.offset + e.len) as usize).unwrap_or_default();
-        if *ok.get_or_init(|| blake3::hash(bytes).as_bytes() == &e.checksum) {
+        let end = (e.offset + e.len) as usize;
+        let bytes = self.bytes.get(e.offset as usize..end).unwrap_or_default();
+        // The padding up to the next section (open checked that the sections tile the file).
+        let next = self.entries.get(i + 1).map_or(end, |n| n.offset as usize);
+        let padding = self.bytes.get(end..next).unwrap_or_default();
+        let check = || blake3::hash(bytes).as_bytes() == &e.checksum && padding.iter().all(|&b| b == 0);
+        if *ok.get_or_init(check) {
             Ok(bytes)
         } else {
             Err(ArtifactError::SectionDamaged { path: self.path.clone(), kind: self.kind, section: e.tag.to_string() })
@@ -452,7 +462,7 @@ mod tests {
         assert_eq!(f.section(A).unwrap(), b"first section");
         assert_eq!(f.array(B, 3, f64::from_le_bytes).unwrap(), [1.5, -2.0, 7.25]);
         assert!(f.entries().iter().all(|e| e.offset % ALIGN == 0));
-        assert_eq!(f.header().producer, PRODUCER);
+        assert_eq!(f.header().producer, artifact::producer());
         assert!(f.section(Tag::one(*b"none")).unwrap_err().to_string().contains("no `none` section"));
         assert!(f.array(B, 4, f64::from_le_bytes).is_err());
         assert_eq!(b.len() as u64, HEADER_LEN as u64 + f.header().payload_len);

@@ -1,7 +1,7 @@
 //! Both searches on a small constructed graph: straight, left-arc and right-arc walking.
 
 use mps_model::fingerprint::Fingerprint;
-use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps, NO_VERTEX};
 use mps_model::formats::library::{ClipFile, GroundFrame};
 use mps_model::formats::skeleton::{JointFile, SkeletonFile};
 use mps_model::route::Route;
@@ -34,6 +34,7 @@ fn clip(name: &str, turn: f64) -> ClipFile {
         rotations: vec![[0.0, 0.0, 0.0, 1.0]; FRAMES as usize],
         ground,
         contacts: vec![0; FRAMES as usize],
+        facts: Default::default(),
     }
 }
 
@@ -65,7 +66,7 @@ fn graph() -> GraphFile {
         }
         offsets.push(targets.len() as u32);
     }
-    GraphFile {
+    let mut g = GraphFile {
         library_fingerprint: [0; 32],
         skeleton: SkeletonFile {
             joints: vec![JointFile {
@@ -89,7 +90,10 @@ fn graph() -> GraphFile {
         weights,
         natural,
         pruning: PruningFile::default(),
-    }
+        steps: VertexSteps::default(),
+    };
+    g.steps = VertexSteps::derive(&g.clips, &g.vertices, g.fps);
+    g
 }
 
 fn run(g: &GraphFile, route: &Route, search: Search) -> Result<mps_plan::Planned, PlanError> {

@@ -56,31 +56,80 @@ fn cache_path(dir: &Path, kind: &str, fp: &Fingerprint, ext: &str) -> PathBuf {
     dir.join(format!("{kind}-{}.{ext}", fp.to_hex()))
 }
 
-/// Loads a cached artifact if it is complete and has the expected fingerprint.
-fn cached<T>(path: Option<&Path>, want: &Fingerprint, load: impl Fn(&Path) -> Option<(Fingerprint, T)>) -> Option<T> {
-    let p = path?;
+/// Loads a cached artifact if it is complete and has the expected fingerprint; else says
+/// why it cannot be reused.
+fn cached<T>(
+    path: Option<&Path>,
+    want: &Fingerprint,
+    load: impl Fn(&Path) -> std::result::Result<(Fingerprint, T), String>,
+) -> std::result::Result<T, String> {
+    let Some(p) = path else { return Err(String::new()) };
     if !p.is_file() {
-        return None;
+        return Err(why_missing(p));
     }
     match load(p) {
-        Some((fp, v)) if fp == *want => Some(v),
-        _ => None,
+        Ok((fp, v)) if fp == *want => Ok(v),
+        Ok((fp, _)) => Err(format!("{} holds fingerprint {}, not {}; replacing it", p.display(), fp.short(), want.short())),
+        Err(e) => Err(format!("{} does not read back ({e}); replacing it", p.display())),
+    }
+}
+
+/// Why the cache has no entry at `path` (`DIR/<kind>-<fingerprint>.<ext>`): entries of
+/// that kind made by other code (another version or build: fingerprints cover the code),
+/// or none for these inputs and parameters.
+fn why_missing(path: &Path) -> String {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let kind = name.split('-').next().unwrap_or_default().to_string();
+    let ext = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
+    let here = mps_model::artifact::producer();
+    let mut others: Vec<String> = Vec::new();
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        if !(n.starts_with(&format!("{kind}-")) && n.ends_with(&format!(".{ext}"))) {
+            continue;
+        }
+        let head = mps_model::artifact::read_head(&e.path()).ok();
+        let producer = head.and_then(|h| mps_model::artifact::decode_header(&e.path(), &h).ok()).map(|h| h.producer);
+        if let Some(p) = producer.filter(|p| *p != here) {
+            if !others.contains(&p) {
+                others.push(p);
+            }
+        }
+    }
+    if others.is_empty() {
+        format!("no cached {kind} for these inputs and parameters ({name})")
+    } else {
+        format!(
+            "the cached {kind} entries were made by other code ({}; this is {here}), and fingerprints cover the code",
+            others.join(", ")
+        )
     }
 }
 
 /// The artifact cached at `path` if its fingerprint is `want` (then noted as reused), else
-/// the one `build` makes (with its fingerprint), stored in the cache by `save`.
+/// the one `build` makes (with its fingerprint), stored in the cache by `save`; why it was
+/// rebuilt is noted in `rebuilt`.
 fn reuse_or_build<'k, T>(
     path: Option<&Path>,
     want: &Fingerprint,
-    (kind, reused): (&'k str, &mut Vec<&'k str>),
-    load: impl Fn(&Path) -> Option<(Fingerprint, T)>,
+    (kind, reused, rebuilt, quiet): (&'k str, &mut Vec<&'k str>, &mut Vec<(&'k str, String)>, bool),
+    load: impl Fn(&Path) -> std::result::Result<(Fingerprint, T), String>,
     build: impl FnOnce() -> Result<(T, Fingerprint)>,
     save: impl Fn(&T, &Path, &Fingerprint) -> std::io::Result<()>,
 ) -> Result<T> {
-    if let Some(v) = cached(path, want, load) {
-        reused.push(kind);
-        return Ok(v);
+    match cached(path, want, load) {
+        Ok(v) => {
+            reused.push(kind);
+            return Ok(v);
+        }
+        Err(why) if path.is_some() => {
+            if !quiet {
+                eprintln!("mps run: building the {kind}: {why}");
+            }
+            rebuilt.push((kind, why))
+        }
+        Err(_) => {}
     }
     let (v, fp) = build()?;
     save_to(path, |p| save(&v, p, &fp))?;
@@ -110,6 +159,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let cache = a.cache.as_deref();
     let bar = Bar::new(out.quiet || out.json);
     let mut reused: Vec<&str> = Vec::new();
+    let mut rebuilt: Vec<(&str, String)> = Vec::new();
 
     // Library.
     let files = crate::cmd::extract::expand_inputs(&a.inputs)?;
@@ -122,8 +172,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let library = reuse_or_build(
         lib_path.as_deref(),
         &lib_fp,
-        ("library", &mut reused),
-        |p| LibraryFile::load(p).ok().map(|(h, l)| (h.fingerprint, l)),
+        ("library", &mut reused, &mut rebuilt, out.quiet),
+        |p| LibraryFile::load(p).map(|(h, l)| (h.fingerprint, l)).map_err(|e| e.to_string()),
         || mps_extract::extract(&files, &extract_cfg, &bar).map_err(bad),
         |lib, p, fp| lib.save(p, fp),
     )?;
@@ -134,8 +184,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let graph = reuse_or_build(
         graph_path.as_deref(),
         &graph_fp,
-        ("graph", &mut reused),
-        |p| GraphFile::load(p).ok().map(|(h, g)| (h.fingerprint, g)),
+        ("graph", &mut reused, &mut rebuilt, out.quiet),
+        |p| GraphFile::load(p).map(|(h, g)| (h.fingerprint, g)).map_err(|e| e.to_string()),
         || {
             let built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
             if built.fingerprint != graph_fp {
@@ -152,8 +202,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let plan = reuse_or_build(
         plan_path.as_deref(),
         &plan_fp,
-        ("plan", &mut reused),
-        |p| PlanFile::load(p).ok().map(|(h, pl)| (h.fingerprint, pl)),
+        ("plan", &mut reused, &mut rebuilt, out.quiet),
+        |p| PlanFile::load(p).map(|(h, pl)| (h.fingerprint, pl)).map_err(|e| e.to_string()),
         || {
             let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg).map_err(|e| match e {
                 mps_plan::PlanError::Config(m) => bad(m),
@@ -177,6 +227,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         "primitives": plan.steps.len(),
         "cost": plan.cost,
         "reused": reused,
+        "rebuilt": rebuilt.iter().map(|(k, why)| json!({"kind": k, "reason": why})).collect::<Vec<_>>(),
         "library_fingerprint": lib_fp.to_hex(),
         "graph_fingerprint": graph_fp.to_hex(),
         "plan_fingerprint": plan_fp.to_hex(),
