@@ -4,7 +4,7 @@ use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use clap::Args;
 use mps_assemble::{Assembled, Config};
-use mps_model::formats::graph::{Frames, GraphFile};
+use mps_model::formats::graph::GraphFile;
 use mps_model::formats::plan::PlanFile;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -175,7 +175,7 @@ pub fn assemble_files(plan_path: &Path, graph_path: &Path, cfg: &Config) -> Resu
     let (_, plan) = PlanFile::load(plan_path).map_err(bad)?;
     // Only the frames of the clips the plan uses are read.
     let vertices: Vec<u32> = plan.steps.iter().map(|s| s.vertex).collect();
-    let (gh, graph) = GraphFile::load_with(graph_path, Frames::OfVertices(&vertices)).map_err(bad)?;
+    let (gh, graph) = GraphFile::load_for_assembly(graph_path, &vertices).map_err(bad)?;
     let out = mps_assemble::assemble(&graph, &gh.fingerprint, &plan, cfg)
         .map_err(|e| bad(format!("{}: {e}", plan_path.display())))?;
     Ok((out, graph))

@@ -213,6 +213,17 @@ impl GraphFile {
 
     /// Reads and checks a graph file, loading the frames of the clips `frames` says.
     pub fn load_with(path: &Path, frames: Frames) -> Result<(Header, GraphFile), ArtifactError> {
+        Self::load_parts(path, frames, true)
+    }
+
+    /// What `mps assemble` needs: the vertices, the clip records and the frames of the
+    /// clips of `vertices`, without the edges and the planner's steps (a v3 file's edge
+    /// and step sections are not read; those arrays are left empty).
+    pub fn load_for_assembly(path: &Path, vertices: &[u32]) -> Result<(Header, GraphFile), ArtifactError> {
+        Self::load_parts(path, Frames::OfVertices(vertices), false)
+    }
+
+    fn load_parts(path: &Path, frames: Frames, edges: bool) -> Result<(Header, GraphFile), ArtifactError> {
         let head = artifact::read_head(path)?;
         let header = artifact::decode_header(path, &head)?;
         let (g, partial) = match header.format_version {
@@ -222,10 +233,11 @@ impl GraphFile {
             }
             _ => {
                 let file = SectionedFile::open(path, ArtifactKind::Graph, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
-                (Self::read_sections(&file, frames)?, !matches!(frames, Frames::All))
+                (Self::read_sections(&file, frames, edges)?, !matches!(frames, Frames::All))
             }
         };
-        g.validate_loaded(partial).map_err(|reason| ArtifactError::Invalid {
+        let edges = edges || !g.offsets.is_empty();
+        g.validate_loaded(partial, edges).map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Graph,
             reason,
@@ -233,7 +245,7 @@ impl GraphFile {
         Ok((header, g))
     }
 
-    fn read_sections(file: &SectionedFile, frames: Frames) -> Result<GraphFile, ArtifactError> {
+    fn read_sections(file: &SectionedFile, frames: Frames, edges: bool) -> Result<GraphFile, ArtifactError> {
         let meta: GraphMeta = file.decode(META)?;
         let too_big = |what: &str| file.invalid(format!("{what} count does not fit in memory"));
         let nv = usize::try_from(meta.vertices).map_err(|_| too_big("vertex"))?;
@@ -264,12 +276,32 @@ impl GraphFile {
             Frames::OfVertices(_) => wanted.get(i).copied().unwrap_or(false),
         };
         let clips = clips::read(file, meta.skeleton.joints.len(), &load)?;
+        let GraphMeta { library_fingerprint, skeleton, fps, hips, hip_joints, feet, params, pruning, .. } = meta;
+        if !edges {
+            return Ok(GraphFile {
+                library_fingerprint,
+                skeleton,
+                fps,
+                hips,
+                hip_joints,
+                feet,
+                params,
+                clips,
+                vertices,
+                offsets: Vec::new(),
+                targets: Vec::new(),
+                weights: Vec::new(),
+                costs: Vec::new(),
+                natural: Vec::new(),
+                pruning,
+                steps: VertexSteps::default(),
+            });
+        }
         let steps = VertexSteps {
             start: file.array(STEP_START, nv + 1, u32::from_le_bytes)?,
             forward_m: file.array(STEP_FORWARD, ns, f64::from_le_bytes)?,
             turn_rad: file.array(STEP_TURN, ns, f64::from_le_bytes)?,
         };
-        let GraphMeta { library_fingerprint, skeleton, fps, hips, hip_joints, feet, params, pruning, .. } = meta;
         Ok(GraphFile {
             library_fingerprint,
             skeleton,
@@ -330,11 +362,12 @@ impl GraphFile {
 
     /// Checks every index and length, so consumers may index without checks.
     pub fn validate(&self) -> Result<(), String> {
-        self.validate_loaded(false)
+        self.validate_loaded(false, true)
     }
 
-    /// [`GraphFile::validate`]; with `partial`, clips may lack their frames.
-    fn validate_loaded(&self, partial: bool) -> Result<(), String> {
+    /// [`GraphFile::validate`]; with `partial`, clips may lack their frames; without
+    /// `edges`, only the vertices and clips are checked (see [`GraphFile::load_for_assembly`]).
+    fn validate_loaded(&self, partial: bool, edges: bool) -> Result<(), String> {
         super::library::validate_body(
             &self.skeleton,
             self.fps,
@@ -351,6 +384,9 @@ impl GraphFile {
             if v.start >= v.end || v.end > c.frames {
                 return Err(format!("vertex {i} has frames {}..{} outside its clip", v.start, v.end));
             }
+        }
+        if !edges {
+            return Ok(());
         }
         if self.offsets.len() != nv + 1 || self.offsets.first() != Some(&0) {
             return Err("edge offsets do not match the vertices".into());
