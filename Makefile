@@ -135,8 +135,9 @@ bench: build bench-data bench-tiled
 		--plan-timeout $(BENCH_PLAN_TIMEOUT) --criterion $(BENCH_TARGET)/criterion $(if $(BENCH_README),--readme $(BENCH_README))
 
 # Tiled real-clip libraries (scripts/make-tiled-library.sh): TILED_COPIES varied copies of
-# the 35 Bandai Namco clips; 20 copies ≈ 12k primitives, 165 ≈ 100k (several minutes).
-TILED_COPIES       ?= 2 20
+# the 35 Bandai Namco clips; 20 copies ≈ 12k primitives, 165 ≈ 100k (several minutes; its
+# graph is where a short plan and its assembly are measured beside the paper graph).
+TILED_COPIES       ?= 2 20 165
 .PHONY: bench-tiled
 $(BENCH_DATA)/tiled-%/lib.mpslib: | build
 	scripts/make-tiled-library.sh $* 1 $(BENCH_DATA)/tiled-$*

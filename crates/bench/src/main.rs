@@ -31,6 +31,9 @@ const ROUTES: [(&str, &str); 4] = [
     ("polyline 200 m", "polyline:0,0;0,50;25,50;25,100;0,100;0,150"),
 ];
 const SEARCHES: [&str; 2] = ["astar", "paper"];
+/// The short route planned and assembled on the paper graph and on the largest tiled
+/// graph (issue 16: a graph built once serves plans at any size).
+pub const SHORT_ROUTE: (&str, &str) = ("line 5 m", "line:length=5");
 /// The paper-analogue library (SPEC §8; `make demo-real`).
 const PAPER_CLIPS: [&str; 2] =
     ["bandai_namco_1/dataset-1_walk_normal_001.bvh", "bandai_namco_1/dataset-1_walk_feminine_001.bvh"];
@@ -188,6 +191,17 @@ fn measure(s: &Setup, args: &Args, libraries: &[(String, PathBuf)]) -> Report {
                 plan.push(p);
             }
         }
+    }
+    // A short plan and its assembly on the paper graph and on the largest tiled graph:
+    // what a plan costs on a big graph beyond its search (loading, peak memory).
+    let largest = graph.iter().filter(|g| g.case.starts_with("tiled")).max_by_key(|g| g.vertices);
+    for g in std::iter::once(&graph[0]).chain(largest) {
+        say(&format!("plan {} {} astar", g.case, SHORT_ROUTE.0));
+        let p = stages::plan(s, g, SHORT_ROUTE, "astar");
+        if p.status == Status::Ok {
+            assemble.push(stages::assemble(s, g, &p));
+        }
+        plan.push(p);
     }
     let synthesis = synthesis(s, &graph[0], &plan, &assemble, &paper_clips);
     let mut machine = machine;

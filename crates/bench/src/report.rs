@@ -245,6 +245,19 @@ impl Report {
                 gr.memory_exponent
             );
         }
+        for p in self.plan.iter().filter(|p| p.route == crate::SHORT_ROUTE.0 && p.status == Status::Ok) {
+            let _ = writeln!(
+                md,
+                "| plan (whole process) | {} graph, {} vertices, {} `{}` | **{} wall, {} peak** (search {}) |",
+                p.graph,
+                thousands(p.vertices),
+                p.route,
+                p.search,
+                secs(p.wall_s),
+                bytes(p.peak_rss_bytes),
+                secs(p.search_s)
+            );
+        }
         let frames: u64 = self.assemble.iter().map(|a| a.frames).sum();
         let wall: f64 = self.assemble.iter().map(|a| a.wall_s).sum();
         for graph in unique(self.assemble.iter().map(|a| a.graph.clone())) {

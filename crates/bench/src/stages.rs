@@ -231,6 +231,8 @@ pub struct Plan {
     pub expanded: u64,
     pub cost: f64,
     pub frames: u64,
+    /// Peak resident memory of the median run.
+    pub peak_rss_bytes: u64,
     #[serde(skip)]
     pub path: String,
 }
@@ -267,6 +269,7 @@ pub fn plan(s: &Setup, g: &Graph, route: (&str, &str), search: &str) -> Plan {
         expanded: num(&j, "expanded").max(0.0) as u64,
         cost: num(&j, "cost"),
         frames: num(&j, "frames").max(0.0) as u64,
+        peak_rss_bytes: m.peak_rss_bytes,
         path: out,
     }
 }
