@@ -174,8 +174,14 @@ fn another_build_id_invalidates_the_cache_and_run_says_why() {
     assert_eq!(other.status.code(), Some(0), "{}", stderr(&other));
     let err = stderr(&other);
     for kind in ["library", "graph", "plan"] {
-        let line = err.lines().find(|l| l.starts_with(&format!("mps run: building the {kind}: "))).unwrap_or_else(|| panic!("{err}"));
-        assert!(line.contains("made by other code (mps ") && line.contains("build-one") && line.contains("build-two"), "{line}");
+        let line = err
+            .lines()
+            .find(|l| l.starts_with(&format!("mps run: building the {kind}: ")))
+            .unwrap_or_else(|| panic!("{err}"));
+        assert!(
+            line.contains("made by other code (mps ") && line.contains("build-one") && line.contains("build-two"),
+            "{line}"
+        );
     }
     assert!(String::from_utf8_lossy(&other.stdout).contains("nothing reused"));
     let again = json_of(&mps_as_build(d, "build-two", &args));

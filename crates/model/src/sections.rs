@@ -108,7 +108,11 @@ pub fn save(
     artifact::write_atomic_file(path, &mut |file| {
         let table_end = (HEADER_LEN + 8 + ENTRY_LEN * sections) as u64;
         file.write_all(&vec![0u8; table_end as usize])?;
-        let mut sink = SectionSink { out: std::io::BufWriter::with_capacity(1 << 20, &mut *file), pos: table_end, entries: Vec::with_capacity(sections) };
+        let mut sink = SectionSink {
+            out: std::io::BufWriter::with_capacity(1 << 20, &mut *file),
+            pos: table_end,
+            entries: Vec::with_capacity(sections),
+        };
         write_sections(&mut sink)?;
         let SectionSink { out, pos, entries } = sink;
         let file = out.into_inner().map_err(|e| e.into_error())?;
@@ -136,7 +140,13 @@ pub fn save(
 }
 
 /// The 128 header bytes (the layout of [`crate::artifact`]).
-fn header_bytes(kind: ArtifactKind, version: u32, fingerprint: &Fingerprint, payload_len: u64, sum: &[u8; 32]) -> Vec<u8> {
+fn header_bytes(
+    kind: ArtifactKind,
+    version: u32,
+    fingerprint: &Fingerprint,
+    payload_len: u64,
+    sum: &[u8; 32],
+) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER_LEN);
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&kind.tag());
@@ -164,7 +174,11 @@ pub struct SectionSink<'a> {
 impl SectionSink<'_> {
     /// Adds a section whose bytes `write` produces (streamed; its length and checksum are
     /// taken as it goes).
-    pub fn section(&mut self, tag: Tag, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> std::io::Result<()> {
+    pub fn section(
+        &mut self,
+        tag: Tag,
+        write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> std::io::Result<()> {
         let pad = (ALIGN - self.pos % ALIGN) % ALIGN;
         self.out.write_all(&[0u8; ALIGN as usize][..pad as usize])?;
         self.pos += pad;
@@ -276,29 +290,59 @@ impl SectionedFile {
     }
 
     /// A sectioned artifact from bytes in memory (for tests and tools).
-    pub fn from_bytes(path: &Path, kind: ArtifactKind, version: u32, bytes: Vec<u8>) -> Result<SectionedFile, ArtifactError> {
+    pub fn from_bytes(
+        path: &Path,
+        kind: ArtifactKind,
+        version: u32,
+        bytes: Vec<u8>,
+    ) -> Result<SectionedFile, ArtifactError> {
         let header = decode_header(path, &bytes)?;
         Self::check(path, kind, version, Bytes::Read(bytes), header)
     }
 
-    fn check(path: &Path, kind: ArtifactKind, version: u32, bytes: Bytes, header: Header) -> Result<SectionedFile, ArtifactError> {
+    fn check(
+        path: &Path,
+        kind: ArtifactKind,
+        version: u32,
+        bytes: Bytes,
+        header: Header,
+    ) -> Result<SectionedFile, ArtifactError> {
         let path_buf = || path.to_path_buf();
         if header.kind != kind {
             return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
         }
         if header.format_version != version {
-            return Err(ArtifactError::Version { path: path_buf(), kind, found: header.format_version, oldest: version, newest: version });
+            return Err(ArtifactError::Version {
+                path: path_buf(),
+                kind,
+                found: header.format_version,
+                oldest: version,
+                newest: version,
+            });
         }
         let found = (bytes.len() - HEADER_LEN) as u64;
         if found < header.payload_len {
-            return Err(ArtifactError::TruncatedPayload { path: path_buf(), kind, expected: header.payload_len, found });
+            return Err(ArtifactError::TruncatedPayload {
+                path: path_buf(),
+                kind,
+                expected: header.payload_len,
+                found,
+            });
         }
         if found > header.payload_len {
             return Err(ArtifactError::TrailingBytes { path: path_buf(), kind, extra: found - header.payload_len });
         }
         let damaged = || ArtifactError::PayloadDamaged { path: path_buf(), kind };
-        let count = bytes.get(HEADER_LEN..HEADER_LEN + 8).and_then(|b| b.try_into().ok()).map(u64::from_le_bytes).ok_or_else(damaged)?;
-        let table_len = usize::try_from(count).ok().and_then(|n| n.checked_mul(ENTRY_LEN)).and_then(|n| n.checked_add(8)).ok_or_else(damaged)?;
+        let count = bytes
+            .get(HEADER_LEN..HEADER_LEN + 8)
+            .and_then(|b| b.try_into().ok())
+            .map(u64::from_le_bytes)
+            .ok_or_else(damaged)?;
+        let table_len = usize::try_from(count)
+            .ok()
+            .and_then(|n| n.checked_mul(ENTRY_LEN))
+            .and_then(|n| n.checked_add(8))
+            .ok_or_else(damaged)?;
         let table = bytes.get(HEADER_LEN..HEADER_LEN.saturating_add(table_len)).ok_or_else(damaged)?;
         if blake3::hash(table).as_bytes() != &header.payload_checksum {
             return Err(damaged());
@@ -395,7 +439,12 @@ impl SectionedFile {
 
     /// Section `tag` as `n` little-endian values of `N` bytes each (an error naming the
     /// section if it holds another number of bytes).
-    pub fn array<T, const N: usize>(&self, tag: Tag, n: usize, from_le: fn([u8; N]) -> T) -> Result<Vec<T>, ArtifactError> {
+    pub fn array<T, const N: usize>(
+        &self,
+        tag: Tag,
+        n: usize,
+        from_le: fn([u8; N]) -> T,
+    ) -> Result<Vec<T>, ArtifactError> {
         let bytes = self.section(tag)?;
         if Some(bytes.len()) != n.checked_mul(N) {
             return Err(self.invalid(format!("section {tag} holds {} bytes, not {n} values of {N} bytes", bytes.len())));

@@ -38,8 +38,7 @@ pub fn run(a: &AssembleArgs, dir: &Path, out: &Output) -> Result<()> {
     }
     // Only the frames of the clips the plans use are read.
     let vertices: Vec<u32> = plans.iter().flat_map(|p| p.steps.iter().map(|s| s.vertex)).collect();
-    let (gh, graph) =
-        GraphFile::load_for_assembly(&a.graph, &vertices).map_err(bad)?;
+    let (gh, graph) = GraphFile::load_for_assembly(&a.graph, &vertices).map_err(bad)?;
     let cfg = a.preset.apply(a.knobs.config());
     // The wrong graph is refused before any output, with assemble's own words.
     if let Some((path, plan)) = a.plan.iter().zip(&plans).find(|(_, p)| p.graph_fingerprint != gh.fingerprint.0) {

@@ -23,8 +23,7 @@ pub fn run(a: &PlanArgs, file: &Path, cfg: Config, out: &Output) -> Result<()> {
     if dir.exists() && !dir.is_dir() {
         return Err(bad(format!("{}: not a folder (with --routes, -o names the folder for the plans)", dir.display())));
     }
-    let (header, graph) =
-        GraphFile::load_with(&a.graph, mps_model::formats::graph::Frames::None).map_err(bad)?;
+    let (header, graph) = GraphFile::load_with(&a.graph, mps_model::formats::graph::Frames::None).map_err(bad)?;
     let t0 = Instant::now();
     let shapes: Vec<_> = chosen.iter().map(|r| &r.route).collect();
     let bar = crate::progress::Bar::new(out.quiet || out.json);

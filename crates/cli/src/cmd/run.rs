@@ -69,7 +69,9 @@ fn cached<T>(
     }
     match load(p) {
         Ok((fp, v)) if fp == *want => Ok(v),
-        Ok((fp, _)) => Err(format!("{} holds fingerprint {}, not {}; replacing it", p.display(), fp.short(), want.short())),
+        Ok((fp, _)) => {
+            Err(format!("{} holds fingerprint {}, not {}; replacing it", p.display(), fp.short(), want.short()))
+        }
         Err(e) => Err(format!("{} does not read back ({e}); replacing it", p.display())),
     }
 }

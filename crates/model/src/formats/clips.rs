@@ -79,7 +79,11 @@ pub fn write(s: &mut SectionSink, clips: &[ClipFile]) -> std::io::Result<()> {
 
 /// Reads the clip records and the frames of the clips `load_frames` says (the others keep
 /// empty per-frame arrays); `joints` is the skeleton's joint count.
-pub fn read(file: &SectionedFile, joints: usize, load_frames: &dyn Fn(usize) -> bool) -> Result<Vec<ClipFile>, ArtifactError> {
+pub fn read(
+    file: &SectionedFile,
+    joints: usize,
+    load_frames: &dyn Fn(usize) -> bool,
+) -> Result<Vec<ClipFile>, ArtifactError> {
     let mut clips: Vec<ClipFile> = file.decode(RECORDS)?;
     for (i, c) in clips.iter_mut().enumerate() {
         if load_frames(i) {

@@ -94,7 +94,13 @@ pub struct GraphFileV2 {
 
 /// The current clip record of an old clip, its facts computed (a skeleton that does not
 /// validate gets none: the file's validation then refuses it).
-fn upgrade_clips(clips: Vec<ClipFileV1>, skeleton: &SkeletonFile, hips: u32, feet: Option<[u32; 2]>, fps: f64) -> Vec<ClipFile> {
+fn upgrade_clips(
+    clips: Vec<ClipFileV1>,
+    skeleton: &SkeletonFile,
+    hips: u32,
+    feet: Option<[u32; 2]>,
+    fps: f64,
+) -> Vec<ClipFile> {
     let sk = skeleton.to_skeleton().ok();
     clips
         .into_iter()

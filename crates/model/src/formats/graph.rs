@@ -232,7 +232,8 @@ impl GraphFile {
                 (old.upgrade(), false)
             }
             _ => {
-                let file = SectionedFile::open(path, ArtifactKind::Graph, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
+                let file =
+                    SectionedFile::open(path, ArtifactKind::Graph, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
                 (Self::read_sections(&file, frames, edges)?, !matches!(frames, Frames::All))
             }
         };
@@ -424,7 +425,10 @@ impl GraphFile {
         for (i, v) in self.vertices.iter().enumerate() {
             let n = v.play_range(self.clips[v.clip as usize].frames).len().saturating_sub(1);
             if (st.start[i + 1] - st.start[i]) as usize != n {
-                return Err(format!("vertex {i} has {} planner steps, its frames make {n}", st.start[i + 1] - st.start[i]));
+                return Err(format!(
+                    "vertex {i} has {} planner steps, its frames make {n}",
+                    st.start[i + 1] - st.start[i]
+                ));
             }
         }
         if st.forward_m.iter().chain(&st.turn_rad).any(|x| !x.is_finite()) {

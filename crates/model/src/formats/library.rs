@@ -217,7 +217,8 @@ impl LibraryFile {
                 old.upgrade()
             }
             _ => {
-                let file = SectionedFile::open(path, ArtifactKind::Library, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
+                let file = SectionedFile::open(path, ArtifactKind::Library, VERSION)
+                    .map_err(|e| e.readable(OLDEST_VERSION))?;
                 let meta: LibraryMeta = file.decode(META)?;
                 let nj = meta.skeleton.joints.len();
                 let clips = clips::read(&file, nj, &|_| true)?;
@@ -312,7 +313,10 @@ pub(crate) fn validate_body(
 impl ClipFile {
     /// False for a clip whose frames were not loaded (see [`super::graph::Frames`]).
     pub fn has_frames(&self) -> bool {
-        !(self.translations.is_empty() && self.rotations.is_empty() && self.ground.is_empty() && self.contacts.is_empty())
+        !(self.translations.is_empty()
+            && self.rotations.is_empty()
+            && self.ground.is_empty()
+            && self.contacts.is_empty())
             || self.frames == 0
     }
 
