@@ -15,8 +15,7 @@
 //! per reader from a random seed (the long runs recorded in docs/ROBUSTNESS.md):
 //! `MPS_FUZZ_CASES=20000 cargo test --release -p mps-io --test fuzz_readers -- --nocapture`
 
-use mps_model::artifact::{check_artifact, decode_header, encode_artifact, ArtifactKind, HEADER_LEN};
-use mps_model::codec;
+use mps_model::artifact::{decode_header, encode_artifact, ArtifactKind, HEADER_LEN};
 use mps_model::formats::{graph::GraphFile, library::LibraryFile, plan::PlanFile};
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -306,6 +305,36 @@ fn compat(kind: ArtifactKind) -> Vec<u8> {
     std::fs::read(repo().join("fixtures/compat").join(format!("walk.{}", kind.extension()))).unwrap()
 }
 
+/// The previous versions' samples (library v1, graph v2: one bincode payload each).
+fn previous(kind: ArtifactKind) -> Vec<u8> {
+    let dir = if kind == ArtifactKind::Library { "fixtures/compat/v1" } else { "fixtures/compat/v2" };
+    std::fs::read(repo().join(dir).join(format!("walk.{}", kind.extension()))).unwrap()
+}
+
+/// Makes every checksum of a sectioned artifact valid again after its sections were
+/// damaged: each section's blake3 in the table (entries whose range lies outside the
+/// file are left), then the table's in the header, then the header's own.
+fn resign_sectioned(b: &mut [u8]) {
+    let table = HEADER_LEN;
+    let Some(n) = b.get(table..table + 8).map(|c| u64::from_le_bytes(c.try_into().unwrap()) as usize) else { return };
+    let Some(table_end) = n.checked_mul(56).and_then(|x| x.checked_add(table + 8)).filter(|&e| e <= b.len()) else {
+        return;
+    };
+    for i in 0..n {
+        let e = table + 8 + 56 * i;
+        let off = u64::from_le_bytes(b[e + 8..e + 16].try_into().unwrap()) as usize;
+        let len = u64::from_le_bytes(b[e + 16..e + 24].try_into().unwrap()) as usize;
+        if let Some(bytes) = off.checked_add(len).and_then(|end| b.get(off..end)) {
+            let sum = *blake3::hash(bytes).as_bytes();
+            b[e + 24..e + 56].copy_from_slice(&sum);
+        }
+    }
+    let sum = *blake3::hash(&b[table..table_end]).as_bytes();
+    b[88..120].copy_from_slice(&sum);
+    let h = *blake3::hash(&b[..120]).as_bytes();
+    b[120..128].copy_from_slice(&h[..8]);
+}
+
 // ---------------------------------------------------------------------------------------
 // The runs.
 
@@ -387,32 +416,38 @@ fn gltf_reader_survives_mutated_glb_bytes_and_hostile_numbers() {
     report("glb", cases, started, &outcomes.borrow());
 }
 
-/// Reads an artifact from memory as its loader does, then uses it as consumers do.
+/// Reads an artifact as its loader does (from a file: the sectioned formats are
+/// memory-mapped), then uses it as consumers do.
 fn read_artifact(kind: ArtifactKind, bytes: &[u8]) -> Result<(), String> {
-    let path = Path::new("fuzz.artifact");
-    let version = decode_header(path, bytes).map_err(|e| e.to_string())?.format_version;
-    let (_, payload) = check_artifact(path, bytes, kind, version).map_err(|e| e.to_string())?;
-    let err = |e: codec::CodecError| e.to_string();
+    let path = std::env::temp_dir().join(format!("mps-fuzz-{}.artifact", std::process::id()));
+    std::fs::write(&path, bytes).map_err(|e| e.to_string())?;
+    let r = use_artifact(kind, &path);
+    let _ = std::fs::remove_file(&path);
+    r
+}
+
+fn use_artifact(kind: ArtifactKind, path: &Path) -> Result<(), String> {
+    let err = |e: mps_model::artifact::ArtifactError| e.to_string();
     match kind {
         ArtifactKind::Library => {
-            let lib: LibraryFile = codec::decode(payload).map_err(err)?;
-            lib.validate()?;
+            let (_, lib) = LibraryFile::load(path).map_err(err)?;
             let skeleton = lib.reference_skeleton()?;
             for c in &lib.clips {
                 c.to_clip(&skeleton, lib.fps)?;
             }
         }
         ArtifactKind::Graph => {
-            let g: GraphFile = codec::decode(payload).map_err(err)?;
-            g.validate()?;
+            let (_, g) = GraphFile::load(path).map_err(err)?;
             for i in 0..g.vertices.len() {
                 let (t, w) = g.successors(i);
                 assert_eq!(t.len(), w.len());
             }
+            // The partial loads check what they read as well.
+            GraphFile::load_with(path, mps_model::formats::graph::Frames::None).map_err(err)?;
+            GraphFile::load_for_assembly(path, &[0]).map_err(err)?;
         }
         ArtifactKind::Plan => {
-            let p: PlanFile = codec::decode(payload).map_err(err)?;
-            p.validate()?;
+            PlanFile::load(path).map_err(err)?;
         }
     }
     Ok(())
@@ -420,7 +455,8 @@ fn read_artifact(kind: ArtifactKind, bytes: &[u8]) -> Result<(), String> {
 
 #[test]
 fn artifact_reader_survives_damage_behind_valid_checksums() {
-    let seeds: Vec<(ArtifactKind, Vec<u8>)> = ArtifactKind::ALL.iter().map(|&k| (k, compat(k))).collect();
+    let mut seeds: Vec<(ArtifactKind, Vec<u8>)> = ArtifactKind::ALL.iter().map(|&k| (k, compat(k))).collect();
+    seeds.extend([ArtifactKind::Library, ArtifactKind::Graph].map(|k| (k, previous(k))));
     for (kind, b) in &seeds {
         read_artifact(*kind, b).unwrap_or_else(|e| panic!("the {kind} seed does not read: {e}"));
     }
@@ -438,11 +474,26 @@ fn artifact_reader_survives_damage_behind_valid_checksums() {
                     b
                 }
                 // Payload damage re-wrapped with a valid header: decode and validate.
+                // (Sectioned files: damage after the table, every checksum made valid again.)
                 _ => {
                     let h = decode_header(Path::new("seed"), good).unwrap();
-                    let mut payload = good[HEADER_LEN..].to_vec();
-                    mutate(&mut payload, &ms, 0);
-                    encode_artifact(*kind, h.format_version, &h.fingerprint, &payload)
+                    let sectioned = matches!((kind, h.format_version), (ArtifactKind::Library, 2) | (ArtifactKind::Graph, 3));
+                    if sectioned {
+                        let n = u64::from_le_bytes(good[HEADER_LEN..HEADER_LEN + 8].try_into().unwrap()) as usize;
+                        let start = HEADER_LEN + 8 + 56 * n;
+                        let mut rest = good[start..].to_vec();
+                        mutate(&mut rest, &ms, 0);
+                        let mut b = [&good[..start], rest.as_slice()].concat();
+                        // Keep the header's length right, or the damage never gets past it.
+                        let len = (b.len() - HEADER_LEN) as u64;
+                        b[80..88].copy_from_slice(&len.to_le_bytes());
+                        resign_sectioned(&mut b);
+                        b
+                    } else {
+                        let mut payload = good[HEADER_LEN..].to_vec();
+                        mutate(&mut payload, &ms, 0);
+                        encode_artifact(*kind, h.format_version, &h.fingerprint, &payload)
+                    }
                 }
             };
             let t = Instant::now();
