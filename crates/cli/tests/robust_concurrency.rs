@@ -147,6 +147,11 @@ fn a_stage_killed_mid_write_leaves_the_old_or_the_new_artifact() {
         }
     }
     eprintln!("{first_hits} of 4 first writes killed mid-write");
+    // Whatever temporaries the killed writers left, the next write into the folder
+    // removes them (their processes are gone).
+    ok(&mps(d, &["plan", "g.mpsgraph", "--route", "line:length=2", "-o", "after.mpsplan", "-q"]));
+    let leftovers: Vec<String> = files_in(d).into_iter().filter(|f| f.starts_with(".mps-tmp-")).collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
 #[test]

@@ -19,7 +19,15 @@ fn fixture_library_extracts_deterministically() {
     let (a, fa) = extract(&files, &Config::default(), &Silent).unwrap();
     let (b, fb) = extract(&files, &Config::default(), &Silent).unwrap();
     assert_eq!(fa, fb);
-    assert_eq!(mps_model::codec::encode(&a), mps_model::codec::encode(&b));
+    assert!(a == b);
+    // And the artifacts are byte-identical.
+    let dir = std::env::temp_dir().join(format!("mps-extract-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (pa, pb) = (dir.join("a.mpslib"), dir.join("b.mpslib"));
+    a.save(&pa, &fa).unwrap();
+    b.save(&pb, &fb).unwrap();
+    assert!(std::fs::read(&pa).unwrap() == std::fs::read(&pb).unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
     assert!(a.feet.is_some() && a.hip_joints.is_some());
     // Primitives tile every clip exactly, in order.
     for (ci, clip) in a.clips.iter().enumerate() {
