@@ -165,7 +165,7 @@ fn another_build_id_invalidates_the_cache_and_run_says_why() {
     let args = ["run", walks.to_str().unwrap(), "--route", "line:length=4", "-o", "a.bvh", "--cache", "c", "--json"];
     let first = json_of(&mps_as_build(d, "build-one", &args));
     assert_eq!(first["reused"], serde_json::json!([]));
-    assert_eq!(first["rebuilt"][0]["reason"].as_str().unwrap().contains("no cached library"), true, "{first}");
+    assert!(first["rebuilt"][0]["reason"].as_str().unwrap().contains("no cached library"), "{first}");
     let same = json_of(&mps_as_build(d, "build-one", &args));
     assert_eq!(same["reused"], serde_json::json!(["library", "graph", "plan"]));
     // Another build: same inputs and parameters, nothing reused, and each reason names
@@ -186,7 +186,7 @@ fn another_build_id_invalidates_the_cache_and_run_says_why() {
     assert!(String::from_utf8_lossy(&other.stdout).contains("nothing reused"));
     let again = json_of(&mps_as_build(d, "build-two", &args));
     assert_eq!(again["reused"], serde_json::json!(["library", "graph", "plan"]));
-    assert_eq!(again["library_fingerprint"] == first["library_fingerprint"], false);
+    assert_ne!(again["library_fingerprint"], first["library_fingerprint"]);
     assert_eq!(files_in(&d.join("c")).len(), 6);
 }
 

@@ -477,7 +477,8 @@ fn artifact_reader_survives_damage_behind_valid_checksums() {
                 // (Sectioned files: damage after the table, every checksum made valid again.)
                 _ => {
                     let h = decode_header(Path::new("seed"), good).unwrap();
-                    let sectioned = matches!((kind, h.format_version), (ArtifactKind::Library, 2) | (ArtifactKind::Graph, 3));
+                    let sectioned =
+                        matches!((kind, h.format_version), (ArtifactKind::Library, 2) | (ArtifactKind::Graph, 3));
                     if sectioned {
                         let n = u64::from_le_bytes(good[HEADER_LEN..HEADER_LEN + 8].try_into().unwrap()) as usize;
                         let start = HEADER_LEN + 8 + 56 * n;

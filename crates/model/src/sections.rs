@@ -180,7 +180,7 @@ impl SectionSink<'_> {
         write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
     ) -> std::io::Result<()> {
         let pad = (ALIGN - self.pos % ALIGN) % ALIGN;
-        self.out.write_all(&[0u8; ALIGN as usize][..pad as usize])?;
+        self.out.write_all([0u8; ALIGN as usize].get(..pad as usize).unwrap_or_default())?;
         self.pos += pad;
         let mut w = Hashing { out: &mut self.out, hasher: blake3::Hasher::new(), len: 0 };
         write(&mut w)?;
