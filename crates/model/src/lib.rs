@@ -32,6 +32,7 @@
 
 pub mod artifact;
 pub mod body;
+pub mod build;
 pub mod clip;
 pub mod codec;
 pub mod contact;
@@ -41,6 +42,7 @@ pub mod locomotion;
 pub mod progress;
 pub mod rotation;
 pub mod route;
+pub mod sections;
 pub mod skeleton;
 pub mod style;
 pub mod units;

@@ -148,7 +148,9 @@ pub fn write_all(outputs: &[PathBuf], rendered: &[Rendered]) -> Result<()> {
 /// Loads the plan and graph and assembles.
 pub fn assemble_files(plan_path: &Path, graph_path: &Path, cfg: &Config) -> Result<(Assembled, GraphFile)> {
     let (_, plan) = PlanFile::load(plan_path).map_err(bad)?;
-    let (gh, graph) = GraphFile::load(graph_path).map_err(bad)?;
+    // Only the frames of the clips the plan uses are read.
+    let vertices: Vec<u32> = plan.steps.iter().map(|s| s.vertex).collect();
+    let (gh, graph) = GraphFile::load_for_assembly(graph_path, &vertices).map_err(bad)?;
     let out = mps_assemble::assemble(&graph, &gh.fingerprint, &plan, cfg)
         .map_err(|e| bad(format!("{}: {e}", plan_path.display())))?;
     Ok((out, graph))
