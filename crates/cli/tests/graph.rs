@@ -258,7 +258,7 @@ fn empty_missing_and_foreign_inputs_are_refused() {
     std::fs::write(d.join("flipped.mpslib"), &bytes).unwrap();
     assert_bad_input(
         &mps(d, &["graph", "flipped.mpslib", "-o", "h.mpsgraph"]),
-        "flipped.mpslib: the payload is damaged",
+        "flipped.mpslib: the `prim` section is damaged",
     );
     assert!(!d.join("h.mpsgraph").exists());
 }
