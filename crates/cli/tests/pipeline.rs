@@ -176,7 +176,7 @@ fn another_build_id_invalidates_the_cache_and_run_says_why() {
     for kind in ["library", "graph", "plan"] {
         let line = err
             .lines()
-            .find(|l| l.starts_with(&format!("mps run: building the {kind}: ")))
+            .find(|l| l.starts_with(&format!("mps run: built the {kind}: ")))
             .unwrap_or_else(|| panic!("{err}"));
         assert!(
             line.contains("made by other code (mps ") && line.contains("build-one") && line.contains("build-two"),

@@ -224,7 +224,9 @@ fn the_binary_words_each_kind_of_damage_with_advice() {
         &mps(d, &assemble("v9.mpsplan", "good.mpsgraph")),
         &format!("v9.mpsplan: is plan format v9, this build reads v{}: rebuild it with `mps plan`", plan::VERSION),
     );
-    assert_bad_input(&mps(d, &assemble("good.mpsplan", "f.mpsgraph")), "f.mpsgraph: the `targ` section is damaged");
+    // assemble reads no edges: the vertices' damage is what it meets.
+    std::fs::write(d.join("fv.mpsgraph"), flip(&gr, at(b"vert"))).unwrap();
+    assert_bad_input(&mps(d, &assemble("good.mpsplan", "fv.mpsgraph")), "fv.mpsgraph: the `vert` section is damaged");
     assert_bad_input(&mps(d, &assemble("good.mpsplan", "fr.mpsgraph")), "fr.mpsgraph: the `fram` section is damaged");
     // A forged plan (valid checksums) whose route string claims 1 GiB: refused by the
     // decoder without allocating it (regression: bincode allocated the claimed length).

@@ -120,20 +120,21 @@ fn reuse_or_build<'k, T>(
     build: impl FnOnce() -> Result<(T, Fingerprint)>,
     save: impl Fn(&T, &Path, &Fingerprint) -> std::io::Result<()>,
 ) -> Result<T> {
-    match cached(path, want, load) {
+    let why = match cached(path, want, load) {
         Ok(v) => {
             reused.push(kind);
             return Ok(v);
         }
-        Err(why) if path.is_some() => {
-            if !quiet {
-                eprintln!("mps run: building the {kind}: {why}");
-            }
-            rebuilt.push((kind, why))
-        }
-        Err(_) => {}
-    }
+        Err(why) => why,
+    };
     let (v, fp) = build()?;
+    // Said once the stage has succeeded: bad input still gets its one error line.
+    if path.is_some() {
+        if !quiet {
+            eprintln!("mps run: built the {kind}: {why}");
+        }
+        rebuilt.push((kind, why));
+    }
     save_to(path, |p| save(&v, p, &fp))?;
     Ok(v)
 }
