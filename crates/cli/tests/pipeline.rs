@@ -27,7 +27,8 @@ fn extract_graph_plan_assemble_eval_on_fixtures() {
     for key in ["vertices", "edges", "cross_clip_edges", "scc_kept_fraction", "mean_out_degree"] {
         assert!(g.get(key).is_some(), "inspect lacks {key}: {g}");
     }
-    for search in ["astar", "paper"] {
+    // `astar` is the old name of `optimal`; the default is `bounded`.
+    for (search, recorded, bound) in [("bounded", "bounded", Some(1.05)), ("astar", "optimal", Some(1.0)), ("paper", "paper", None)] {
         let plan = format!("circle-{search}.mpsplan");
         json_of(&mps(
             d,
@@ -37,11 +38,15 @@ fn extract_graph_plan_assemble_eval_on_fixtures() {
         for key in ["primitives", "frames", "cost", "search", "expanded", "route_length_m", "graph_fingerprint"] {
             assert!(p.get(key).is_some(), "inspect lacks {key}: {p}");
         }
-        assert_eq!(p["search"], search);
+        assert_eq!(p["search"], recorded);
+        assert_eq!(p["search_bound"].as_f64(), bound, "{p}");
     }
     let a = json_of(&mps(d, &["inspect", "circle-astar.mpsplan", "--json"]));
+    let b = json_of(&mps(d, &["inspect", "circle-bounded.mpsplan", "--json"]));
     let p = json_of(&mps(d, &["inspect", "circle-paper.mpsplan", "--json"]));
     assert!(a["cost"].as_f64().unwrap() <= p["cost"].as_f64().unwrap() + 1e-9);
+    assert!(b["cost"].as_f64().unwrap() <= p["cost"].as_f64().unwrap() + 1e-9);
+    assert!(b["cost"].as_f64().unwrap() <= 1.05 * a["cost"].as_f64().unwrap() + 1e-9);
     json_of(&mps(
         d,
         &[

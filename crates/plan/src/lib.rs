@@ -4,8 +4,10 @@
 //! smallest total cost `Σ −lg P(MP_j | MP_i) − lg P(MP_j | R, s)` whose motion ends at the
 //! route's end ([`search`]), and returns it as a [`PlanFile`] recording the route
 //! positions, the cost and its two parts, the search statistics and the graph's
-//! fingerprint. Two searches share the cost model: the paper's adapted Dijkstra
-//! (`Search::Paper`) and an optimal A* over (primitive, route position) (`Search::Astar`).
+//! fingerprint. Three searches share the cost model: the default bounded A*
+//! (`Search::Bounded`, a plan costing at most (1 + ε) × the optimum), the exact A* over
+//! (primitive, route position) (`Search::Optimal`) and the paper's adapted Dijkstra
+//! (`Search::Paper`).
 //!
 //! ```no_run
 //! use mps_plan::{plan, Config};
@@ -27,24 +29,39 @@ pub mod search;
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::plan::{self, PlanFile, PlanStep};
+use mps_model::progress::{Progress, Silent};
 use mps_model::route::Route;
 pub use search::NoPlan;
 
 /// Which search to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Search {
+    /// Weighted A* (heuristic × (1 + ε)) over the states of `Optimal`: a plan costing at
+    /// most (1 + ε) × `Optimal`'s, and never more than the paper search's.
+    Bounded,
     /// Optimal A* over (primitive, discretised route position).
-    Astar,
+    Optimal,
     /// The paper's adapted Dijkstra over the levelled graph.
     Paper,
 }
 
 impl Search {
-    /// `astar` or `paper`.
+    /// `bounded`, `optimal` or `paper`.
     pub fn name(self) -> &'static str {
         match self {
-            Search::Astar => "astar",
+            Search::Bounded => "bounded",
+            Search::Optimal => "optimal",
             Search::Paper => "paper",
+        }
+    }
+
+    /// The search of a name: `bounded`, `optimal` (or its old name `astar`) or `paper`.
+    pub fn parse(name: &str) -> Option<Search> {
+        match name {
+            "bounded" => Some(Search::Bounded),
+            "optimal" | "astar" => Some(Search::Optimal),
+            "paper" => Some(Search::Paper),
+            _ => None,
         }
     }
 }
@@ -70,6 +87,8 @@ pub struct Config {
     pub end_tolerance_m: f64,
     /// Fitness scale σ, radians of forced yaw per factor e (see [`fitness`]).
     pub fitness_scale_rad: f64,
+    /// The bounded search's ε: its plan costs at most (1 + ε) × the optimal search's.
+    pub epsilon: f64,
     /// A*'s route-position resolution, metres.
     pub position_step_m: f64,
     /// Most states a search may expand before giving up.
@@ -79,10 +98,11 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Self {
         Config {
-            search: Search::Astar,
+            search: Search::Bounded,
             start: Start::Auto,
             end_tolerance_m: 0.25,
             fitness_scale_rad: 0.05,
+            epsilon: 0.05,
             position_step_m: 0.05,
             max_expansions: 5_000_000,
         }
@@ -128,6 +148,9 @@ fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
     if !(cfg.position_step_m.is_finite() && cfg.position_step_m > 0.0) {
         return bad(format!("--position-step must be a positive number of metres, got {}", cfg.position_step_m));
     }
+    if !(cfg.epsilon.is_finite() && cfg.epsilon >= 0.0) {
+        return bad(format!("--epsilon must be a number ≥ 0, got {}", cfg.epsilon));
+    }
     if cfg.max_expansions == 0 {
         return bad("--max-expansions must be at least 1".into());
     }
@@ -159,9 +182,20 @@ pub fn plan(
     route: &Route,
     cfg: &Config,
 ) -> Result<Planned, PlanError> {
+    plan_with(graph, graph_fingerprint, route, cfg, &Silent)
+}
+
+/// [`plan`], telling `progress` the states the search expands (phase `search`, no total).
+pub fn plan_with(
+    graph: &GraphFile,
+    graph_fingerprint: &Fingerprint,
+    route: &Route,
+    cfg: &Config,
+    progress: &dyn Progress,
+) -> Result<Planned, PlanError> {
     validate(graph, cfg)?;
     let pg = motion::PlanGraph::new(graph);
-    plan_on(graph, &pg, graph_fingerprint, route, cfg)
+    plan_on_with(graph, &pg, graph_fingerprint, route, cfg, progress)
 }
 
 /// Plans on an already derived [`motion::PlanGraph`] of `graph` (for many routes on one
@@ -174,9 +208,21 @@ pub fn plan_on(
     route: &Route,
     cfg: &Config,
 ) -> Result<Planned, PlanError> {
+    plan_on_with(graph, pg, graph_fingerprint, route, cfg, &Silent)
+}
+
+/// [`plan_on`], telling `progress` the states the search expands.
+pub fn plan_on_with(
+    graph: &GraphFile,
+    pg: &motion::PlanGraph,
+    graph_fingerprint: &Fingerprint,
+    route: &Route,
+    cfg: &Config,
+    progress: &dyn Progress,
+) -> Result<Planned, PlanError> {
     debug_assert_eq!(pg.len(), graph.vertices.len(), "the PlanGraph is not derived from this graph");
     let table = fitness::HeadingTable::new(route);
-    let problem = search::Problem::new(pg, &table, route.length_m(), cfg);
+    let problem = search::Problem { progress, ..search::Problem::new(pg, &table, route.length_m(), cfg) };
     // The paper search needs one start: the given vertex, or the best fit to the route's
     // beginning.
     let paper_start = match cfg.start {
@@ -188,17 +234,19 @@ pub fn plan_on(
             .map(|(_, v)| v),
     };
     let paper = || paper_start.map_or(Err(NoPlan::NoUsableVertex), |v| search::paper(&problem, v));
+    progress.start("search", 0);
     let found = match cfg.search {
         Search::Paper => paper(),
-        Search::Astar => {
+        Search::Bounded | Search::Optimal => {
             let starts: Vec<usize> = match cfg.start {
                 Start::Auto => (0..pg.len()).collect(),
                 Start::Vertex(v) => vec![v as usize],
             };
             search::astar_checked(&problem, &starts, cfg.position_step_m, paper_start)
         }
-    }
-    .map_err(PlanError::NoPlan)?;
+    };
+    progress.finish();
+    let found = found.map_err(PlanError::NoPlan)?;
     let steps: Vec<PlanStep> = found
         .steps
         .iter()
@@ -236,6 +284,17 @@ pub fn plan_on(
     Ok(Planned { plan, fingerprint: fingerprint(graph_fingerprint, route, cfg) })
 }
 
+/// The factor w of the plan's cost bound, cost ≤ w × the optimal search's: 1 + ε for the
+/// bounded search, 1 for the optimal one, none for the paper's (recorded in the plan's
+/// parameters as `bound`).
+pub fn bound(cfg: &Config) -> Option<f64> {
+    match cfg.search {
+        Search::Bounded => Some(1.0 + cfg.epsilon),
+        Search::Optimal => Some(1.0),
+        Search::Paper => None,
+    }
+}
+
 fn params(cfg: &Config) -> Vec<(String, String)> {
     let kv = |k: &str, v: String| (k.to_string(), v);
     vec![
@@ -243,6 +302,8 @@ fn params(cfg: &Config) -> Vec<(String, String)> {
         kv("start", format!("{:?}", cfg.start)),
         kv("end_tolerance_m", cfg.end_tolerance_m.to_string()),
         kv("fitness_scale_rad", cfg.fitness_scale_rad.to_string()),
+        kv("epsilon", cfg.epsilon.to_string()),
+        kv("bound", bound(cfg).map_or("none".into(), |w| w.to_string())),
         kv("position_step_m", cfg.position_step_m.to_string()),
         kv("max_expansions", cfg.max_expansions.to_string()),
     ]

@@ -45,6 +45,7 @@
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::heuristic::CostToGo;
 use crate::motion::PlanGraph;
+use mps_model::progress::{Progress, Silent};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
@@ -97,6 +98,11 @@ pub struct Problem<'a> {
     pub fitness_scale_rad: f64,
     /// Most states a search may expand.
     pub max_expansions: u64,
+    /// The heuristic's weight w = 1 + ε in A*'s and the sweep's ordering and pruning: the
+    /// plan found costs at most w × the optimum over their states (1: exact).
+    pub weight: f64,
+    /// Told the states expanded as a search goes (a spinner on a terminal).
+    pub progress: &'a dyn Progress,
 }
 
 /// One primitive of a found sequence.
@@ -171,6 +177,11 @@ impl<'a> Problem<'a> {
             tolerance_m: cfg.end_tolerance_m,
             fitness_scale_rad: cfg.fitness_scale_rad,
             max_expansions: cfg.max_expansions,
+            weight: match cfg.search {
+                crate::Search::Bounded => 1.0 + cfg.epsilon,
+                crate::Search::Optimal | crate::Search::Paper => 1.0,
+            },
+            progress: &Silent,
         }
     }
 
@@ -261,6 +272,16 @@ impl<'a> Fitness<'a> {
         };
         self.last[v] = Memo { kappa, cost, from: lo - behind + TABLE_STEP_M, to: hi - ahead - TABLE_STEP_M };
         cost
+    }
+}
+
+/// Expansions between two progress reports.
+const PROGRESS_EVERY: u64 = 1 << 14;
+
+/// Tells the problem's progress every [`PROGRESS_EVERY`] expansions.
+fn tick(p: &Problem, expanded: u64) {
+    if expanded % PROGRESS_EVERY == 0 {
+        p.progress.advance(PROGRESS_EVERY);
     }
 }
 
@@ -502,7 +523,7 @@ pub fn astar(
         let i = nodes.len() as u32;
         nodes.push(n);
         states.set(n.vertex, b, i, n.g);
-        heap.push(Entry { key: n.g + h(n.vertex as usize, n.s_end), node: i });
+        heap.push(Entry { key: n.g + p.weight * h(n.vertex as usize, n.s_end), node: i });
     };
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
         if !p.overshoots(g.advance_m[v]) {
@@ -521,6 +542,7 @@ pub fn astar(
             continue;
         }
         expanded += 1;
+        tick(p, expanded);
         if p.is_goal(cur.s_end) {
             return Ok(trace(p, &mut fitness, &nodes, node, expanded));
         }
@@ -606,10 +628,11 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
                 continue;
             }
             done[v as usize] = node + 1;
-            if best.is_some_and(|j| cur.g + cost_to_go.at(v as usize, goal - cur.s_end) >= nodes[j as usize].g) {
+            if best.is_some_and(|j| cur.g + p.weight * cost_to_go.at(v as usize, goal - cur.s_end) >= nodes[j as usize].g) {
                 continue;
             }
             expanded += 1;
+            tick(p, expanded);
             if expanded >= p.max_expansions {
                 return Err(NoPlan::Budget(expanded));
             }
@@ -708,6 +731,7 @@ pub fn paper_below(
         }
         closed[node as usize] = true; // Add(Vc, S); Remove(Vc, Q)
         expanded += 1;
+        tick(p, expanded);
         if p.is_goal(vc.s_end) {
             return Ok(Some(trace(p, &mut fitness, &nodes, node, expanded)));
         }

@@ -101,7 +101,7 @@ fn a_left_circle_is_walked_with_left_turning_primitives() {
     let g = graph();
     g.validate().unwrap();
     let route = Route::parse("circle:radius=2").unwrap();
-    let p = run(&g, &route, Search::Astar).unwrap().plan;
+    let p = run(&g, &route, Search::Optimal).unwrap().plan;
     assert!((p.end_s_m - route.length_m()).abs() <= 0.25);
     let left = p.steps.iter().filter(|s| g.vertices[s.vertex as usize].clip == 1).count();
     assert!(left * 10 >= p.steps.len() * 9, "{left} of {} primitives turn left", p.steps.len());
@@ -162,7 +162,7 @@ proptest! {
     fn astar_is_never_worse_than_the_paper(spec in route_strategy()) {
         let g = graph();
         let route = Route::parse(&spec).unwrap();
-        let a = run(&g, &route, Search::Astar).unwrap().plan;
+        let a = run(&g, &route, Search::Optimal).unwrap().plan;
         let p = run(&g, &route, Search::Paper).unwrap().plan;
         for plan in [&a, &p] {
             prop_assert!((plan.end_s_m - route.length_m()).abs() <= 0.25 + 1e-9, "{spec}: ends at {}", plan.end_s_m);
@@ -177,7 +177,7 @@ proptest! {
 fn astar_not_worse_than_paper_on_a_polyline_where_bins_merged_its_plan() {
     let g = graph();
     let route = Route::parse("polyline:0,0;-2.72,3.88;-1.86,5.22;1.97,10.23").unwrap();
-    let a = run(&g, &route, Search::Astar).unwrap().plan;
+    let a = run(&g, &route, Search::Optimal).unwrap().plan;
     let p = run(&g, &route, Search::Paper).unwrap().plan;
     assert!(a.cost <= p.cost + 1e-9, "astar {} > paper {}", a.cost, p.cost);
 }
@@ -288,7 +288,7 @@ proptest! {
         let pg = mps_plan::motion::PlanGraph::new(&g);
         let route = Route::parse(&spec).unwrap();
         let table = mps_plan::fitness::HeadingTable::new(&route);
-        let cfg = Config::default();
+        let cfg = Config { search: Search::Optimal, ..Config::default() };
         let p = Problem::new(&pg, &table, route.length_m(), &cfg);
         let h = mps_plan::heuristic::CostToGo::new(&pg, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad);
         let starts: Vec<usize> = (0..pg.len()).collect();

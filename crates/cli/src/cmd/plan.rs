@@ -42,9 +42,12 @@ pub struct PlanArgs {
 /// The planner flags (shared with `mps run`).
 #[derive(Args, Debug, Clone)]
 pub struct PlanKnobs {
-    /// The search: astar (optimal) or paper (the paper's adapted Dijkstra).
-    #[arg(long, default_value = "astar", value_parser = ["astar", "paper"])]
+    /// The search: bounded (A* with the heuristic weighted by 1 + ε: cost ≤ (1 + ε) × optimal), optimal (exact A*; `astar` is the old name) or paper (the paper's adapted Dijkstra).
+    #[arg(long, default_value = "bounded", value_parser = ["bounded", "optimal", "astar", "paper"])]
     pub search: String,
+    /// The bounded search's ε: its plan costs at most (1 + ε) × the optimal plan's.
+    #[arg(long, default_value_t = Config::default().epsilon)]
+    pub epsilon: f64,
     /// The first primitive: a graph vertex number, or auto.
     #[arg(long, default_value = "auto")]
     pub start: String,
@@ -71,10 +74,11 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
         ),
     };
     Ok(Config {
-        search: if a.search == "paper" { Search::Paper } else { Search::Astar },
+        search: Search::parse(&a.search).ok_or_else(|| bad(format!("--search: unknown search {:?}", a.search)))?,
         start,
         end_tolerance_m: a.end_tolerance,
         fitness_scale_rad: a.fitness_scale,
+        epsilon: a.epsilon,
         position_step_m: a.position_step,
         max_expansions: a.max_expansions,
     })
@@ -93,7 +97,8 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
     let route = Route::parse(spec).map_err(|e| bad(format!("--route: {e}")))?;
     let (header, graph) = GraphFile::load(&a.graph).map_err(bad)?;
     let t0 = Instant::now();
-    let planned = mps_plan::plan(&graph, &header.fingerprint, &route, &cfg).map_err(|e| match e {
+    let bar = crate::progress::Bar::new(out.quiet || out.json);
+    let planned = mps_plan::plan_with(&graph, &header.fingerprint, &route, &cfg, &bar).map_err(|e| match e {
         PlanError::Config(m) => bad(m),
         PlanError::NoPlan(why) => {
             Failure::NoResult(format!("{}: no plan for route {}: {why}", a.graph.display(), route.spec()))
@@ -109,7 +114,7 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
         o.insert("fingerprint".into(), json!(planned.fingerprint.to_hex()));
     }
     let human = format!(
-        "{}: {} primitives, {} frames, cost {:.3} (transition {:.3}, fitness {:.3}), {}, {} search: {} states in {:.3} s",
+        "{}: {} primitives, {} frames, cost {:.3} (transition {:.3}, fitness {:.3}), {}, {} search{}: {} states in {:.3} s",
         a.output.display(),
         p.steps.len(),
         p.frames,
@@ -118,6 +123,7 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
         p.cost_fitness,
         clip_use(p),
         p.search,
+        search_bound(p).map_or(String::new(), |w| format!(" (cost ≤ {w} × optimal)")),
         p.expanded,
         secs
     );
@@ -132,6 +138,7 @@ pub(crate) fn plan_json(p: &PlanFile) -> Value {
         "cost_transition": p.cost_transition,
         "cost_fitness": p.cost_fitness,
         "search": p.search,
+        "search_bound": search_bound(p),
         "expanded": p.expanded,
         "route": p.route,
         "route_length_m": p.route_length_m,
@@ -141,6 +148,12 @@ pub(crate) fn plan_json(p: &PlanFile) -> Value {
         "clip_switches": p.clip_switches(),
         "clips_used": p.clips_used(),
     })
+}
+
+/// The factor w of the plan's recorded cost bound (cost ≤ w × the optimal search's), if
+/// its search has one (parameter `bound`; plans made before it have none).
+pub fn search_bound(p: &PlanFile) -> Option<f64> {
+    p.params.iter().find(|(k, _)| k == "bound").and_then(|(_, v)| v.parse().ok())
 }
 
 /// How the plan uses its clips, for the human summaries: `natural 83.3% (30/36), 4 clip
