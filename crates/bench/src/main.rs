@@ -15,22 +15,18 @@
 mod child;
 mod kernels;
 mod report;
+mod routes;
 mod stages;
 
 use report::{Machine, Report};
+use routes::ROUTES;
 use stages::{Graph, Setup, Status};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-/// The routes of issue #8: a 40 m line, a circle, a sine, and a 200 m polyline with four
-/// right-angle corners (50 + 25 + 50 + 25 + 50 m).
-const ROUTES: [(&str, &str); 4] = [
-    ("line 40 m", "line:length=40"),
-    ("circle r=3", "circle:radius=3"),
-    ("sine 1/8/40", "sine:amplitude=1,wavelength=8,length=40"),
-    ("polyline 200 m", "polyline:0,0;0,50;25,50;25,100;0,100;0,150"),
-];
-const SEARCHES: [&str; 2] = ["astar", "paper"];
+/// The default bounded search first (the synthesis figures are the default's), then the
+/// exact A* and the paper's.
+const SEARCHES: [&str; 3] = ["bounded", "optimal", "paper"];
 /// The paper-analogue library (SPEC §8; `make demo-real`).
 const PAPER_CLIPS: [&str; 2] =
     ["bandai_namco_1/dataset-1_walk_normal_001.bvh", "bandai_namco_1/dataset-1_walk_feminine_001.bvh"];
@@ -176,8 +172,11 @@ fn measure(s: &Setup, args: &Args, libraries: &[(String, PathBuf)]) -> Report {
         })
         .collect();
     let (mut plan, mut assemble) = (Vec::new(), Vec::new());
+    let more = routes::scale_routes(&s.work).unwrap_or_else(|e| panic!("{}: {e}", s.work.display()));
+    let all: Vec<(&str, &str)> =
+        ROUTES.iter().copied().chain(more.iter().map(|(n, r)| (n.as_str(), r.as_str()))).collect();
     for g in &graph {
-        for route in ROUTES {
+        for &route in &all {
             for search in SEARCHES {
                 say(&format!("plan {} {} {search}", g.case, route.0));
                 let p = stages::plan(s, g, route, search);

@@ -28,7 +28,7 @@ fn extract_graph_plan_assemble_eval_on_fixtures() {
         assert!(g.get(key).is_some(), "inspect lacks {key}: {g}");
     }
     // `astar` is the old name of `optimal`; the default is `bounded`.
-    for (search, recorded, bound) in [("bounded", "bounded", Some(1.05)), ("astar", "optimal", Some(1.0)), ("paper", "paper", None)] {
+    for (search, recorded, bound) in [("bounded", "bounded", Some(1.5)), ("astar", "optimal", Some(1.0)), ("paper", "paper", None)] {
         let plan = format!("circle-{search}.mpsplan");
         json_of(&mps(
             d,
@@ -46,7 +46,7 @@ fn extract_graph_plan_assemble_eval_on_fixtures() {
     let p = json_of(&mps(d, &["inspect", "circle-paper.mpsplan", "--json"]));
     assert!(a["cost"].as_f64().unwrap() <= p["cost"].as_f64().unwrap() + 1e-9);
     assert!(b["cost"].as_f64().unwrap() <= p["cost"].as_f64().unwrap() + 1e-9);
-    assert!(b["cost"].as_f64().unwrap() <= 1.05 * a["cost"].as_f64().unwrap() + 1e-9);
+    assert!(b["cost"].as_f64().unwrap() <= 1.5 * a["cost"].as_f64().unwrap() + 1e-9);
     json_of(&mps(
         d,
         &[

@@ -48,10 +48,12 @@ pub const MIN_STEP_M: f64 = 0.1;
 pub const MAX_LEVELS: usize = 1024;
 /// Fewest distance levels the edge budget may leave.
 pub const MIN_LEVELS: usize = 64;
-/// Budget of the table's build, edges × levels (about a second of work): on very large
-/// graphs the levels get coarser, which costs little on straight and evenly curved
-/// routes because λ·r carries the distance exactly.
-pub const EDGE_LEVELS: usize = 200_000_000;
+/// Most cells (vertices × levels) of the table, 512 MB of `f32`. The levels are not made
+/// coarser to save build time on large graphs: since natural continuations cost 0, a
+/// level much longer than a primitive's advance lets the table's rounding drop most of
+/// λ·r's bracket, and A* explodes (100k tiled graph, 40 m line: 0.41 m levels, over 60 s;
+/// 0.1 m levels, 101 states; docs/DECISIONS.md, "Bounded search").
+pub const TABLE_CELLS: usize = 1 << 27;
 /// Fewest vertices for which a level's relaxation is split over threads (below it,
 /// handing the work to the thread pool costs more than the work).
 const PARALLEL_VERTICES: usize = 2048;
@@ -114,8 +116,8 @@ impl CostToGo {
     pub fn new(g: &PlanGraph, table: &HeadingTable, goal_m: f64, sigma_rad: f64) -> CostToGo {
         let n = g.len();
         let reach = goal_m.max(0.0);
-        // As fine as MIN_STEP_M allows, within MAX_LEVELS and an edges × levels budget.
-        let budget = (EDGE_LEVELS / g.targets.len().max(1)).clamp(MIN_LEVELS, MAX_LEVELS);
+        // As fine as MIN_STEP_M allows, within MAX_LEVELS and the table's memory budget.
+        let budget = (TABLE_CELLS / n.max(1)).clamp(MIN_LEVELS, MAX_LEVELS);
         let step_m = (reach / budget as f64).max(MIN_STEP_M);
         let levels = (reach / step_m).ceil() as usize;
         let width = levels + 1;

@@ -102,7 +102,7 @@ impl Default for Config {
             start: Start::Auto,
             end_tolerance_m: 0.25,
             fitness_scale_rad: 0.05,
-            epsilon: 0.05,
+            epsilon: 0.5,
             position_step_m: 0.05,
             max_expansions: 5_000_000,
         }

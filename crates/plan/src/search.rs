@@ -1,4 +1,4 @@
-//! The two searches over primitive sequences (paper §4.1), on one cost model.
+//! The searches over primitive sequences (paper §4.1), on one cost model.
 //!
 //! Appending MP_j at route position s costs `−lg P(MP_j | MP_i) − lg P(MP_j | R, s)`
 //! (transition, from the graph's edge weight, plus fitness, see [`crate::fitness`]); the
@@ -31,6 +31,16 @@
 //! cheaply a new node; the sweep replaces a state's path in place only before the state is
 //! expanded), so every parent chain is a real path with the positions its costs were
 //! computed at.
+//! - The bounded search (`Search::Bounded`, the default) is the same A* and sweep with the
+//!   heuristic weighted by w = 1 + ε ([`Problem::weight`]): A* orders states by
+//!   `g + w·h` and the sweep drops states with `g + w·h` at or above the best goal. With an
+//!   admissible h and states reached more cheaply reopened, weighted A* returns a plan
+//!   costing at most w × the optimum (Pohl 1970; Pearl, *Heuristics*, 1984, §7.2): a state
+//!   on the optimal plan with its optimal g has `g + w·h ≤ w·(g + h) ≤ w·C*`, so it is
+//!   expanded (or, in the sweep, kept) before any goal dearer than w·C* is accepted. The
+//!   bound is against the optimum over the same (vertex, position bin) states, i.e. what
+//!   `Search::Optimal` finds, to the within-bin merging both share; the paper check then
+//!   keeps the result no dearer than the paper's. A proptest checks it on random graphs.
 //! - [`paper`]: the paper's adapted Dijkstra over the levelled graph, as written: a vertex
 //!   is (level, primitive), level i + 1 holding every successor of level i's vertices;
 //!   `Extract-Min` takes the cheapest vertex of `Q`, moves it to `S` and updates its
