@@ -86,7 +86,11 @@ fn plan_searches(c: &mut Criterion) {
     let route = mps_model::route::Route::parse("circle:radius=3").unwrap();
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
-    for (name, search) in [("bounded", mps_plan::Search::Bounded), ("optimal", mps_plan::Search::Optimal), ("paper", mps_plan::Search::Paper)] {
+    for (name, search) in [
+        ("bounded", mps_plan::Search::Bounded),
+        ("optimal", mps_plan::Search::Optimal),
+        ("paper", mps_plan::Search::Paper),
+    ] {
         let cfg = mps_plan::Config { search, ..mps_plan::Config::default() };
         let expanded = mps_plan::plan(&graph, &fp, &route, &cfg).expect("a plan").plan.expanded;
         g.throughput(Throughput::Elements(expanded.max(1)));
@@ -134,7 +138,11 @@ fn synthesis(c: &mut Criterion) {
     let assemble_cfg = mps_assemble::Config::default();
     let mut g = c.benchmark_group("synthesis");
     g.sample_size(10);
-    for (name, search) in [("bounded", mps_plan::Search::Bounded), ("optimal", mps_plan::Search::Optimal), ("paper", mps_plan::Search::Paper)] {
+    for (name, search) in [
+        ("bounded", mps_plan::Search::Bounded),
+        ("optimal", mps_plan::Search::Optimal),
+        ("paper", mps_plan::Search::Paper),
+    ] {
         let cfg = mps_plan::Config { search, ..mps_plan::Config::default() };
         let synthesize = || {
             let planned = mps_plan::plan(&graph, &fp, &route, &cfg).unwrap();

@@ -36,7 +36,8 @@ impl Progress for Bar {
         if total == 0 {
             // A count of states with no end known: a spinner, drawn from SPINNER_AFTER on.
             let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
-            if let Ok(style) = ProgressStyle::with_template("{msg:>10} {spinner} {human_pos} states expanded {elapsed}") {
+            if let Ok(style) = ProgressStyle::with_template("{msg:>10} {spinner} {human_pos} states expanded {elapsed}")
+            {
                 bar.set_style(style);
             }
             bar.set_message(phase.to_string());

@@ -28,7 +28,9 @@ fn extract_graph_plan_assemble_eval_on_fixtures() {
         assert!(g.get(key).is_some(), "inspect lacks {key}: {g}");
     }
     // `astar` is the old name of `optimal`; the default is `bounded`.
-    for (search, recorded, bound) in [("bounded", "bounded", Some(1.5)), ("astar", "optimal", Some(1.0)), ("paper", "paper", None)] {
+    for (search, recorded, bound) in
+        [("bounded", "bounded", Some(1.5)), ("astar", "optimal", Some(1.0)), ("paper", "paper", None)]
+    {
         let plan = format!("circle-{search}.mpsplan");
         json_of(&mps(
             d,

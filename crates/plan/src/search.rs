@@ -290,7 +290,7 @@ const PROGRESS_EVERY: u64 = 1 << 14;
 
 /// Tells the problem's progress every [`PROGRESS_EVERY`] expansions.
 fn tick(p: &Problem, expanded: u64) {
-    if expanded % PROGRESS_EVERY == 0 {
+    if expanded.is_multiple_of(PROGRESS_EVERY) {
         p.progress.advance(PROGRESS_EVERY);
     }
 }
@@ -638,7 +638,9 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
                 continue;
             }
             done[v as usize] = node + 1;
-            if best.is_some_and(|j| cur.g + p.weight * cost_to_go.at(v as usize, goal - cur.s_end) >= nodes[j as usize].g) {
+            if best
+                .is_some_and(|j| cur.g + p.weight * cost_to_go.at(v as usize, goal - cur.s_end) >= nodes[j as usize].g)
+            {
                 continue;
             }
             expanded += 1;

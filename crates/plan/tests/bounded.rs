@@ -71,10 +71,10 @@ fn graph(spec: &Spec) -> GraphFile {
     }
     let nv = vertices.len();
     let (mut offsets, mut targets, mut costs) = (vec![0u32], Vec::new(), Vec::new());
-    for v in 0..nv {
+    for (v, &next) in natural.iter().enumerate() {
         let mut row: Vec<(u32, f32)> = Vec::new();
-        if natural[v] != NO_VERTEX {
-            row.push((natural[v], 0.0));
+        if next != NO_VERTEX {
+            row.push((next, 0.0));
         }
         for &(t, c) in &spec.jumps[v % spec.jumps.len()] {
             let t = (t % nv) as u32;
