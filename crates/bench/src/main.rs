@@ -220,7 +220,11 @@ fn synthesis(
     let mut out = Vec::new();
     for search in SEARCHES {
         let (mut motion, mut compute, mut cpu) = (0.0, 0.0, 0.0);
-        for p in plans.iter().filter(|p| p.graph == paper.case && p.search == search && p.status == Status::Ok) {
+        // The four routes of issue #8 only, as the figure always was.
+        let four = |p: &&stages::Plan| ROUTES.iter().any(|r| r.0 == p.route);
+        for p in
+            plans.iter().filter(|p| p.graph == paper.case && p.search == search && p.status == Status::Ok).filter(four)
+        {
             if let Some(a) = assembled.iter().find(|a| a.graph == p.graph && a.route == p.route && a.search == search) {
                 motion += a.duration_s;
                 compute += p.wall_s + a.wall_s;

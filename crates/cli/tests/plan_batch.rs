@@ -97,7 +97,11 @@ fn a_route_without_a_plan_does_not_stop_the_others() {
     let d = tmp.path();
     small_graph(d);
     std::fs::write(d.join("r.txt"), "short line:length=1\nfar line:length=60\nnear line:length=2\n").unwrap();
-    let o = mps(d, &["plan", "g.mpsgraph", "--routes", "r.txt", "-o", "out", "--max-expansions", "400"]);
+    // The exact search, whose expansions on these lines the budget was set against.
+    let o = mps(
+        d,
+        &["plan", "g.mpsgraph", "--routes", "r.txt", "-o", "out", "--max-expansions", "400", "--search", "optimal"],
+    );
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
