@@ -2,7 +2,7 @@
 //! a plan, the bounded one finds one too, costing at most (1 + ε) × the optimal plan's.
 
 use mps_model::fingerprint::Fingerprint;
-use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps, NO_VERTEX};
 use mps_model::formats::library::{ClipFile, GroundFrame};
 use mps_model::formats::skeleton::{JointFile, SkeletonFile};
 use mps_model::route::Route;
@@ -33,6 +33,7 @@ fn clip(name: &str, frames: u32, speed: f64, turn: f64) -> ClipFile {
         rotations: vec![[0.0, 0.0, 0.0, 1.0]; frames as usize],
         ground,
         contacts: vec![0; frames as usize],
+        facts: Default::default(),
     }
 }
 
@@ -96,7 +97,7 @@ fn graph(spec: &Spec) -> GraphFile {
         offsets.push(targets.len() as u32);
     }
     let weights = costs.iter().map(|c| 10f32.powf(-c)).collect();
-    GraphFile {
+    let mut g = GraphFile {
         library_fingerprint: [0; 32],
         skeleton: SkeletonFile {
             joints: vec![JointFile {
@@ -120,7 +121,10 @@ fn graph(spec: &Spec) -> GraphFile {
         weights,
         natural,
         pruning: PruningFile::default(),
-    }
+        steps: VertexSteps::default(),
+    };
+    g.steps = VertexSteps::derive(&g.clips, &g.vertices, g.fps);
+    g
 }
 
 fn route_strategy() -> impl Strategy<Value = String> {
