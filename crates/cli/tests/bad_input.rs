@@ -91,3 +91,12 @@ fn convert_prints_json_and_assemble_refuses_format_without_out_dir() {
     assert_bad_input(&o, "--format chooses the outputs of --out-dir");
     assert!(!d.join("a.bvh").exists());
 }
+
+#[test]
+fn an_output_in_a_missing_folder_is_named_not_its_temporary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let clip = repo().join("fixtures/walks/walk_normal.bvh");
+    let o = mps(tmp.path(), &["convert", clip.to_str().unwrap(), "-o", "nowhere/w.glb"]);
+    assert_bad_input(&o, "nowhere/w.glb: cannot write: the folder nowhere does not exist");
+    assert!(!stderr(&o).contains(".mps-tmp"), "{}", stderr(&o));
+}

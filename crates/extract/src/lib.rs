@@ -140,22 +140,29 @@ fn validate(cfg: &Config) -> Result<(), ExtractError> {
 }
 
 /// The library's fingerprint: the producing code ([`mps_model::build`]), the format
-/// version, every parameter and every input's bytes in input order (never paths or times).
-pub fn fingerprint(cfg: &Config, inputs: &[Vec<u8>]) -> Fingerprint {
-    let hashes: Vec<Fingerprint> = inputs.iter().map(|b| mps_model::fingerprint::of_bytes(b)).collect();
-    fingerprint_of_hashes(cfg, &hashes)
+/// version, every parameter, and every input's clip name ([`clip_name`]: the library
+/// stores it, and styles come from it) and bytes, in input order (never folders or times).
+pub fn fingerprint(cfg: &Config, files: &[PathBuf], inputs: &[Vec<u8>]) -> Fingerprint {
+    let hashed: Vec<(String, Fingerprint)> =
+        files.iter().zip(inputs).map(|(f, b)| (clip_name(f), mps_model::fingerprint::of_bytes(b))).collect();
+    fingerprint_of_hashes(cfg, &hashed)
 }
 
-/// [`fingerprint`] from the blake3 of each input's bytes.
-pub fn fingerprint_of_hashes(cfg: &Config, inputs: &[Fingerprint]) -> Fingerprint {
+/// [`fingerprint`] from each input's clip name and the blake3 of its bytes.
+pub fn fingerprint_of_hashes(cfg: &Config, inputs: &[(String, Fingerprint)]) -> Fingerprint {
     let mut fp = FingerprintBuilder::new();
     fp.str("artifact", "mps library").u64("version", library::VERSION as u64);
     fp.str("code", &mps_model::build::code_id());
     fp.str("config", &format!("{cfg:?}"));
-    for h in inputs {
-        fp.fingerprint("input", h);
+    for (name, h) in inputs {
+        fp.str("name", name).fingerprint("input", h);
     }
     fp.finish()
+}
+
+/// The name a clip gets in the library: its file's stem.
+pub fn clip_name(path: &Path) -> String {
+    path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
 /// Reads the inputs, builds the library.
@@ -179,13 +186,13 @@ pub fn extract(
         let b = std::fs::read(path)
             .map_err(|e| ExtractError::Read(mps_io::Error::file(path, format!("cannot read: {e}"))))?;
         let clip = parse_clip(path, &b)?;
-        hashes.push(mps_model::fingerprint::of_bytes(&b));
+        hashes.push((clip_name(path), mps_model::fingerprint::of_bytes(&b)));
         drop(b);
         let builder = match &mut builder {
             Some(bd) => bd,
             None => builder.insert(Builder::new(path, &clip, cfg)?),
         };
-        builder.add(path, &clip, hashes.last().copied().unwrap_or_default(), cfg)?;
+        builder.add(path, &clip, hashes.last().map(|h| h.1).unwrap_or_default(), cfg)?;
         progress.advance(1);
     }
     progress.finish();
@@ -325,7 +332,7 @@ fn clip_file(
 ) -> ClipFile {
     let f32x3 = |v: mps_model::DVec3| [v.x as f32, v.y as f32, v.z as f32];
     ClipFile {
-        name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        name: clip_name(path),
         source_fingerprint: source_hash.0,
         source_frames: source.frames() as u32,
         skipped_frames: canon.skipped as u32,

@@ -124,3 +124,29 @@ fn backends_give_the_same_primitives() {
         }
     }
 }
+
+#[test]
+fn the_fingerprint_follows_clip_names_not_folders() {
+    // The library stores each clip's name (its file's stem), and styles come from it, so
+    // two libraries of the same bytes under other names must not share a fingerprint
+    // (`mps run --cache` reused a library with the old names); the folder is not part of it.
+    let src = fixture_clips();
+    let dir = std::env::temp_dir().join(format!("mps-extract-names-{}", std::process::id()));
+    let copy = |sub: &str, names: [&str; 2]| -> Vec<PathBuf> {
+        let d = dir.join(sub);
+        std::fs::create_dir_all(&d).unwrap();
+        src.iter()
+            .zip(names)
+            .map(|(f, n)| {
+                let to = d.join(format!("{n}.bvh"));
+                std::fs::copy(f, &to).unwrap();
+                to
+            })
+            .collect()
+    };
+    let fp = |files: &[PathBuf]| extract(files, &Config::default(), &Silent).unwrap().1;
+    let same = fp(&copy("a", ["walk_one", "walk_two"]));
+    assert_eq!(same, fp(&copy("b", ["walk_one", "walk_two"])), "another folder, the same library");
+    assert_ne!(same, fp(&copy("c", ["walk_tired", "walk_two"])), "another name, another library");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

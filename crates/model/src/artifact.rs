@@ -473,7 +473,17 @@ pub fn write_atomic_file(
     };
     remove_stale_temporaries(dir);
     let prefix = format!("{TMP_PREFIX}{}-", std::process::id());
-    let mut tmp = tempfile::Builder::new().prefix(&prefix).tempfile_in(dir)?;
+    if !dir.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("the folder {} does not exist", dir.display()),
+        ));
+    }
+    // The error names the output (the caller does), not the temporary beside it.
+    let mut tmp = tempfile::Builder::new().prefix(&prefix).tempfile_in(dir).map_err(|e| match e.raw_os_error() {
+        Some(code) => std::io::Error::from_raw_os_error(code),
+        None => e,
+    })?;
     write(tmp.as_file_mut())?;
     // Temporary files are private (0600); a finished output is an ordinary file.
     #[cfg(unix)]

@@ -170,7 +170,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         .iter()
         .map(|f| std::fs::read(f).map_err(|e| bad(format!("{}: cannot read: {e}", f.display()))))
         .collect::<Result<_>>()?;
-    let lib_fp = mps_extract::fingerprint(&extract_cfg, &bytes);
+    let lib_fp = mps_extract::fingerprint(&extract_cfg, &files, &bytes);
     let lib_path = cache.map(|d| cache_path(d, "library", &lib_fp, "mpslib"));
     let library = reuse_or_build(
         lib_path.as_deref(),
