@@ -181,6 +181,19 @@ pub struct ExtractKnobs {
     /// The left and right foot joints, `LEFT,RIGHT` (default: found by name).
     #[arg(long)]
     pub feet: Option<String>,
+    /// Clip labels, a TSV file of `CLIP<TAB>label,label` lines (default: the words of each
+    /// file name, split on `_`, `-` and digits, `dataset` dropped; see docs/DECISIONS.md).
+    #[arg(long, value_name = "FILE")]
+    pub labels: Option<std::path::PathBuf>,
+}
+
+/// Reads a labels TSV (`mps extract --labels`); errors name the file and line.
+pub fn read_labels(path: &std::path::Path) -> Result<Vec<(String, Vec<String>)>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read the labels file: {e}", path.display()))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        format!("{}: the labels file is not UTF-8 text (byte {})", path.display(), e.utf8_error().valid_up_to())
+    })?;
+    mps_model::labels::parse_labels_tsv(&text).map_err(|e| format!("{}:{}: {}", path.display(), e.line, e.message))
 }
 
 /// Splits `LEFT,RIGHT` foot names.

@@ -46,6 +46,9 @@ pub struct Config {
     pub backend: Backend,
     /// The left and right foot joints by name (default: found by name).
     pub feet: Option<(String, String)>,
+    /// Labels by clip name (`mps extract --labels`), replacing the default labels of the
+    /// clips they name ([`mps_model::labels::labels_of`]); every name must be an input's.
+    pub labels: Vec<(String, Vec<String>)>,
 }
 
 impl Default for Config {
@@ -57,6 +60,7 @@ impl Default for Config {
             threshold: 0.15,
             backend: Backend::Nalgebra,
             feet: None,
+            labels: Vec::new(),
         }
     }
 }
@@ -209,6 +213,10 @@ pub fn build_library(
         Some([left, right]) => pose::Facing::HipJoints { left, right },
         None => pose::Facing::HipsYaw { offset_rad: 0.0 },
     };
+    let stem = |p: &Path| p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    if let Some((name, _)) = cfg.labels.iter().find(|(n, _)| !files.iter().any(|f| stem(f) == *n)) {
+        return Err(ExtractError::Config(format!("labels are given for {name:?}, which is not an input clip")));
+    }
     let mut out_clips = Vec::with_capacity(clips.len());
     let mut primitives = Vec::new();
     let mut ref_skeleton: Option<Skeleton> = None;
@@ -240,7 +248,11 @@ pub fn build_library(
             Some(f) => contacts::contact_flags(c, f),
             None => vec![0; c.frames()],
         };
-        out_clips.push(clip_file(path, c, &canon, &bytes[ci], clip, &ground, flags));
+        let mut file = clip_file(path, c, &canon, &bytes[ci], clip, &ground, flags);
+        if let Some((_, labels)) = cfg.labels.iter().find(|(n, _)| *n == file.name) {
+            file.labels = labels.clone();
+        }
+        out_clips.push(file);
         progress.advance(1);
     }
     progress.finish();
@@ -267,8 +279,10 @@ fn clip_file(
     contacts: Vec<u8>,
 ) -> ClipFile {
     let f32x3 = |v: mps_model::DVec3| [v.x as f32, v.y as f32, v.z as f32];
+    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     ClipFile {
-        name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        labels: mps_model::labels::labels_of(&name),
+        name,
         source_fingerprint: mps_model::fingerprint::of_bytes(bytes).0,
         source_frames: source.frames() as u32,
         skipped_frames: canon.skipped as u32,

@@ -71,6 +71,7 @@ fn clip(name: &str, frames: usize, speed: f64, turn: f64, rate: f64, phase: f64)
         rotations: r,
         ground,
         contacts: vec![0; frames],
+        labels: mps_model::labels::labels_of(name),
     }
 }
 

@@ -310,12 +310,24 @@ pub fn check_artifact<'a>(
     kind: ArtifactKind,
     version: u32,
 ) -> Result<(Header, &'a [u8]), ArtifactError> {
+    check_artifact_versions(path, bytes, kind, version..=version)
+}
+
+/// [`check_artifact`] accepting any format version in `versions` (a reader that still
+/// decodes older versions); a version outside it is refused naming the newest.
+pub fn check_artifact_versions<'a>(
+    path: &Path,
+    bytes: &'a [u8],
+    kind: ArtifactKind,
+    versions: std::ops::RangeInclusive<u32>,
+) -> Result<(Header, &'a [u8]), ArtifactError> {
+    let version = *versions.end();
     let header = decode_header(path, bytes)?;
     let path_buf = || path.to_path_buf();
     if header.kind != kind {
         return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
     }
-    if header.format_version != version {
+    if !versions.contains(&header.format_version) {
         return Err(ArtifactError::Version { path: path_buf(), kind, found: header.format_version, expected: version });
     }
     let payload = bytes.get(HEADER_LEN..).unwrap_or_default();
@@ -346,6 +358,25 @@ pub fn load<T: serde::de::DeserializeOwned>(
     let bytes = read_file(path)?;
     let (header, payload) = check_artifact(path, &bytes, kind, version)?;
     let value = crate::codec::decode(payload).map_err(|e| ArtifactError::Decode {
+        path: path.to_path_buf(),
+        kind,
+        reason: e.to_string(),
+    })?;
+    Ok((header, value))
+}
+
+/// Reads and checks an artifact file of any version in `versions`, then decodes its
+/// payload with `decode(format_version, payload)`: the form of [`load`] for a reader that
+/// still reads older versions of its payload.
+pub fn load_versions<T>(
+    path: &Path,
+    kind: ArtifactKind,
+    versions: std::ops::RangeInclusive<u32>,
+    decode: impl FnOnce(u32, &[u8]) -> Result<T, crate::codec::CodecError>,
+) -> Result<(Header, T), ArtifactError> {
+    let bytes = read_file(path)?;
+    let (header, payload) = check_artifact_versions(path, &bytes, kind, versions)?;
+    let value = decode(header.format_version, payload).map_err(|e| ArtifactError::Decode {
         path: path.to_path_buf(),
         kind,
         reason: e.to_string(),

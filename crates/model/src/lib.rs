@@ -35,6 +35,7 @@ pub mod clip;
 pub mod codec;
 pub mod contact;
 pub mod fingerprint;
+pub mod labels;
 pub mod formats;
 pub mod locomotion;
 pub mod progress;

@@ -100,9 +100,24 @@ pub enum RouteError {
     },
 }
 
+/// One stretch of a route's `"segments"` (JSON routes): from the previous stretch's end
+/// (or 0) to `to_m` metres along the route, with the style (a clip label) and the speed
+/// asked for there; a missing field inherits the command line's (`mps plan --style`,
+/// `--speed`). Beyond the last stretch the command line's hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Where the stretch ends, metres of arc length.
+    pub to_m: f64,
+    /// The style, a clip label.
+    pub style: Option<String>,
+    /// The mean root speed, metres per second.
+    pub speed_m_per_s: Option<f64>,
+}
+
 /// An arc-length parametrised route on the ground plane (see the module docs).
 #[derive(Debug, Clone)]
 pub struct Route {
+    segments: Vec<Segment>,
     spec: String,
     points: Vec<DVec2>,
     arc_m: Vec<f64>,
@@ -125,7 +140,14 @@ impl Route {
     /// Builds a route from stored vertices (arc lengths non-decreasing, starting at 0).
     fn from_vertices(spec: String, points: Vec<DVec2>, arc_m: Vec<f64>, heading_rad: Vec<f64>) -> Route {
         let tree = BoxTree::new(&points);
-        Route { spec, points, arc_m, heading_rad, tree }
+        Route { segments: Vec::new(), spec, points, arc_m, heading_rad, tree }
+    }
+
+    /// The stretches of a JSON route's `"segments"`, in order (empty for other routes):
+    /// checked to end at strictly increasing positions, none beyond the route's length,
+    /// with positive finite speeds and non-empty styles.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
     }
 
     /// The canonical text of this route: a spec that [`Route::parse`] turns back into the
@@ -234,7 +256,7 @@ impl Route {
         let mut best = Best::new();
         let key = |s: f64| (s - hint).abs();
         // Forward: segments i0, i0+1, … while their first vertex is inside the window.
-        for k in i0..self.segments() {
+        for k in i0..self.pieces() {
             if k > i0 && !inside(k) {
                 break;
             }
@@ -255,7 +277,7 @@ impl Route {
     fn project_global(&self, p: DVec2) -> (f64, f64) {
         let mut best = Best::new();
         self.tree.search(p, &mut best, |k, best| {
-            let end = ((k + 1) * LEAF_SEGMENTS).min(self.segments());
+            let end = ((k + 1) * LEAF_SEGMENTS).min(self.pieces());
             for seg in k * LEAF_SEGMENTS..end {
                 let (d, s) = self.project_segment(seg, p, 0.0, f64::INFINITY);
                 best.offer(d, s, s);
@@ -265,7 +287,7 @@ impl Route {
     }
 
     /// Number of stored segments (vertices − 1, at least 1).
-    fn segments(&self) -> usize {
+    fn pieces(&self) -> usize {
         self.points.len() - 1
     }
 
@@ -293,7 +315,7 @@ impl Route {
     fn locate(&self, s_m: f64) -> (usize, f64) {
         let s = if s_m.is_nan() { 0.0 } else { s_m.clamp(0.0, self.length_m()) };
         let after = self.arc_m.partition_point(|&a| a <= s);
-        let i = after.clamp(1, self.segments()) - 1;
+        let i = after.clamp(1, self.pieces()) - 1;
         let ds = self.arc_m[i + 1] - self.arc_m[i];
         let t = if ds > 0.0 { ((s - self.arc_m[i]) / ds).clamp(0.0, 1.0) } else { 0.0 };
         (i, t)

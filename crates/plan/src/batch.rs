@@ -192,7 +192,7 @@ pub fn plan_all(
     progress: &dyn Progress,
 ) -> Result<Vec<Result<Planned, PlanError>>, PlanError> {
     validate(graph, cfg)?;
-    let pg = PlanGraph::new(graph);
+    let pg = PlanGraph::with_basis(graph, cfg.cost_basis);
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = jobs {
         pool = pool.num_threads(n.max(1));

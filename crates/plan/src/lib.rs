@@ -18,6 +18,7 @@
 #![deny(missing_docs)]
 
 pub mod batch;
+pub mod control;
 pub mod fitness;
 pub mod heuristic;
 pub mod motion;
@@ -74,6 +75,14 @@ pub struct Config {
     pub position_step_m: f64,
     /// Most states a search may expand before giving up.
     pub max_expansions: u64,
+    /// Only clips with this label (`--style`); a route segment's own style overrides it.
+    pub style: Option<String>,
+    /// The motion's mean forward speed, m/s (`--speed`); a segment's own overrides it.
+    pub speed_m_per_s: Option<f64>,
+    /// The weights of the style and speed terms ([`control`]).
+    pub control: control::Weights,
+    /// Costs per metre of route, or the paper's per primitive ([`motion::CostBasis`]).
+    pub cost_basis: motion::CostBasis,
 }
 
 impl Default for Config {
@@ -85,15 +94,20 @@ impl Default for Config {
             fitness_scale_rad: 0.05,
             position_step_m: 0.05,
             max_expansions: 5_000_000,
+            style: None,
+            speed_m_per_s: None,
+            control: control::Weights { off_style_per_m: 10.0, style_window_m: 1.0, speed_per_m: 5.0 },
+            cost_basis: motion::CostBasis::PerMetre,
         }
     }
 }
 
 impl Config {
-    /// The paper preset (`--paper`): the paper's adapted Dijkstra (`Search::Paper`); the
-    /// fitness scale and the end tolerance (which the paper leaves open) stay as given.
+    /// The paper preset (`--paper`): the paper's adapted Dijkstra (`Search::Paper`) and
+    /// its cost summed per primitive; the fitness scale and the end tolerance (which the
+    /// paper leaves open) and any style or speed asked for stay as given.
     pub fn paper_preset(self) -> Config {
-        Config { search: Search::Paper, ..self }
+        Config { search: Search::Paper, cost_basis: motion::CostBasis::PerPrimitive, ..self }
     }
 }
 
@@ -106,6 +120,10 @@ pub enum PlanError {
     /// The search found no plan (exit 1).
     #[error("{0}")]
     NoPlan(NoPlan),
+    /// A style or speed asked for that the graph cannot give: an unknown style is bad
+    /// input (exit 2), a speed outside the clips' range no result (exit 1).
+    #[error("{0}")]
+    Control(control::ControlError),
 }
 
 /// A plan and what it took to find it.
@@ -131,6 +149,20 @@ fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
     if cfg.max_expansions == 0 {
         return bad("--max-expansions must be at least 1".into());
     }
+    if let Some(v) = cfg.speed_m_per_s {
+        if !(v.is_finite() && v > 0.0) {
+            return bad(format!("--speed must be a positive number of metres per second, got {v}"));
+        }
+    }
+    if cfg.style.as_deref().is_some_and(|s| s.trim().is_empty()) {
+        return bad("--style must be a clip label, got an empty one".into());
+    }
+    let w = &cfg.control;
+    for (name, v) in [("--off-style-cost", w.off_style_per_m), ("--style-window", w.style_window_m), ("--speed-cost", w.speed_per_m)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return bad(format!("{name} must be a non-negative number, got {v}"));
+        }
+    }
     if let Start::Vertex(v) = cfg.start {
         if v as usize >= graph.vertices.len() {
             return bad(format!(
@@ -143,12 +175,15 @@ fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
     Ok(())
 }
 
-/// The plan's fingerprint: the graph's fingerprint, the route's canonical text and every
-/// parameter.
+/// The plan's fingerprint: the graph's fingerprint, the route's canonical text and
+/// segments, and every parameter (style and speed included).
 pub fn fingerprint(graph_fingerprint: &Fingerprint, route: &Route, cfg: &Config) -> Fingerprint {
     let mut fp = FingerprintBuilder::new();
     fp.str("artifact", "mps plan").u64("version", plan::VERSION as u64);
     fp.fingerprint("graph", graph_fingerprint).str("route", route.spec()).str("config", &format!("{cfg:?}"));
+    if !route.segments().is_empty() {
+        fp.str("segments", &format!("{:?}", route.segments()));
+    }
     fp.finish()
 }
 
@@ -160,7 +195,7 @@ pub fn plan(
     cfg: &Config,
 ) -> Result<Planned, PlanError> {
     validate(graph, cfg)?;
-    let pg = motion::PlanGraph::new(graph);
+    let pg = motion::PlanGraph::with_basis(graph, cfg.cost_basis);
     plan_on(graph, &pg, graph_fingerprint, route, cfg)
 }
 
@@ -175,8 +210,15 @@ pub fn plan_on(
     cfg: &Config,
 ) -> Result<Planned, PlanError> {
     debug_assert_eq!(pg.len(), graph.vertices.len(), "the PlanGraph is not derived from this graph");
+    let w = cfg.control;
+    let control = control::Control::new(graph, pg, route, cfg.style.as_deref(), cfg.speed_m_per_s, w)
+        .map_err(PlanError::Control)?;
+    let restricted = control.as_ref().and_then(control::Control::allowed).map(|a| pg.restrict(&a));
+    let pg = restricted.as_ref().unwrap_or(pg);
+    // One style over the whole route is the filter alone: no cost term to add.
+    let terms = control.as_ref().filter(|c| !c.is_filter_only());
     let table = fitness::HeadingTable::new(route);
-    let problem = search::Problem::new(pg, &table, route.length_m(), cfg);
+    let problem = search::Problem::new(pg, &table, route.length_m(), cfg).with_control(terms);
     // The paper search needs one start: the given vertex, or the best fit to the route's
     // beginning.
     let paper_start = match cfg.start {
@@ -218,12 +260,17 @@ pub fn plan_on(
     let cost_transition: f64 = steps.iter().map(|s| s.cost_transition).sum();
     let cost_fitness: f64 = steps.iter().map(|s| s.cost_fitness).sum();
     let frames = 1 + found.steps.iter().map(|s| pg.added_frames[s.vertex]).sum::<u32>();
+    let mut params = params(cfg);
+    params.push(("fps".into(), graph.fps.to_string()));
+    if let Some(c) = &control {
+        params.push(("control".into(), c.describe()));
+    }
     let plan = PlanFile {
         graph_fingerprint: graph_fingerprint.0,
         route: route.spec().to_string(),
         route_length_m: route.length_m(),
         search: cfg.search.name().to_string(),
-        params: params(cfg),
+        params,
         clips: graph.clips.iter().map(|c| c.name.clone()).collect(),
         steps,
         frames,
@@ -245,5 +292,8 @@ fn params(cfg: &Config) -> Vec<(String, String)> {
         kv("fitness_scale_rad", cfg.fitness_scale_rad.to_string()),
         kv("position_step_m", cfg.position_step_m.to_string()),
         kv("max_expansions", cfg.max_expansions.to_string()),
+        kv("style", cfg.style.clone().unwrap_or_else(|| "-".into())),
+        kv("speed_m_per_s", cfg.speed_m_per_s.map_or("-".into(), |v| v.to_string())),
+        kv("cost_basis", format!("{:?}", cfg.cost_basis)),
     ]
 }

@@ -7,14 +7,44 @@
 //! frame, each advancing the route position by the frame's forward progress
 //! ([`mps_model::locomotion`]).
 //!
+//! Costs are per metre of route (docs/DECISIONS.md, "No run bias"). Transition costs are
+//! events: a clip played at twice the pace needs half the jumps per metre, so summed per
+//! primitive they favour fast motion. Each edge's cost is therefore weighted by
+//! `speed / v_ref`, its target's measured forward speed over the graph's median vertex
+//! speed: a plan then pays its jumps per second of motion times the time its metres take
+//! at the common pace `v_ref`, whatever its own pace. The fitness is not weighted: it is
+//! already an integral of forced turning along the route (a straight clip on a curve of
+//! curvature κ is forced through κ per metre at any pace), and weighting it too made the
+//! slowest clip the cheapest on every curve (measured: `walk_sad` at 0.6 m/s on all Bandai
+//! clips' sine). [`CostBasis::PerPrimitive`] keeps the paper's sum (`--paper`).
+//!
 //! [`VertexFile::play_range`]: mps_model::formats::graph::VertexFile::play_range
 
 use mps_model::formats::graph::GraphFile;
 use mps_model::locomotion::locomotion;
 
+/// How a vertex's costs are weighted (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CostBasis {
+    /// Per metre of route: transition costs weighted by the target's speed over the median's.
+    PerMetre,
+    /// The paper's sum over primitives, unweighted.
+    PerPrimitive,
+}
+
 /// Per-vertex motion and per-edge costs.
 #[derive(Debug, Clone)]
 pub struct PlanGraph {
+    /// Whether each vertex may be used at all (a style filter; see [`PlanGraph::restrict`]).
+    pub allowed: Vec<bool>,
+    /// Each vertex's clip.
+    pub clip: Vec<u32>,
+    /// Each vertex's pace: the mean forward speed of its clip over the gait cycle around
+    /// it ([`cycle_speed`]), metres per second.
+    pub speed_m_per_s: Vec<f64>,
+    /// The weight of the transition costs into each vertex (1, or its speed over the
+    /// median speed: [`CostBasis`]); `cost` already carries it.
+    pub cost_weight: Vec<f64>,
     /// Steps of each vertex: `step_start[v]..step_start[v + 1]` index `forward_m`/`turn_rad`.
     pub step_start: Vec<u32>,
     /// Forward progress of each step, metres.
@@ -36,12 +66,42 @@ pub struct PlanGraph {
     pub cost: Vec<f64>,
 }
 
+/// Seconds of the window over which a vertex's pace is measured: about one gait cycle,
+/// so that a quarter step's acceleration or braking within the cycle does not count.
+pub const PACE_WINDOW_S: f64 = 1.0;
+
+/// The mean forward speed over the [`PACE_WINDOW_S`] of clip frames centred on the
+/// frames `play` (shifted to fit in the clip; the whole clip if it is shorter), m/s.
+fn cycle_speed(forward_m: &[f64], play: std::ops::Range<usize>, fps: f64) -> f64 {
+    let n = forward_m.len();
+    let want = ((PACE_WINDOW_S * fps).round() as usize).max(play.len()).min(n);
+    let centre = (play.start + play.end) / 2;
+    let start = centre.saturating_sub(want / 2).min(n - want);
+    // Frame f's forward step is the progress from f − 1 to f: steps 1.. of the window.
+    let steps = start + 1..start + want;
+    let duration_s = steps.len() as f64 / fps;
+    if duration_s > 0.0 {
+        forward_m[steps].iter().sum::<f64>() / duration_s
+    } else {
+        0.0
+    }
+}
+
 impl PlanGraph {
-    /// Derives the planner's view of a (validated) graph.
+    /// Derives the planner's view of a (validated) graph, costs per metre.
     pub fn new(g: &GraphFile) -> PlanGraph {
+        PlanGraph::with_basis(g, CostBasis::PerMetre)
+    }
+
+    /// Derives the planner's view of a (validated) graph with costs on `basis`.
+    pub fn with_basis(g: &GraphFile, basis: CostBasis) -> PlanGraph {
         let locos: Vec<_> = g.clips.iter().map(|c| locomotion(&c.ground, g.fps)).collect();
         let nv = g.vertices.len();
         let mut pg = PlanGraph {
+            allowed: vec![true; nv],
+            clip: g.vertices.iter().map(|v| v.clip).collect(),
+            speed_m_per_s: Vec::with_capacity(nv),
+            cost_weight: Vec::with_capacity(nv),
             step_start: Vec::with_capacity(nv + 1),
             forward_m: Vec::new(),
             turn_rad: Vec::new(),
@@ -65,8 +125,16 @@ impl PlanGraph {
             }
             pg.advance_m.push(adv);
             pg.added_frames.push((frames.len() - 1) as u32);
+            pg.speed_m_per_s.push(cycle_speed(&loco.forward_m, frames, g.fps));
         }
         pg.step_start.push(pg.forward_m.len() as u32);
+        let reference = pg.median_speed();
+        pg.cost_weight = match basis {
+            CostBasis::PerMetre if reference > 0.0 => {
+                pg.speed_m_per_s.iter().map(|s| (s / reference).max(0.0)).collect()
+            }
+            _ => vec![1.0; nv],
+        };
         // Edges into vertices that do not move forward are dropped: no search uses them.
         for v in 0..nv {
             pg.offsets.push(pg.targets.len() as u32);
@@ -74,7 +142,7 @@ impl PlanGraph {
             for (&t, &c) in g.targets[a..b].iter().zip(&g.costs[a..b]) {
                 if pg.moves_forward(t as usize) {
                     pg.targets.push(t);
-                    pg.cost.push(c as f64);
+                    pg.cost.push(c as f64 * pg.cost_weight[t as usize]);
                 }
             }
         }
@@ -111,9 +179,41 @@ impl PlanGraph {
         self.targets[a..b].iter().map(|t| *t as usize).zip(self.cost[a..b].iter().copied())
     }
 
-    /// True if `v` carries the body forward at all (a vertex that doesn't can never help
-    /// reach the end of a route and is left out of every search).
+    /// True if `v` may be used and carries the body forward at all (a vertex that doesn't
+    /// can never help reach the end of a route and is left out of every search).
     pub fn moves_forward(&self, v: usize) -> bool {
-        self.advance_m[v] > 1e-4
+        self.allowed[v] && self.advance_m[v] > 1e-4
+    }
+
+    /// The median speed of the vertices that move forward (0 without any), m/s.
+    pub fn median_speed(&self) -> f64 {
+        let mut s: Vec<f64> = (0..self.len()).filter(|&v| self.moves_forward(v)).map(|v| self.speed_m_per_s[v]).collect();
+        if s.is_empty() {
+            return 0.0;
+        }
+        s.sort_by(f64::total_cmp);
+        s[s.len() / 2]
+    }
+
+    /// The graph without the vertices `allowed` excludes (they no longer move forward, so
+    /// every search and bound leaves them out) and without the edges into them.
+    pub fn restrict(&self, allowed: &[bool]) -> PlanGraph {
+        let mut pg = self.clone();
+        for (a, &b) in pg.allowed.iter_mut().zip(allowed) {
+            *a &= b;
+        }
+        let (mut offsets, mut targets, mut cost) = (Vec::with_capacity(self.len() + 1), Vec::new(), Vec::new());
+        for v in 0..self.len() {
+            offsets.push(targets.len() as u32);
+            for (t, c) in self.successors(v) {
+                if pg.allowed[t] {
+                    targets.push(t as u32);
+                    cost.push(c);
+                }
+            }
+        }
+        offsets.push(targets.len() as u32);
+        (pg.offsets, pg.targets, pg.cost) = (offsets, targets, cost);
+        pg
     }
 }

@@ -42,6 +42,7 @@
 //!   one level with different route positions are merged: the paper's search is exact
 //!   only if position did not matter, which is why A* can find cheaper plans.
 
+use crate::control::Control;
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::heuristic::CostToGo;
 use crate::motion::PlanGraph;
@@ -97,6 +98,8 @@ pub struct Problem<'a> {
     pub fitness_scale_rad: f64,
     /// Most states a search may expand.
     pub max_expansions: u64,
+    /// Style and speed terms added to each step's fitness ([`crate::control`]).
+    pub control: Option<&'a Control>,
 }
 
 /// One primitive of a found sequence.
@@ -171,7 +174,13 @@ impl<'a> Problem<'a> {
             tolerance_m: cfg.end_tolerance_m,
             fitness_scale_rad: cfg.fitness_scale_rad,
             max_expansions: cfg.max_expansions,
+            control: None,
         }
+    }
+
+    /// The problem with the control terms of `control` added to every step.
+    pub fn with_control(self, control: Option<&'a Control>) -> Problem<'a> {
+        Problem { control, ..self }
     }
 
     /// Fitness cost of vertex `v` placed from `s`.
@@ -236,8 +245,18 @@ impl<'a> Fitness<'a> {
         Fitness { p, reach, shortest_reach, longest_run_m, last: vec![none; p.graph.len()] }
     }
 
-    /// The fitness cost of vertex `v` placed from `s_m`.
+    /// The cost of vertex `v` placed from `s_m` besides its transition: its fitness plus
+    /// the control terms (≥ 0, so the heuristic's fitness bounds still hold).
     fn cost(&mut self, v: usize, s_m: f64) -> f64 {
+        let fit = self.shape_cost(v, s_m);
+        match self.p.control {
+            Some(c) => fit + c.cost(v, s_m, self.p.graph.advance_m[v]),
+            None => fit,
+        }
+    }
+
+    /// The fitness cost of vertex `v` placed from `s_m`.
+    fn shape_cost(&mut self, v: usize, s_m: f64) -> f64 {
         let memo = self.last[v];
         if s_m >= memo.from && s_m <= memo.to {
             return memo.cost;

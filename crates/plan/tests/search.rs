@@ -34,6 +34,7 @@ fn clip(name: &str, turn: f64) -> ClipFile {
         rotations: vec![[0.0, 0.0, 0.0, 1.0]; FRAMES as usize],
         ground,
         contacts: vec![0; FRAMES as usize],
+        labels: mps_model::labels::labels_of(name),
     }
 }
 

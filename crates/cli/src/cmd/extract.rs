@@ -1,6 +1,6 @@
 //! `mps extract`: clips → primitive library.
 
-use crate::args::{parse_feet, ExtractArgs, ExtractKnobs, Scale};
+use crate::args::{parse_feet, read_labels, ExtractArgs, ExtractKnobs, Scale};
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
@@ -84,6 +84,7 @@ pub fn config(a: &ExtractKnobs) -> Result<Config> {
         threshold: a.threshold,
         backend: if a.svd == "lapack" { Backend::Lapack } else { Backend::Nalgebra },
         feet: a.feet.as_deref().map(parse_feet).transpose().map_err(bad)?,
+        labels: a.labels.as_deref().map(read_labels).transpose().map_err(bad)?.unwrap_or_default(),
     })
 }
 

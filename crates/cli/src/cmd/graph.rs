@@ -174,5 +174,11 @@ pub fn stats_json(s: &GraphStats, g: &GraphFile) -> Value {
 /// The payload summary of a graph for `mps inspect`.
 pub fn summary(path: &Path) -> Result<Value> {
     let (_, g) = GraphFile::load(path).map_err(bad)?;
-    Ok(stats_json(&GraphStats::of(&g), &g))
+    let mut v = stats_json(&GraphStats::of(&g), &g);
+    if let Some(o) = v.as_object_mut() {
+        o.insert("labels".into(), super::inspect::label_counts(&g.clips));
+        let clips = g.clips.iter().map(|c| json!({"name": c.name, "labels": c.labels}));
+        o.insert("clip_labels".into(), Value::Array(clips.collect()));
+    }
+    Ok(v)
 }

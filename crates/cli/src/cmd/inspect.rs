@@ -58,7 +58,7 @@ fn library_summary(path: &std::path::Path) -> Result<Value> {
         .enumerate()
         .map(|(i, c)| {
             let prims = lib.primitives.iter().filter(|p| p.clip as usize == i).count();
-            json!({"name": c.name, "frames": c.frames, "primitives": prims, "skipped_frames": c.skipped_frames})
+            json!({"name": c.name, "frames": c.frames, "primitives": prims, "skipped_frames": c.skipped_frames, "labels": c.labels})
         })
         .collect();
     let frames: u64 = lib.clips.iter().map(|c| c.frames as u64).sum();
@@ -75,8 +75,18 @@ fn library_summary(path: &std::path::Path) -> Result<Value> {
         "hips": sk.joints()[lib.hips as usize].name,
         "feet": lib.feet.map(|f| [sk.joints()[f[0] as usize].name.clone(), sk.joints()[f[1] as usize].name.clone()]),
         "params": lib.params.iter().map(|(k, v)| (k.clone(), Value::String(v.clone()))).collect::<serde_json::Map<_, _>>(),
+        "labels": label_counts(&lib.clips),
         "clip_summaries": per_clip,
     }))
+}
+
+/// Every label of `clips` with the number of clips that carry it, by label.
+pub fn label_counts(clips: &[mps_model::formats::library::ClipFile]) -> Value {
+    let mut counts = std::collections::BTreeMap::<&str, usize>::new();
+    for l in clips.iter().flat_map(|c| &c.labels) {
+        *counts.entry(l.as_str()).or_default() += 1;
+    }
+    json!(counts)
 }
 
 fn inspect_clip(path: &std::path::Path) -> Result<Value> {

@@ -60,6 +60,23 @@ pub struct PlanKnobs {
     /// Most search states to expand before giving up (exit 1).
     #[arg(long, default_value_t = Config::default().max_expansions)]
     pub max_expansions: u64,
+    /// Only clips with this label (labels: the words of the clip's file name, or `mps
+    /// extract --labels`; `mps inspect GRAPH` lists them).
+    #[arg(long, value_name = "LABEL")]
+    pub style: Option<String>,
+    /// The motion's mean speed, m/s (a cost on each primitive's measured speed; exit 1
+    /// naming the range if the clips cannot do it).
+    #[arg(long, value_name = "M_PER_S")]
+    pub speed: Option<f64>,
+    /// Cost per metre per unit of |ln(primitive speed / target)| (with --speed or segments).
+    #[arg(long, default_value_t = Config::default().control.speed_per_m)]
+    pub speed_cost: f64,
+    /// Cost per metre placed in a route segment of another style.
+    #[arg(long, default_value_t = Config::default().control.off_style_per_m)]
+    pub off_style_cost: f64,
+    /// Metres either side of a segment boundary where the style may change freely.
+    #[arg(long, default_value_t = Config::default().control.style_window_m)]
+    pub style_window: f64,
 }
 
 /// The planner configuration from the flags.
@@ -77,7 +94,33 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
         fitness_scale_rad: a.fitness_scale,
         position_step_m: a.position_step,
         max_expansions: a.max_expansions,
+        style: a.style.as_deref().map(|s| s.trim().to_lowercase()),
+        speed_m_per_s: a.speed,
+        control: mps_plan::control::Weights {
+            off_style_per_m: a.off_style_cost,
+            style_window_m: a.style_window,
+            speed_per_m: a.speed_cost,
+        },
+        cost_basis: mps_plan::motion::CostBasis::PerMetre,
     })
+}
+
+/// The failure of planning `route` (given as `route_arg`) on `graph`: bad parameters and
+/// unknown styles exit 2 naming the file at fault (the route file for a segment's style,
+/// else the graph), no plan and unreachable speeds exit 1.
+pub fn plan_failure(e: PlanError, graph: &Path, route_arg: &str, route: &Route) -> Failure {
+    use mps_plan::control::ControlError;
+    match e {
+        PlanError::Config(m) => bad(m),
+        PlanError::Control(c @ ControlError::UnknownStyle { .. }) => {
+            let segment = matches!(&c, ControlError::UnknownStyle { origin, .. } if origin.starts_with("route"));
+            bad(format!("{}: {c}", if segment { route_arg.to_string() } else { graph.display().to_string() }))
+        }
+        PlanError::Control(c) => Failure::NoResult(format!("{}: {c}", graph.display())),
+        PlanError::NoPlan(why) => {
+            Failure::NoResult(format!("{}: no plan for route {}: {why}", graph.display(), route.spec()))
+        }
+    }
 }
 
 /// Runs `mps plan`.
@@ -93,12 +136,8 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
     let route = Route::parse(spec).map_err(|e| bad(format!("--route: {e}")))?;
     let (header, graph) = GraphFile::load(&a.graph).map_err(bad)?;
     let t0 = Instant::now();
-    let planned = mps_plan::plan(&graph, &header.fingerprint, &route, &cfg).map_err(|e| match e {
-        PlanError::Config(m) => bad(m),
-        PlanError::NoPlan(why) => {
-            Failure::NoResult(format!("{}: no plan for route {}: {why}", a.graph.display(), route.spec()))
-        }
-    })?;
+    let planned = mps_plan::plan(&graph, &header.fingerprint, &route, &cfg)
+        .map_err(|e| plan_failure(e, &a.graph, spec, &route))?;
     let secs = t0.elapsed().as_secs_f64();
     let p = &planned.plan;
     p.save(&a.output, &planned.fingerprint).map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;
@@ -108,8 +147,9 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
         o.insert("search_time_s".into(), json!(secs));
         o.insert("fingerprint".into(), json!(planned.fingerprint.to_hex()));
     }
+    let speed = p.mean_speed_m_per_s().map_or("n/a".into(), |v| format!("{v:.2} m/s"));
     let human = format!(
-        "{}: {} primitives, {} frames, cost {:.3} (transition {:.3}, fitness {:.3}), {}, {} search: {} states in {:.3} s",
+        "{}: {} primitives, {} frames, mean speed {speed}, cost {:.3} (transition {:.3}, fitness {:.3}), {}, {} search: {} states in {:.3} s",
         a.output.display(),
         p.steps.len(),
         p.frames,
@@ -140,6 +180,7 @@ pub(crate) fn plan_json(p: &PlanFile) -> Value {
         "natural_share": p.natural_share(),
         "clip_switches": p.clip_switches(),
         "clips_used": p.clips_used(),
+        "mean_speed_m_per_s": p.mean_speed_m_per_s(),
     })
 }
 

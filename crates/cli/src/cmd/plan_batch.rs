@@ -50,6 +50,13 @@ pub fn run(a: &PlanArgs, file: &Path, cfg: Config, out: &Output) -> Result<()> {
             }
             Err(PlanError::NoPlan(why)) => failed.push((r, why.to_string())),
             Err(PlanError::Config(m)) => return Err(bad(m)),
+            Err(PlanError::Control(c)) => {
+                let e = super::plan::plan_failure(PlanError::Control(c), &a.graph, &r.text, &r.route);
+                match e {
+                    crate::failure::Failure::NoResult(m) => failed.push((r, m)),
+                    other => return Err(other),
+                }
+            }
         }
     }
     let shard_text = if shard == Shard::ALL {

@@ -15,7 +15,7 @@ use crate::cmd::assemble::{output_kinds, render, write_all, AssembleKnobs};
 use crate::cmd::graph::GraphKnobs;
 use crate::cmd::plan::PlanKnobs;
 use crate::cmd::Output;
-use crate::failure::{bad, Failure, Result};
+use crate::failure::{bad, Result};
 use crate::progress::Bar;
 use clap::Args;
 use mps_model::fingerprint::Fingerprint;
@@ -155,12 +155,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         ("plan", &mut reused),
         |p| PlanFile::load(p).ok().map(|(h, pl)| (h.fingerprint, pl)),
         || {
-            let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg).map_err(|e| match e {
-                mps_plan::PlanError::Config(m) => bad(m),
-                mps_plan::PlanError::NoPlan(why) => {
-                    Failure::NoResult(format!("no plan for route {}: {why}", route.spec()))
-                }
-            })?;
+            let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg)
+                .map_err(|e| crate::cmd::plan::plan_failure(e, Path::new("the graph"), &a.route, &route))?;
             Ok((planned.plan, planned.fingerprint))
         },
         |plan, p, fp| plan.save(p, fp),

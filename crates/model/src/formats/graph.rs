@@ -8,7 +8,8 @@
 //! target index, with the matching `weights` (the paper's P(MP_j | MP_i), each row summing
 //! to 1) and `costs` (what the transition costs the planner, in the graph's cost model:
 //! the paper's −lg P, or the visible junction; see the graph-build crate's `cost`
-//! module). Version 2 added `costs`.
+//! module). Version 2 added `costs`; version 3 the clips' `labels` (a v2 graph still
+//! reads, its clips labelled by the default rule of their names).
 
 use super::library::ClipFile;
 use super::skeleton::SkeletonFile;
@@ -17,8 +18,11 @@ use crate::fingerprint::Fingerprint;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The graph format version this build reads and writes.
-pub const VERSION: u32 = 2;
+/// The graph format version this build writes.
+pub const VERSION: u32 = 3;
+
+/// The oldest graph format version this build reads (v2: clips without labels).
+pub const OLDEST_READ: u32 = 2;
 
 /// "No natural successor" in [`GraphFile::natural`].
 pub const NO_VERTEX: u32 = u32::MAX;
@@ -101,7 +105,12 @@ pub struct PruningFile {
 impl GraphFile {
     /// Reads and checks a graph file.
     pub fn load(path: &Path) -> Result<(Header, GraphFile), ArtifactError> {
-        let (h, g): (Header, GraphFile) = artifact::load(path, ArtifactKind::Graph, VERSION)?;
+        let (h, g) = artifact::load_versions(path, ArtifactKind::Graph, OLDEST_READ..=VERSION, |version, payload| {
+            match version {
+                2 => crate::codec::decode::<v2::GraphFile>(payload).map(GraphFile::from),
+                _ => crate::codec::decode(payload),
+            }
+        })?;
         g.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Graph,
@@ -158,5 +167,54 @@ impl GraphFile {
             return Err("an edge cost is not a non-negative number".into());
         }
         Ok(())
+    }
+}
+
+/// The payload types of earlier versions, decoded and converted to the current ones.
+mod v2 {
+    use super::{PruningFile, SkeletonFile, VertexFile};
+    use crate::formats::library::v1::ClipFile;
+    use serde::Deserialize;
+
+    /// A v2 graph: as v3 with clips without labels.
+    #[derive(Deserialize)]
+    pub(super) struct GraphFile {
+        library_fingerprint: [u8; 32],
+        skeleton: SkeletonFile,
+        fps: f64,
+        hips: u32,
+        hip_joints: Option<[u32; 2]>,
+        feet: Option<[u32; 2]>,
+        params: Vec<(String, String)>,
+        clips: Vec<ClipFile>,
+        vertices: Vec<VertexFile>,
+        offsets: Vec<u32>,
+        targets: Vec<u32>,
+        weights: Vec<f32>,
+        costs: Vec<f32>,
+        natural: Vec<u32>,
+        pruning: PruningFile,
+    }
+
+    impl From<GraphFile> for super::GraphFile {
+        fn from(g: GraphFile) -> super::GraphFile {
+            super::GraphFile {
+                library_fingerprint: g.library_fingerprint,
+                skeleton: g.skeleton,
+                fps: g.fps,
+                hips: g.hips,
+                hip_joints: g.hip_joints,
+                feet: g.feet,
+                params: g.params,
+                clips: g.clips.into_iter().map(Into::into).collect(),
+                vertices: g.vertices,
+                offsets: g.offsets,
+                targets: g.targets,
+                weights: g.weights,
+                costs: g.costs,
+                natural: g.natural,
+                pruning: g.pruning,
+            }
+        }
     }
 }

@@ -13,8 +13,14 @@ use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The library format version this build reads and writes.
-pub const VERSION: u32 = 1;
+/// The library format version this build writes.
+///
+/// v2: [`ClipFile`] gained `labels`. A v1 library still reads: its clips get the default
+/// labels of their names ([`crate::labels::labels_of`]).
+pub const VERSION: u32 = 2;
+
+/// The oldest library format version this build reads.
+pub const OLDEST_READ: u32 = 1;
 
 /// Bit of [`ClipFile::contacts`] for the left foot.
 pub const CONTACT_LEFT: u8 = 1;
@@ -68,6 +74,9 @@ pub struct ClipFile {
     pub ground: Vec<GroundFrame>,
     /// Foot contacts per frame: [`CONTACT_LEFT`] | [`CONTACT_RIGHT`] bits.
     pub contacts: Vec<u8>,
+    /// The clip's labels (lower-case words; `mps plan --style` picks clips by them):
+    /// [`crate::labels::labels_of`] its name, or what `mps extract --labels` gave.
+    pub labels: Vec<String>,
 }
 
 /// The hips on the ground at one frame.
@@ -100,7 +109,13 @@ pub struct PrimitiveFile {
 impl LibraryFile {
     /// Reads and checks a library file.
     pub fn load(path: &Path) -> Result<(Header, LibraryFile), ArtifactError> {
-        let (h, lib): (Header, LibraryFile) = artifact::load(path, ArtifactKind::Library, VERSION)?;
+        let (h, lib) =
+            artifact::load_versions(path, ArtifactKind::Library, OLDEST_READ..=VERSION, |version, payload| {
+                match version {
+                    1 => crate::codec::decode::<v1::LibraryFile>(payload).map(LibraryFile::from),
+                    _ => crate::codec::decode(payload),
+                }
+            })?;
         lib.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Library,
@@ -162,6 +177,9 @@ pub(crate) fn validate_body(
         if !ok {
             return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
         }
+        if c.labels.iter().any(|l| l.is_empty() || l.contains(',') || l.chars().any(char::is_whitespace)) {
+            return Err(format!("clip {i} ({}) has an empty label or one with a comma or whitespace", c.name));
+        }
     }
     Ok(())
 }
@@ -176,5 +194,75 @@ impl ClipFile {
             .map(|q| DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize())
             .collect();
         Clip::new(self.name.clone(), skeleton.clone(), 1.0 / fps, t, r).map_err(|e| e.to_string())
+    }
+}
+
+/// The payload types of earlier versions, decoded and converted to the current ones.
+pub(crate) mod v1 {
+    use super::{GroundFrame, PrimitiveFile, SkeletonFile};
+    use serde::Deserialize;
+
+    /// A v1 library: as v2 with [`ClipFile`]s without labels.
+    #[derive(Deserialize)]
+    pub(crate) struct LibraryFile {
+        skeleton: SkeletonFile,
+        fps: f64,
+        hips: u32,
+        hip_joints: Option<[u32; 2]>,
+        feet: Option<[u32; 2]>,
+        params: Vec<(String, String)>,
+        clips: Vec<ClipFile>,
+        primitives: Vec<PrimitiveFile>,
+    }
+
+    /// A v1 clip (v1 libraries, v2 graphs): as v2 without labels.
+    #[derive(Deserialize)]
+    pub(crate) struct ClipFile {
+        name: String,
+        source_fingerprint: [u8; 32],
+        source_frames: u32,
+        skipped_frames: u32,
+        source_fps: f64,
+        metres_per_unit: f64,
+        frames: u32,
+        translations: Vec<[f32; 3]>,
+        rotations: Vec<[f32; 4]>,
+        ground: Vec<GroundFrame>,
+        contacts: Vec<u8>,
+    }
+
+    impl From<ClipFile> for super::ClipFile {
+        /// The clip with the default labels of its name.
+        fn from(c: ClipFile) -> super::ClipFile {
+            super::ClipFile {
+                labels: crate::labels::labels_of(&c.name),
+                name: c.name,
+                source_fingerprint: c.source_fingerprint,
+                source_frames: c.source_frames,
+                skipped_frames: c.skipped_frames,
+                source_fps: c.source_fps,
+                metres_per_unit: c.metres_per_unit,
+                frames: c.frames,
+                translations: c.translations,
+                rotations: c.rotations,
+                ground: c.ground,
+                contacts: c.contacts,
+            }
+        }
+    }
+
+    impl From<LibraryFile> for super::LibraryFile {
+        fn from(l: LibraryFile) -> super::LibraryFile {
+            super::LibraryFile {
+                skeleton: l.skeleton,
+                fps: l.fps,
+                hips: l.hips,
+                hip_joints: l.hip_joints,
+                feet: l.feet,
+                params: l.params,
+                clips: l.clips.into_iter().map(Into::into).collect(),
+                primitives: l.primitives,
+            }
+        }
     }
 }

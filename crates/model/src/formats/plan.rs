@@ -69,6 +69,15 @@ pub struct PlanStep {
 }
 
 impl PlanFile {
+    /// The motion's mean forward speed along the route, m/s: the route length its frames
+    /// cover over their duration, from the graph's frame rate recorded in `params`
+    /// (`None` for plans that do not record it, or of one frame).
+    pub fn mean_speed_m_per_s(&self) -> Option<f64> {
+        let fps: f64 = self.params.iter().find(|(k, _)| k == "fps")?.1.parse().ok()?;
+        let duration_s = self.frames.checked_sub(1)? as f64 / fps;
+        (duration_s > 0.0 && fps > 0.0).then(|| self.end_s_m / duration_s)
+    }
+
     /// Reads and checks a plan file.
     pub fn load(path: &Path) -> Result<(Header, PlanFile), ArtifactError> {
         let (h, p): (Header, PlanFile) = artifact::load(path, ArtifactKind::Plan, VERSION)?;

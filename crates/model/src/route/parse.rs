@@ -49,6 +49,53 @@ struct RouteFile {
     points: Vec<[f64; 2]>,
     #[serde(default)]
     closed: bool,
+    #[serde(default)]
+    segments: Vec<SegmentEntry>,
+}
+
+/// One entry of a route file's `"segments"`.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentEntry {
+    to_m: f64,
+    #[serde(default)]
+    style: Option<String>,
+    #[serde(default)]
+    speed_m_per_s: Option<f64>,
+}
+
+/// Checks a route file's segments against its route's length (see [`Route::segments`]).
+fn check_segments(entries: Vec<SegmentEntry>, length_m: f64) -> Result<Vec<super::Segment>, String> {
+    let mut out: Vec<super::Segment> = Vec::with_capacity(entries.len());
+    let mut from_m = 0.0;
+    for (i, e) in entries.into_iter().enumerate() {
+        let k = i + 1;
+        if !e.to_m.is_finite() {
+            return Err(format!("segment {k}: to_m must be a finite number of metres, got {}", e.to_m));
+        }
+        if e.to_m <= from_m {
+            let what = if i == 0 { "the route's start (0 m)".to_string() } else { format!("segment {i}'s end ({from_m} m)") };
+            return Err(format!(
+                "segment {k}: to_m = {} m does not lie beyond {what}: segments must end at increasing positions and not overlap",
+                e.to_m
+            ));
+        }
+        if e.to_m > length_m + 1e-6 {
+            return Err(format!("segment {k}: to_m = {} m lies beyond the route's end ({length_m:.3} m)", e.to_m));
+        }
+        if let Some(v) = e.speed_m_per_s {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("segment {k}: speed_m_per_s must be a positive number of metres per second, got {v}"));
+            }
+        }
+        let style = e.style.map(|s| s.trim().to_lowercase());
+        if style.as_deref().is_some_and(str::is_empty) {
+            return Err(format!("segment {k}: style is empty (a clip label, or leave it out)"));
+        }
+        from_m = e.to_m;
+        out.push(super::Segment { to_m: e.to_m, style, speed_m_per_s: e.speed_m_per_s });
+    }
+    Ok(out)
 }
 
 /// Reads `{"points": [[x, z], ...], "closed": false}`; a closed route gets its first point
@@ -65,7 +112,9 @@ pub(super) fn from_json_file(path: &Path) -> Result<Route, RouteError> {
         points.push(points[0]);
     }
     let shape = check_points(points).map_err(|e| in_file(e.to_string()))?;
-    shape.build().map_err(|e| in_file(e.to_string()))
+    let mut route = shape.build().map_err(|e| in_file(e.to_string()))?;
+    route.segments = check_segments(file.segments, route.length_m()).map_err(in_file)?;
+    Ok(route)
 }
 
 /// `key=value` pairs of a shape, each key allowed once and known.
