@@ -97,7 +97,9 @@ mod tests {
     fn labels_are_the_words_of_the_name() {
         assert_eq!(labels_of("dataset-2_walk-turn-left_feminine_001"), ["walk", "turn", "left", "feminine"]);
         assert_eq!(labels_of("dataset-1_walk_normal_001_07"), ["walk", "normal"]);
-        assert_eq!(labels_of("walk_Tired2"), ["walk", "tired"]);
+        assert_eq!(labels_of("walk_Tired"), ["walk", "tired"]);
+        // The style keeps its own rule (words split on `_` only), so it may add a label.
+        assert_eq!(labels_of("walk_tired2"), ["walk", "tired", "tired2"]);
         assert_eq!(labels_of("02_01"), ["02"]);
         assert_eq!(labels_of("131_02_013"), ["131"]);
     }

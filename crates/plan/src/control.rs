@@ -67,6 +67,9 @@ pub enum ControlError {
     },
 }
 
+/// Relative slack of the speed range check (the paces come from f32 ground tracks).
+pub const SPEED_SLACK: f64 = 0.005;
+
 /// One stretch of the route, resolved: `[from_m, to_m)` with its style (an index into
 /// [`Control::styles`]) and target speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,7 +175,8 @@ impl Control {
             if let Some(target) = speed {
                 let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                if !(target >= lo && target <= hi) {
+                // Paces are measured from f32 tracks: half a percent of slack.
+                if !(target >= lo * (1.0 - SPEED_SLACK) && target <= hi * (1.0 + SPEED_SLACK)) {
                     let which = s.as_ref().map_or("graph's clips".to_string(), |s| format!("clips labelled {s:?}"));
                     return Err(ControlError::SpeedOutOfRange { origin: speed_origin, target, which, lo, hi });
                 }
