@@ -187,13 +187,19 @@ pub struct ExtractKnobs {
     pub labels: Option<std::path::PathBuf>,
 }
 
-/// Reads a labels TSV (`mps extract --labels`); errors name the file and line.
-pub fn read_labels(path: &std::path::Path) -> Result<Vec<(String, Vec<String>)>, String> {
+/// Reads a labels TSV (`mps extract --labels`) for the clips named `clips` (file stems);
+/// errors name the file and line, a line naming no input clip included.
+pub fn read_labels(path: &std::path::Path, clips: &[String]) -> Result<Vec<(String, Vec<String>)>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read the labels file: {e}", path.display()))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         format!("{}: the labels file is not UTF-8 text (byte {})", path.display(), e.utf8_error().valid_up_to())
     })?;
-    mps_model::labels::parse_labels_tsv(&text).map_err(|e| format!("{}:{}: {}", path.display(), e.line, e.message))
+    let lines = mps_model::labels::parse_labels_tsv(&text)
+        .map_err(|e| format!("{}:{}: {}", path.display(), e.line, e.message))?;
+    if let Some(l) = lines.iter().find(|l| !clips.contains(&l.clip)) {
+        return Err(format!("{}:{}: no input clip is named {:?} (names are file stems)", path.display(), l.line, l.clip));
+    }
+    Ok(lines.into_iter().map(|l| (l.clip, l.labels)).collect())
 }
 
 /// Splits `LEFT,RIGHT` foot names.
@@ -225,11 +231,12 @@ mod tests {
     #[test]
     fn the_paper_preset_sets_every_item() {
         let a = run_args(&["--paper", "--top-k", "5", "--prune", "scc", "--search", "astar", "--tmin", "7"]);
-        let extract = a.preset.apply(crate::cmd::extract::config(&a.extract).unwrap());
+        let extract = a.preset.apply(crate::cmd::extract::config(&a.extract, &[]).unwrap());
         let graph = a.preset.apply(crate::cmd::graph::config(&a.graph).unwrap());
         let plan = a.preset.apply(crate::cmd::plan::config(&a.plan).unwrap());
         let assemble = a.preset.apply(a.assemble.config());
         assert_eq!(extract.threshold, mps_extract::PAPER_THRESHOLD);
+        assert_eq!(plan.cost_basis, mps_plan::motion::CostBasis::PerPrimitive);
         assert_eq!(extract.t_min, 7, "T_min is left open by the paper: the flag stays");
         assert_eq!(graph.search, Search::Exact);
         assert_eq!(graph.top_k, ALL_SUCCESSORS);

@@ -198,7 +198,7 @@ fn links_back_up_an_input_folder_do_not_make_the_search_endless() {
 
 /// Knob values outside their range, per command: each must be a usage error (exit 2),
 /// never a panic, a hang or an output.
-const BAD_FLAGS: [(&str, &str, &str); 23] = [
+const BAD_FLAGS: [(&str, &str, &str); 27] = [
     ("extract", "--fps=0", "--fps must be in"),
     ("extract", "--fps=nan", "--fps must be in"),
     ("extract", "--tmin=0", "--tmin must be at least 3"),
@@ -220,6 +220,10 @@ const BAD_FLAGS: [(&str, &str, &str); 23] = [
     ("plan", "--max-expansions=0", "--max-expansions must be at least 1"),
     ("plan", "--start=99999", "the graph has"),
     ("plan", "--start=x", "expected a vertex number"),
+    ("plan", "--speed=-1.2", "--speed must be a positive number"),
+    ("plan", "--speed=nan", "--speed must be a positive number"),
+    ("plan", "--style=sneak", "walk.mpsgraph: --style: no clip is labelled \"sneak\"; the graph's labels are normal, walk"),
+    ("plan", "--style-window=-1", "--style-window must be a non-negative number"),
     ("assemble", "--smooth-sigma=nan", "--smooth-sigma must be positive"),
     ("assemble", "--smooth-sigma=-1", "--smooth-sigma must be positive"),
 ];
@@ -239,5 +243,66 @@ fn knob_values_out_of_range_are_usage_errors() {
         }
         args.push(flag);
         assert_refused_leaving_nothing(&args, needle);
+    }
+}
+
+/// What each bad labels file's error says (besides its name and line).
+const BAD_LABELS: [(&str, &str); 8] = [
+    ("clip_twice.tsv", ":2: clip \"walk_normal\" is labelled twice (first on line 1)"),
+    ("empty_label.tsv", ":1: clip \"walk_normal\" has an empty label"),
+    ("empty_name.tsv", ":2: the clip name before the tab is empty"),
+    ("label_with_space.tsv", ":1: label \"slow walk\" of clip \"walk_normal\" contains whitespace"),
+    ("no_labels.tsv", ":1: clip \"walk_normal\" has an empty label"),
+    ("no_tab.tsv", ":1: expected `CLIP<TAB>label,label,...`, found no tab"),
+    ("not_utf8.tsv", ": the labels file is not UTF-8 text"),
+    ("unknown_clip.tsv", ":2: no input clip is named \"sneak_001\""),
+];
+
+#[test]
+fn every_bad_labels_file_is_refused_by_extract_and_run_naming_its_line() {
+    let files = fixtures_with_ext(&bad_dir().join("labels"), &["tsv"]);
+    assert_eq!(files.len(), BAD_LABELS.len());
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    for (f, (name, words)) in files.iter().zip(BAD_LABELS) {
+        assert_eq!(name_of(f), name);
+        let needle = format!("{}{words}", f.display());
+        let args = ["extract", walk.to_str().unwrap(), "--labels", f.to_str().unwrap(), "-o", "x.mpslib"];
+        assert_refused_leaving_nothing(&args, &needle);
+        let args = ["run", walk.to_str().unwrap(), "--labels", f.to_str().unwrap(), "--route", "line:length=2", "-o", "x.bvh", "--cache", "c"];
+        assert_refused_leaving_nothing(&args, &needle);
+    }
+}
+
+/// What each bad route segment's error says.
+const BAD_SEGMENTS: [(&str, &str); 8] = [
+    ("segment_beyond_route.json", "segment 2: to_m = 9 m lies beyond the route's end (6.000 m)"),
+    ("segment_empty_style.json", "segment 1: style is empty"),
+    ("segment_negative_speed.json", "segment 1: speed_m_per_s must be a positive number of metres per second, got -1.2"),
+    ("segment_unknown_field.json", "unknown field `speed`"),
+    ("segment_unknown_style.json", "route segment 2: no clip is labelled \"sneak\"; the graph's labels are normal, walk"),
+    ("segment_zero_to.json", "segment 1: to_m = 0 m does not lie beyond the route's start"),
+    ("segments_decrease.json", "segment 2: to_m = 2 m does not lie beyond segment 1's end (4 m)"),
+    ("segments_overlap.json", "segment 2: to_m = 3 m does not lie beyond segment 1's end (3 m)"),
+];
+
+#[test]
+fn bad_route_segments_are_refused_by_plan_and_run_naming_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    small_graph(d);
+    let before = files_in(d);
+    let walk = repo().join("fixtures/walks/walk_normal.bvh");
+    for (name, words) in BAD_SEGMENTS {
+        let r = bad_dir().join("routes").join(name);
+        let route = r.to_str().unwrap();
+        let o = mps(d, &["plan", "g.mpsgraph", "--route", route, "-o", "p.mpsplan"]);
+        assert_bad_input(&o, words);
+        assert!(stderr(&o).contains(route), "{name}: {}", stderr(&o));
+        let o = mps(d, &["run", walk.to_str().unwrap(), "--route", route, "-o", "m.bvh", "--cache", "c", "-q"]);
+        assert_bad_input(&o, words);
+        assert!(stderr(&o).contains(route), "{name}: {}", stderr(&o));
+        // A cache may have been filled up to the graph; no plan and no motion are written.
+        let _ = std::fs::remove_dir_all(d.join("c"));
+        assert_eq!(files_in(d), before, "{name}");
     }
 }

@@ -47,12 +47,22 @@ pub struct LabelsError {
     pub message: String,
 }
 
-/// Parses a labels TSV (see the module docs) into (clip name, labels) in file order.
-/// Every line is checked: a tab between the name and the labels, a non-empty name given
-/// once, at least one label, each a word without whitespace.
-pub fn parse_labels_tsv(text: &str) -> Result<Vec<(String, Vec<String>)>, LabelsError> {
-    let mut out: Vec<(String, Vec<String>)> = Vec::new();
-    let mut first_line: Vec<usize> = Vec::new();
+/// One line of a labels file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LabelsLine {
+    /// The 1-based line number.
+    pub line: usize,
+    /// The clip's name (its file stem).
+    pub clip: String,
+    /// Its labels, lower-cased, each once.
+    pub labels: Vec<String>,
+}
+
+/// Parses a labels TSV (see the module docs) into its lines, in file order. Every line is
+/// checked: a tab between the name and the labels, a non-empty name given once, at least
+/// one label, each a word without whitespace.
+pub fn parse_labels_tsv(text: &str) -> Result<Vec<LabelsLine>, LabelsError> {
+    let mut out: Vec<LabelsLine> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let err = |message: String| Err(LabelsError { line, message });
@@ -67,8 +77,8 @@ pub fn parse_labels_tsv(text: &str) -> Result<Vec<(String, Vec<String>)>, Labels
         if name.is_empty() {
             return err("the clip name before the tab is empty".into());
         }
-        if let Some(k) = out.iter().position(|(n, _)| n == name) {
-            return err(format!("clip {name:?} is labelled twice (first on line {})", first_line[k]));
+        if let Some(first) = out.iter().find(|l| l.clip == name) {
+            return err(format!("clip {name:?} is labelled twice (first on line {})", first.line));
         }
         let mut words: Vec<String> = Vec::new();
         for label in labels.split(',') {
@@ -83,8 +93,7 @@ pub fn parse_labels_tsv(text: &str) -> Result<Vec<(String, Vec<String>)>, Labels
                 words.push(l);
             }
         }
-        out.push((name.to_string(), words));
-        first_line.push(line);
+        out.push(LabelsLine { line, clip: name.to_string(), labels: words });
     }
     Ok(out)
 }
@@ -114,7 +123,9 @@ mod tests {
     #[test]
     fn a_labels_file_parses_and_names_its_bad_lines() {
         let ok = parse_labels_tsv("# clip\tlabels\n\n02_01\tWalk, tired\n02_03\trun\n").unwrap();
-        assert_eq!(ok, [("02_01".to_string(), vec!["walk".into(), "tired".into()]), ("02_03".into(), vec!["run".into()])]);
+        let lines: Vec<(usize, &str, Vec<&str>)> =
+            ok.iter().map(|l| (l.line, l.clip.as_str(), l.labels.iter().map(String::as_str).collect())).collect();
+        assert_eq!(lines, [(3, "02_01", vec!["walk", "tired"]), (4, "02_03", vec!["run"])]);
         let line = |t: &str| parse_labels_tsv(t).unwrap_err();
         assert_eq!(line("a\twalk\nb walk\n").line, 2);
         assert!(line("a\twalk\nb walk\n").message.contains("no tab"));

@@ -60,8 +60,10 @@ fn walk(dir: &std::path::Path) -> Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-/// The extract configuration from the flags.
-pub fn config(a: &ExtractKnobs) -> Result<Config> {
+/// The extract configuration from the flags, for the clip files `files`.
+pub fn config(a: &ExtractKnobs, files: &[PathBuf]) -> Result<Config> {
+    let stems: Vec<String> =
+        files.iter().map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()).collect();
     Ok(Config {
         canon: CanonConfig {
             scale: match a.scale {
@@ -84,14 +86,14 @@ pub fn config(a: &ExtractKnobs) -> Result<Config> {
         threshold: a.threshold,
         backend: if a.svd == "lapack" { Backend::Lapack } else { Backend::Nalgebra },
         feet: a.feet.as_deref().map(parse_feet).transpose().map_err(bad)?,
-        labels: a.labels.as_deref().map(read_labels).transpose().map_err(bad)?.unwrap_or_default(),
+        labels: a.labels.as_deref().map(|p| read_labels(p, &stems)).transpose().map_err(bad)?.unwrap_or_default(),
     })
 }
 
 /// Runs `mps extract`.
 pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
-    let cfg = a.preset.apply(config(&a.knobs)?);
     let files = expand_inputs(&a.inputs)?;
+    let cfg = a.preset.apply(config(&a.knobs, &files)?);
     let bar = Bar::new(out.quiet || out.json);
     let (lib, fp) = mps_extract::extract(&files, &cfg, &bar).map_err(bad)?;
     lib.save(&a.output, &fp).map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;

@@ -102,7 +102,8 @@ fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> 
 pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let kinds = output_kinds(&a.output)?;
     let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
-    let extract_cfg = a.preset.apply(crate::cmd::extract::config(&a.extract)?);
+    let files = crate::cmd::extract::expand_inputs(&a.inputs)?;
+    let extract_cfg = a.preset.apply(crate::cmd::extract::config(&a.extract, &files)?);
     let graph_cfg = a.preset.apply(crate::cmd::graph::config(&a.graph)?);
     graph_cfg.validate().map_err(bad)?;
     let plan_cfg = a.preset.apply(crate::cmd::plan::config(&a.plan)?);
@@ -112,7 +113,6 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let mut reused: Vec<&str> = Vec::new();
 
     // Library.
-    let files = crate::cmd::extract::expand_inputs(&a.inputs)?;
     let bytes: Vec<Vec<u8>> = files
         .iter()
         .map(|f| std::fs::read(f).map_err(|e| bad(format!("{}: cannot read: {e}", f.display()))))
