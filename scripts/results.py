@@ -513,6 +513,10 @@ def main():
             for m in COST_METHODS:
                 costs[(lib, rn, m[0])] = st.motion(lib, m, rn, route, budget=GEN_BUDGET)
 
+    # Control: style and speed (issue #19).
+    from results_control import control_study
+    control = control_study(st, mocap, pics) if have_mocap else None
+
     # Close-ups of the sine's start (footprints are too small in the whole route), then
     # PNG renders of every SVG made.
     panels = [(t, pics / f"{cmp_libs[0]}-sine-{t}.svg") for t in ("paper", "everything")]
@@ -535,7 +539,7 @@ def main():
     }
     (out / "results.json").write_text(json.dumps(dump, indent=1, default=str) + "\n")
     state = dict(libs=st.libs, graphs=st.graphs, comparison=comparison, general=general,
-                 costs=costs, cost_routes=cost_routes,
+                 costs=costs, cost_routes=cost_routes, control=control,
                  gen_libs=gen_libs, gen_routes=gen_routes, cmp_libs=cmp_libs,
                  have_mocap=have_mocap, have_rsvg=have_rsvg, skipped=skipped, notes=notes,
                  cmu_excluded=cmu_excluded, version=version, elapsed=time.time() - t0,

@@ -125,6 +125,7 @@ def write_page(st):
       "[2. Method comparison](#2-method-comparison) · "
       "[2b. Transition costs](#2b-transition-costs-the-papers-weights-against-junction-costs) · "
       "[3. Generalisation](#3-generalisation-larger-libraries-harder-routes) · "
+      "[3b. Control](#3b-control-style-and-speed) · "
       "[4. Reproduce](#4-reproduce)")
     w("")
     if st["have_mocap"]:
@@ -138,6 +139,8 @@ def write_page(st):
     if st.get("costs"):
         cost_section(st, w)
     general_section(st, w)
+    from results_control import control_section
+    control_section(st, w, picture, table, fmt)
     w("## 4. Reproduce")
     w("")
     w("```")

@@ -23,6 +23,15 @@ fn version_of(kind: ArtifactKind) -> u32 {
     }
 }
 
+/// The oldest version of `kind` this build still reads.
+fn oldest_of(kind: ArtifactKind) -> u32 {
+    match kind {
+        ArtifactKind::Library => library::OLDEST_READ,
+        ArtifactKind::Graph => graph::OLDEST_READ,
+        ArtifactKind::Plan => plan::VERSION,
+    }
+}
+
 /// Loads `path` with the reader of `kind` (header, checksums, decode, validation).
 fn load(kind: ArtifactKind, path: &Path) -> Result<(), ArtifactError> {
     match kind {
@@ -239,14 +248,15 @@ fn an_artifact_of_another_kind_gets_advice_on_what_to_make() {
 }
 
 #[test]
-fn committed_artifacts_of_the_current_versions_still_read() {
+fn committed_artifacts_of_the_versions_this_build_reads_still_read() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     for kind in ArtifactKind::ALL {
         let path = compat(kind);
         let bytes = std::fs::read(&path).unwrap();
         let h = decode_header(&path, &bytes).unwrap();
-        assert_eq!((h.kind, h.format_version), (kind, version_of(kind)), "{}", path.display());
+        assert_eq!(h.kind, kind, "{}", path.display());
+        assert!((oldest_of(kind)..=version_of(kind)).contains(&h.format_version), "{}", path.display());
         load(kind, &path).unwrap_or_else(|e| panic!("{e}"));
         let o = mps(d, &["inspect", path.to_str().unwrap(), "--json"]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -255,7 +265,24 @@ fn committed_artifacts_of_the_current_versions_still_read() {
     let o = mps(d, &["assemble", p.to_str().unwrap(), "--graph", g.to_str().unwrap(), "-o", "w.bvh", "-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // The plan records the committed graph's fingerprint.
-    let (gh, _) = graph::GraphFile::load(&g).unwrap();
+    let (gh, g_file) = graph::GraphFile::load(&g).unwrap();
     let (_, plan) = plan::PlanFile::load(&p).unwrap();
     assert_eq!(plan.graph_fingerprint, gh.fingerprint.0);
+    // Library v1 and graph v2 (before labels) read with the default labels of their
+    // clips' names, and plan as they did: the committed plan again, step for step.
+    assert_eq!((gh.format_version, plan::VERSION), (2, 2));
+    assert_eq!(g_file.clips[0].labels, ["walk", "normal"]);
+    let (lh, lib) = library::LibraryFile::load(&compat(ArtifactKind::Library)).unwrap();
+    assert_eq!((lh.format_version, lib.clips[0].labels.as_slice()), (1, ["walk".to_string(), "normal".into()].as_slice()));
+    let o = mps(d, &["plan", g.to_str().unwrap(), "--route", &plan.route, "-o", "again.mpsplan", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (_, again) = plan::PlanFile::load(&d.join("again.mpsplan")).unwrap();
+    assert_eq!(again.steps, plan.steps);
+    assert_eq!((again.cost, again.frames, again.end_s_m), (plan.cost, plan.frames, plan.end_s_m));
+    // A graph built from the v1 library now is v3, and keeps the labels.
+    let l = compat(ArtifactKind::Library);
+    let o = mps(d, &["graph", l.to_str().unwrap(), "-o", "new.mpsgraph", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (nh, ng) = graph::GraphFile::load(&d.join("new.mpsgraph")).unwrap();
+    assert_eq!((nh.format_version, ng.clips[0].labels.as_slice()), (graph::VERSION, g_file.clips[0].labels.as_slice()));
 }
