@@ -197,7 +197,12 @@ pub fn read_labels(path: &std::path::Path, clips: &[String]) -> Result<Vec<(Stri
     let lines = mps_model::labels::parse_labels_tsv(&text)
         .map_err(|e| format!("{}:{}: {}", path.display(), e.line, e.message))?;
     if let Some(l) = lines.iter().find(|l| !clips.contains(&l.clip)) {
-        return Err(format!("{}:{}: no input clip is named {:?} (names are file stems)", path.display(), l.line, l.clip));
+        return Err(format!(
+            "{}:{}: no input clip is named {:?} (names are file stems)",
+            path.display(),
+            l.line,
+            l.clip
+        ));
     }
     Ok(lines.into_iter().map(|l| (l.clip, l.labels)).collect())
 }

@@ -46,7 +46,10 @@ fn labels_come_from_file_names_or_a_labels_file_and_inspect_lists_them() {
     assert_eq!(lib["labels"]["hurried"], 1);
     assert!(lib["labels"].get("slow").is_none());
     // The style asked for picks the clip so labelled.
-    let p = json(&mps(d, &["plan", "g.mpsgraph", "--route", "line:length=6", "--style", "tired", "-o", "p.mpsplan", "--json"]));
+    let p = json(&mps(
+        d,
+        &["plan", "g.mpsgraph", "--route", "line:length=6", "--style", "tired", "-o", "p.mpsplan", "--json"],
+    ));
     assert_eq!(p["clips_used"], 1);
     let ins = json(&mps(d, &["inspect", "p.mpsplan", "--json"]));
     let steps = ins["steps"].as_array().unwrap();
@@ -67,7 +70,12 @@ fn the_plan_reports_its_mean_speed_and_a_speed_out_of_range_exits_1_naming_it() 
     let o = mps(d, &["plan", "g.mpsgraph", "--route", "line:length=8", "--speed", "20", "-o", "fast.mpsplan"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let err = stderr(&o);
-    assert!(err.starts_with("error: g.mpsgraph: --speed: a mean speed of 20 m/s is outside what the graph's clips can do: "), "{err}");
+    assert!(
+        err.starts_with(
+            "error: g.mpsgraph: --speed: a mean speed of 20 m/s is outside what the graph's clips can do: "
+        ),
+        "{err}"
+    );
     assert!(!d.join("fast.mpsplan").exists());
     // The slowest and the fastest clip's speeds are both reachable, and met within 10 %.
     let range = err.split("can do: ").nth(1).unwrap();
@@ -77,7 +85,10 @@ fn the_plan_reports_its_mean_speed_and_a_speed_out_of_range_exits_1_naming_it() 
     };
     for target in [lo, hi] {
         let t = format!("{target}");
-        let p = json(&mps(d, &["plan", "g.mpsgraph", "--route", "line:length=8", "--speed", &t, "-o", "s.mpsplan", "--json"]));
+        let p = json(&mps(
+            d,
+            &["plan", "g.mpsgraph", "--route", "line:length=8", "--speed", &t, "-o", "s.mpsplan", "--json"],
+        ));
         let got = p["mean_speed_m_per_s"].as_f64().unwrap();
         assert!((got / target - 1.0).abs() < 0.1, "target {target}: {got}");
     }

@@ -273,7 +273,10 @@ fn committed_artifacts_of_the_versions_this_build_reads_still_read() {
     assert_eq!((gh.format_version, plan::VERSION), (2, 2));
     assert_eq!(g_file.clips[0].labels, ["walk", "normal"]);
     let (lh, lib) = library::LibraryFile::load(&compat(ArtifactKind::Library)).unwrap();
-    assert_eq!((lh.format_version, lib.clips[0].labels.as_slice()), (1, ["walk".to_string(), "normal".into()].as_slice()));
+    assert_eq!(
+        (lh.format_version, lib.clips[0].labels.as_slice()),
+        (1, ["walk".to_string(), "normal".into()].as_slice())
+    );
     let o = mps(d, &["plan", g.to_str().unwrap(), "--route", &plan.route, "-o", "again.mpsplan", "-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let (_, again) = plan::PlanFile::load(&d.join("again.mpsplan")).unwrap();

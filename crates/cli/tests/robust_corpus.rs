@@ -222,7 +222,11 @@ const BAD_FLAGS: [(&str, &str, &str); 27] = [
     ("plan", "--start=x", "expected a vertex number"),
     ("plan", "--speed=-1.2", "--speed must be a positive number"),
     ("plan", "--speed=nan", "--speed must be a positive number"),
-    ("plan", "--style=sneak", "walk.mpsgraph: --style: no clip is labelled \"sneak\"; the graph's labels are normal, walk"),
+    (
+        "plan",
+        "--style=sneak",
+        "walk.mpsgraph: --style: no clip is labelled \"sneak\"; the graph's labels are normal, walk",
+    ),
     ("plan", "--style-window=-1", "--style-window must be a non-negative number"),
     ("assemble", "--smooth-sigma=nan", "--smooth-sigma must be positive"),
     ("assemble", "--smooth-sigma=-1", "--smooth-sigma must be positive"),
@@ -268,7 +272,18 @@ fn every_bad_labels_file_is_refused_by_extract_and_run_naming_its_line() {
         let needle = format!("{}{words}", f.display());
         let args = ["extract", walk.to_str().unwrap(), "--labels", f.to_str().unwrap(), "-o", "x.mpslib"];
         assert_refused_leaving_nothing(&args, &needle);
-        let args = ["run", walk.to_str().unwrap(), "--labels", f.to_str().unwrap(), "--route", "line:length=2", "-o", "x.bvh", "--cache", "c"];
+        let args = [
+            "run",
+            walk.to_str().unwrap(),
+            "--labels",
+            f.to_str().unwrap(),
+            "--route",
+            "line:length=2",
+            "-o",
+            "x.bvh",
+            "--cache",
+            "c",
+        ];
         assert_refused_leaving_nothing(&args, &needle);
     }
 }
@@ -277,9 +292,15 @@ fn every_bad_labels_file_is_refused_by_extract_and_run_naming_its_line() {
 const BAD_SEGMENTS: [(&str, &str); 8] = [
     ("segment_beyond_route.json", "segment 2: to_m = 9 m lies beyond the route's end (6.000 m)"),
     ("segment_empty_style.json", "segment 1: style is empty"),
-    ("segment_negative_speed.json", "segment 1: speed_m_per_s must be a positive number of metres per second, got -1.2"),
+    (
+        "segment_negative_speed.json",
+        "segment 1: speed_m_per_s must be a positive number of metres per second, got -1.2",
+    ),
     ("segment_unknown_field.json", "unknown field `speed`"),
-    ("segment_unknown_style.json", "route segment 2: no clip is labelled \"sneak\"; the graph's labels are normal, walk"),
+    (
+        "segment_unknown_style.json",
+        "route segment 2: no clip is labelled \"sneak\"; the graph's labels are normal, walk",
+    ),
     ("segment_zero_to.json", "segment 1: to_m = 0 m does not lie beyond the route's start"),
     ("segments_decrease.json", "segment 2: to_m = 2 m does not lie beyond segment 1's end (4 m)"),
     ("segments_overlap.json", "segment 2: to_m = 3 m does not lie beyond segment 1's end (3 m)"),

@@ -87,7 +87,9 @@ pub fn parse_labels_tsv(text: &str) -> Result<Vec<LabelsLine>, LabelsError> {
                 return err(format!("clip {name:?} has an empty label in {:?}", labels.trim()));
             }
             if l.chars().any(char::is_whitespace) {
-                return err(format!("label {l:?} of clip {name:?} contains whitespace (labels are separated by commas)"));
+                return err(format!(
+                    "label {l:?} of clip {name:?} contains whitespace (labels are separated by commas)"
+                ));
             }
             if !words.contains(&l) {
                 words.push(l);

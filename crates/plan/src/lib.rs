@@ -158,7 +158,9 @@ fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
         return bad("--style must be a clip label, got an empty one".into());
     }
     let w = &cfg.control;
-    for (name, v) in [("--off-style-cost", w.off_style_per_m), ("--style-window", w.style_window_m), ("--speed-cost", w.speed_per_m)] {
+    for (name, v) in
+        [("--off-style-cost", w.off_style_per_m), ("--style-window", w.style_window_m), ("--speed-cost", w.speed_per_m)]
+    {
         if !(v.is_finite() && v >= 0.0) {
             return bad(format!("{name} must be a non-negative number, got {v}"));
         }

@@ -187,7 +187,8 @@ impl PlanGraph {
 
     /// The median speed of the vertices that move forward (0 without any), m/s.
     pub fn median_speed(&self) -> f64 {
-        let mut s: Vec<f64> = (0..self.len()).filter(|&v| self.moves_forward(v)).map(|v| self.speed_m_per_s[v]).collect();
+        let mut s: Vec<f64> =
+            (0..self.len()).filter(|&v| self.moves_forward(v)).map(|v| self.speed_m_per_s[v]).collect();
         if s.is_empty() {
             return 0.0;
         }

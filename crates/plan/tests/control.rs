@@ -44,7 +44,12 @@ fn graph() -> GraphFile {
     let clips: Vec<ClipFile> = CLIPS.iter().map(|(n, v)| clip(n, *v)).collect();
     let per_clip = FRAMES / PRIM;
     let vertices: Vec<VertexFile> = (0..clips.len() as u32 * per_clip)
-        .map(|i| VertexFile { clip: i / per_clip, start: i % per_clip * PRIM, end: (i % per_clip + 1) * PRIM, primitive: i })
+        .map(|i| VertexFile {
+            clip: i / per_clip,
+            start: i % per_clip * PRIM,
+            end: (i % per_clip + 1) * PRIM,
+            primitive: i,
+        })
         .collect();
     let nv = vertices.len();
     let natural: Vec<u32> =
@@ -138,7 +143,10 @@ fn a_speed_is_met_and_one_out_of_range_names_the_range() {
         "--speed: a mean speed of 5 m/s is outside what the graph's clips can do: 0.80 to 3.00 m/s (their clips' mean forward speeds)"
     );
     let cfg = Config { style: Some("walk".into()), speed_m_per_s: Some(2.0), ..Config::default() };
-    assert!(run(&g, &route, &cfg).unwrap_err().to_string().contains("clips labelled \"walk\" can do: 0.80 to 1.20 m/s"));
+    assert!(run(&g, &route, &cfg)
+        .unwrap_err()
+        .to_string()
+        .contains("clips labelled \"walk\" can do: 0.80 to 1.20 m/s"));
 }
 
 #[test]

@@ -105,12 +105,16 @@ pub struct PruningFile {
 impl GraphFile {
     /// Reads and checks a graph file.
     pub fn load(path: &Path) -> Result<(Header, GraphFile), ArtifactError> {
-        let (h, g) = artifact::load_versions(path, ArtifactKind::Graph, OLDEST_READ..=VERSION, |version, payload| {
-            match version {
-                2 => crate::codec::decode::<v2::GraphFile>(payload).map(GraphFile::from),
-                _ => crate::codec::decode(payload),
-            }
-        })?;
+        let (h, g) =
+            artifact::load_versions(
+                path,
+                ArtifactKind::Graph,
+                OLDEST_READ..=VERSION,
+                |version, payload| match version {
+                    2 => crate::codec::decode::<v2::GraphFile>(payload).map(GraphFile::from),
+                    _ => crate::codec::decode(payload),
+                },
+            )?;
         g.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Graph,

@@ -109,13 +109,15 @@ pub struct PrimitiveFile {
 impl LibraryFile {
     /// Reads and checks a library file.
     pub fn load(path: &Path) -> Result<(Header, LibraryFile), ArtifactError> {
-        let (h, lib) =
-            artifact::load_versions(path, ArtifactKind::Library, OLDEST_READ..=VERSION, |version, payload| {
-                match version {
-                    1 => crate::codec::decode::<v1::LibraryFile>(payload).map(LibraryFile::from),
-                    _ => crate::codec::decode(payload),
-                }
-            })?;
+        let (h, lib) = artifact::load_versions(
+            path,
+            ArtifactKind::Library,
+            OLDEST_READ..=VERSION,
+            |version, payload| match version {
+                1 => crate::codec::decode::<v1::LibraryFile>(payload).map(LibraryFile::from),
+                _ => crate::codec::decode(payload),
+            },
+        )?;
         lib.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Library,

@@ -74,7 +74,8 @@ fn check_segments(entries: Vec<SegmentEntry>, length_m: f64) -> Result<Vec<super
             return Err(format!("segment {k}: to_m must be a finite number of metres, got {}", e.to_m));
         }
         if e.to_m <= from_m {
-            let what = if i == 0 { "the route's start (0 m)".to_string() } else { format!("segment {i}'s end ({from_m} m)") };
+            let what =
+                if i == 0 { "the route's start (0 m)".to_string() } else { format!("segment {i}'s end ({from_m} m)") };
             return Err(format!(
                 "segment {k}: to_m = {} m does not lie beyond {what}: segments must end at increasing positions and not overlap",
                 e.to_m
@@ -85,7 +86,9 @@ fn check_segments(entries: Vec<SegmentEntry>, length_m: f64) -> Result<Vec<super
         }
         if let Some(v) = e.speed_m_per_s {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("segment {k}: speed_m_per_s must be a positive number of metres per second, got {v}"));
+                return Err(format!(
+                    "segment {k}: speed_m_per_s must be a positive number of metres per second, got {v}"
+                ));
             }
         }
         let style = e.style.map(|s| s.trim().to_lowercase());
