@@ -21,8 +21,10 @@
 //!   per metre of route ([`crate::motion`]), so a whole route at 10 % off
 //!   the target costs about half a factor of ten per metre.
 //!
-//! All terms are ≥ 0 and added to the fitness, so the heuristic's fitness lower bounds
-//! ([`crate::heuristic`]) stay lower bounds and A* stays optimal. A target speed outside
+//! All terms are ≥ 0 and added to the fitness. Their least value wherever a vertex is
+//! placed ([`Control::floor`]: the speed term at the nearest stretch target) is added to
+//! the heuristic's fitness lower bounds ([`crate::heuristic`], through
+//! [`PlanGraph::step_floor`]), so those stay lower bounds and A* stays optimal. A target speed outside
 //! what the allowed clips do (the least and greatest of their mean forward speeds over
 //! their moving vertices) is refused before any search, naming the range.
 
@@ -57,6 +59,12 @@ pub enum ControlError {
         /// Fastest clip, m/s.
         hi: f64,
     },
+    /// More distinct styles than [`MAX_STYLES`] (bad input).
+    #[error("the route's segments ask for {count} different styles; at most 64 are supported")]
+    TooManyStyles {
+        /// How many.
+        count: usize,
+    },
     /// Clips with the style exist, but none moves forward.
     #[error("{origin}: no clip labelled {style:?} moves forward in the graph, so it cannot follow a route")]
     NoMovingClip {
@@ -69,6 +77,20 @@ pub enum ControlError {
 
 /// Relative slack of the speed range check (the paces come from f32 ground tracks).
 pub const SPEED_SLACK: f64 = 0.005;
+
+/// Most distinct styles one route may ask for (a bit each per vertex).
+pub const MAX_STYLES: usize = 64;
+
+/// One stretch as asked for: the segment's own fields or the command line's, and where
+/// each came from (for messages).
+struct Asked {
+    from_m: f64,
+    to_m: f64,
+    style: Option<String>,
+    speed_m_per_s: Option<f64>,
+    style_origin: String,
+    speed_origin: String,
+}
 
 /// One stretch of the route, resolved: `[from_m, to_m)` with its style (an index into
 /// [`Control::styles`]) and target speed.
@@ -116,21 +138,32 @@ impl Control {
         weights: Weights,
     ) -> Result<Option<Control>, ControlError> {
         let style = style.map(str::to_lowercase);
-        // (from, to, style, speed, where the style and where the speed were asked for)
-        let mut raw: Vec<(f64, f64, Option<String>, Option<f64>, [String; 2])> = Vec::new();
+        let mut asked: Vec<Asked> = Vec::new();
         let mut from_m = 0.0;
         for (i, seg) in route.segments().iter().enumerate() {
             let here = format!("route segment {}", i + 1);
             let origin = |own: bool, flag: &str| if own { here.clone() } else { flag.to_string() };
-            let origins = [origin(seg.style.is_some(), "--style"), origin(seg.speed_m_per_s.is_some(), "--speed")];
-            let s = seg.style.clone().or_else(|| style.clone());
-            raw.push((from_m, seg.to_m, s, seg.speed_m_per_s.or(speed_m_per_s), origins));
+            asked.push(Asked {
+                from_m,
+                to_m: seg.to_m,
+                style: seg.style.clone().or_else(|| style.clone()),
+                speed_m_per_s: seg.speed_m_per_s.or(speed_m_per_s),
+                style_origin: origin(seg.style.is_some(), "--style"),
+                speed_origin: origin(seg.speed_m_per_s.is_some(), "--speed"),
+            });
             from_m = seg.to_m;
         }
-        if from_m < route.length_m() || raw.is_empty() {
-            raw.push((from_m, route.length_m(), style.clone(), speed_m_per_s, ["--style".into(), "--speed".into()]));
+        if from_m < route.length_m() || asked.is_empty() {
+            asked.push(Asked {
+                from_m,
+                to_m: route.length_m(),
+                style: style.clone(),
+                speed_m_per_s,
+                style_origin: "--style".into(),
+                speed_origin: "--speed".into(),
+            });
         }
-        if raw.iter().all(|r| r.2.is_none() && r.3.is_none()) {
+        if asked.iter().all(|a| a.style.is_none() && a.speed_m_per_s.is_none()) {
             return Ok(None);
         }
         let known: Vec<String> = {
@@ -140,18 +173,18 @@ impl Control {
             k
         };
         let mut styles: Vec<String> = Vec::new();
-        for (_, _, s, _, [origin, _]) in &raw {
-            if let Some(s) = s {
+        for a in &asked {
+            if let Some(s) = &a.style {
                 if !known.contains(s) {
-                    return Err(ControlError::UnknownStyle { origin: origin.clone(), style: s.clone(), known });
+                    return Err(ControlError::UnknownStyle { origin: a.style_origin.clone(), style: s.clone(), known });
                 }
                 if !styles.contains(s) {
                     styles.push(s.clone());
                 }
             }
         }
-        if styles.len() > 64 {
-            styles.truncate(64);
+        if styles.len() > MAX_STYLES {
+            return Err(ControlError::TooManyStyles { count: styles.len() });
         }
         let clip_has: Vec<u64> = graph
             .clips
@@ -160,8 +193,8 @@ impl Control {
             .collect();
         let has: Vec<u64> = (0..pg.len()).map(|v| clip_has[pg.clip[v] as usize]).collect();
         let clip_speeds = clip_speeds(graph, pg);
-        let mut stretches = Vec::with_capacity(raw.len());
-        for (from_m, to_m, s, speed, [style_origin, speed_origin]) in raw {
+        let mut stretches = Vec::with_capacity(asked.len());
+        for Asked { from_m, to_m, style: s, speed_m_per_s: speed, style_origin, speed_origin } in asked {
             let k = s.as_ref().and_then(|s| styles.iter().position(|x| x == s));
             let speeds: Vec<f64> = clip_speeds
                 .iter()
@@ -239,6 +272,27 @@ impl Control {
             }
         }
         total
+    }
+
+    /// A lower bound on [`Control::cost`] of vertex `v` advancing `advance_m`, wherever
+    /// it is placed: its speed term at the stretch target nearest its pace (0 if a stretch
+    /// has no target); the style term's least is 0 (the window, or its own stretch).
+    pub fn floor(&self, v: usize, advance_m: f64) -> f64 {
+        let mut least = f64::INFINITY;
+        for st in &self.stretches {
+            let Some(target) = st.speed_m_per_s else { return 0.0 };
+            least = least.min((self.ln_speed[v] - target.ln()).abs().min(10.0));
+        }
+        if least.is_finite() {
+            self.weights.speed_per_m * advance_m.max(0.0) * least
+        } else {
+            0.0
+        }
+    }
+
+    /// True if any stretch asks for a speed.
+    pub fn has_speed(&self) -> bool {
+        self.stretches.iter().any(|s| s.speed_m_per_s.is_some())
     }
 
     /// The stretches as text for the plan's parameters: `0-12:normal@-;12-24:feminine@1.2`.

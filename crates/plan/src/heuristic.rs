@@ -31,6 +31,8 @@
 //! frame is known to within Δ (range queries on [`crate::fitness::CurvatureIndex`]); for
 //! λ it is the whole route. On a line or a circle the range is a point and the bound is
 //! w's exact fitness; near a polyline's corner it is wide and the bound falls towards 0.
+//! Every bound also adds w's [`PlanGraph::step_floor`], the least its control terms
+//! ([`crate::control`]) can cost wherever it is placed.
 //!
 //! Vertices that do not move forward are left out, as in the searches. The table has
 //! `vertices × (K + 1)` entries with `Δ = max(MIN_STEP_M, reach / MAX_LEVELS)`; building it
@@ -129,7 +131,13 @@ impl CostToGo {
         // Per-vertex fitness bounds for one curvature range over the whole stretch.
         let bounds_for = |kappa: (f64, f64)| -> Vec<f32> {
             (0..n)
-                .map(|v| if g.moves_forward(v) { (least_forced_yaw(g, v, kappa) * scale) as f32 } else { 0.0 })
+                .map(|v| {
+                    if g.moves_forward(v) {
+                        (least_forced_yaw(g, v, kappa) * scale + g.step_floor[v]) as f32
+                    } else {
+                        0.0
+                    }
+                })
                 .collect()
         };
         let whole = bounds_for(whole_kappa);
@@ -181,7 +189,7 @@ impl CostToGo {
                             yaw += outside(turn, d * kappa.0, d * kappa.1);
                             at = next;
                         }
-                        (yaw * scale) as f32
+                        (yaw * scale + g.step_floor[w]) as f32
                     })
                 })
                 .collect()

@@ -215,8 +215,14 @@ pub fn plan_on(
     let w = cfg.control;
     let control = control::Control::new(graph, pg, route, cfg.style.as_deref(), cfg.speed_m_per_s, w)
         .map_err(PlanError::Control)?;
-    let restricted = control.as_ref().and_then(control::Control::allowed).map(|a| pg.restrict(&a));
-    let pg = restricted.as_ref().unwrap_or(pg);
+    // The graph this plan searches: without the vertices a style filters out, and with the
+    // speed terms' floors for the heuristic (a copy only when either applies).
+    let mut own = control.as_ref().and_then(control::Control::allowed).map(|a| pg.restrict(&a));
+    if let Some(c) = control.as_ref().filter(|c| c.has_speed()) {
+        let g = own.get_or_insert_with(|| pg.clone());
+        g.step_floor = (0..g.len()).map(|v| c.floor(v, g.advance_m[v])).collect();
+    }
+    let pg = own.as_ref().unwrap_or(pg);
     // One style over the whole route is the filter alone: no cost term to add.
     let terms = control.as_ref().filter(|c| !c.is_filter_only());
     let table = fitness::HeadingTable::new(route);

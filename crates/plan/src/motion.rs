@@ -42,6 +42,10 @@ pub struct PlanGraph {
     /// Each vertex's pace: the mean forward speed of its clip over the gait cycle around
     /// it ([`cycle_speed`]), metres per second.
     pub speed_m_per_s: Vec<f64>,
+    /// A lower bound on what each vertex costs besides its transition and fitness,
+    /// wherever it is placed (the control terms' least value, [`crate::control`]; 0
+    /// without control). The heuristic adds it to its fitness bounds.
+    pub step_floor: Vec<f64>,
     /// The weight of the transition costs into each vertex (1, or its speed over the
     /// median speed: [`CostBasis`]); `cost` already carries it.
     pub cost_weight: Vec<f64>,
@@ -102,6 +106,7 @@ impl PlanGraph {
             clip: g.vertices.iter().map(|v| v.clip).collect(),
             speed_m_per_s: Vec::with_capacity(nv),
             cost_weight: Vec::with_capacity(nv),
+            step_floor: vec![0.0; nv],
             step_start: Vec::with_capacity(nv + 1),
             forward_m: Vec::new(),
             turn_rad: Vec::new(),

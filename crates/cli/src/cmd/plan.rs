@@ -116,6 +116,7 @@ pub fn plan_failure(e: PlanError, graph: &Path, route_arg: &str, route: &Route) 
             let segment = matches!(&c, ControlError::UnknownStyle { origin, .. } if origin.starts_with("route"));
             bad(format!("{}: {c}", if segment { route_arg.to_string() } else { graph.display().to_string() }))
         }
+        PlanError::Control(c @ ControlError::TooManyStyles { .. }) => bad(format!("{route_arg}: {c}")),
         PlanError::Control(c) => Failure::NoResult(format!("{}: {c}", graph.display())),
         PlanError::NoPlan(why) => {
             Failure::NoResult(format!("{}: no plan for route {}: {why}", graph.display(), route.spec()))
