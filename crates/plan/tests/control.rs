@@ -234,3 +234,30 @@ fn transition_costs_are_weighted_by_pace_per_metre() {
     let v = metre.mean_speed_m_per_s().unwrap();
     assert!(v < 1.5, "{v} m/s");
 }
+
+#[test]
+fn with_speed_terms_a_star_is_never_dearer_than_the_papers_search() {
+    // The heuristic adds each vertex's least speed term to its bounds; were that an
+    // overestimate, A* could return a dearer plan than the paper's search (no heuristic).
+    let tmp = tempfile::tempdir().unwrap();
+    let g = graph();
+    let segments = route_file(
+        tmp.path(),
+        r#"{"points": [[0, 0], [0, 9], [4, 13]], "segments": [{"to_m": 6, "speed_m_per_s": 0.9}, {"to_m": 12, "speed_m_per_s": 2.5}]}"#,
+    );
+    let routes = [Route::parse("line:length=15").unwrap(), Route::parse("circle:radius=2").unwrap(), segments];
+    for route in &routes {
+        for speed in [0.9, 1.1, 2.0] {
+            let cfg = Config { speed_m_per_s: Some(speed), ..Config::default() };
+            let astar = run(&g, route, &cfg).unwrap();
+            let paper = run(&g, route, &Config { search: mps_plan::Search::Paper, ..cfg.clone() }).unwrap();
+            assert!(
+                astar.cost <= paper.cost + 1e-9,
+                "{} at {speed}: A* {} > paper {}",
+                route.spec(),
+                astar.cost,
+                paper.cost
+            );
+        }
+    }
+}
