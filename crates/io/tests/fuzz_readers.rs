@@ -395,7 +395,7 @@ fn read_artifact(kind: ArtifactKind, bytes: &[u8]) -> Result<(), String> {
     let err = |e: codec::CodecError| e.to_string();
     match kind {
         ArtifactKind::Library => {
-            let lib: LibraryFile = codec::decode(payload).map_err(err)?;
+            let lib = LibraryFile::decode_payload(version, payload).map_err(err)?;
             lib.validate()?;
             let skeleton = lib.reference_skeleton()?;
             for c in &lib.clips {
@@ -403,7 +403,7 @@ fn read_artifact(kind: ArtifactKind, bytes: &[u8]) -> Result<(), String> {
             }
         }
         ArtifactKind::Graph => {
-            let g: GraphFile = codec::decode(payload).map_err(err)?;
+            let g = GraphFile::decode_payload(version, payload).map_err(err)?;
             g.validate()?;
             for i in 0..g.vertices.len() {
                 let (t, w) = g.successors(i);

@@ -16,10 +16,10 @@
 //!   whose style it has. So the change of style can happen anywhere in a 2 m window
 //!   around the boundary, at the junction the transition costs find smoothest, and
 //!   practically nowhere else.
-//! - **Speed.** A vertex pays `speed_per_m · ℓ · |ln(v / V)|` (`--speed-cost`, 5) for the
+//! - **Speed.** A vertex pays `speed_per_m · ℓ · |ln(v / V)|` (`--speed-cost`, 15) for the
 //!   ℓ metres it covers in a stretch with target V, v its measured mean forward speed:
 //!   per metre of route ([`crate::motion`]), so a whole route at 10 % off
-//!   the target costs about half a factor of ten per metre.
+//!   the target costs about 1.4 factors of ten per metre.
 //!
 //! All terms are ≥ 0 and added to the fitness. Their least value wherever a vertex is
 //! placed ([`Control::floor`]: the speed term at the nearest stretch target) is added to

@@ -96,7 +96,7 @@ impl Default for Config {
             max_expansions: 5_000_000,
             style: None,
             speed_m_per_s: None,
-            control: control::Weights { off_style_per_m: 10.0, style_window_m: 1.0, speed_per_m: 5.0 },
+            control: control::Weights { off_style_per_m: 10.0, style_window_m: 1.0, speed_per_m: 15.0 },
             cost_basis: motion::CostBasis::PerMetre,
         }
     }

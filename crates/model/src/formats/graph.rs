@@ -106,21 +106,22 @@ impl GraphFile {
     /// Reads and checks a graph file.
     pub fn load(path: &Path) -> Result<(Header, GraphFile), ArtifactError> {
         let (h, g) =
-            artifact::load_versions(
-                path,
-                ArtifactKind::Graph,
-                OLDEST_READ..=VERSION,
-                |version, payload| match version {
-                    2 => crate::codec::decode::<v2::GraphFile>(payload).map(GraphFile::from),
-                    _ => crate::codec::decode(payload),
-                },
-            )?;
+            artifact::load_versions(path, ArtifactKind::Graph, OLDEST_READ..=VERSION, GraphFile::decode_payload)?;
         g.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Graph,
             reason,
         })?;
         Ok((h, g))
+    }
+
+    /// Decodes a payload of format `version` (`OLDEST_READ..=VERSION`; v2 clips get the
+    /// default labels of their names).
+    pub fn decode_payload(version: u32, payload: &[u8]) -> Result<GraphFile, crate::codec::CodecError> {
+        match version {
+            2 => crate::codec::decode::<v2::GraphFile>(payload).map(GraphFile::from),
+            _ => crate::codec::decode(payload),
+        }
     }
 
     /// Writes the graph atomically.

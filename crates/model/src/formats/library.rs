@@ -109,21 +109,23 @@ pub struct PrimitiveFile {
 impl LibraryFile {
     /// Reads and checks a library file.
     pub fn load(path: &Path) -> Result<(Header, LibraryFile), ArtifactError> {
-        let (h, lib) = artifact::load_versions(
-            path,
-            ArtifactKind::Library,
-            OLDEST_READ..=VERSION,
-            |version, payload| match version {
-                1 => crate::codec::decode::<v1::LibraryFile>(payload).map(LibraryFile::from),
-                _ => crate::codec::decode(payload),
-            },
-        )?;
+        let (h, lib) =
+            artifact::load_versions(path, ArtifactKind::Library, OLDEST_READ..=VERSION, LibraryFile::decode_payload)?;
         lib.validate().map_err(|reason| ArtifactError::Invalid {
             path: path.to_path_buf(),
             kind: ArtifactKind::Library,
             reason,
         })?;
         Ok((h, lib))
+    }
+
+    /// Decodes a payload of format `version` (`OLDEST_READ..=VERSION`; v1 clips get the
+    /// default labels of their names).
+    pub fn decode_payload(version: u32, payload: &[u8]) -> Result<LibraryFile, crate::codec::CodecError> {
+        match version {
+            1 => crate::codec::decode::<v1::LibraryFile>(payload).map(LibraryFile::from),
+            _ => crate::codec::decode(payload),
+        }
     }
 
     /// Writes the library atomically.
