@@ -168,6 +168,30 @@ pub struct ExtractKnobs {
     /// The left and right foot joints, `LEFT,RIGHT` (default: found by name).
     #[arg(long)]
     pub feet: Option<String>,
+    /// Clip labels, a TSV file of `CLIP<TAB>label,label` lines (default: the words of each
+    /// file name, split on `_`, `-` and digits, `dataset` dropped; see docs/DECISIONS.md).
+    #[arg(long, value_name = "FILE")]
+    pub labels: Option<std::path::PathBuf>,
+}
+
+/// Reads a labels TSV (`mps extract --labels`) for the clips named `clips` (file stems);
+/// errors name the file and line, a line naming no input clip included.
+pub fn read_labels(path: &std::path::Path, clips: &[String]) -> Result<Vec<(String, Vec<String>)>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read the labels file: {e}", path.display()))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        format!("{}: the labels file is not UTF-8 text (byte {})", path.display(), e.utf8_error().valid_up_to())
+    })?;
+    let lines = mps_model::labels::parse_labels_tsv(&text)
+        .map_err(|e| format!("{}:{}: {}", path.display(), e.line, e.message))?;
+    if let Some(l) = lines.iter().find(|l| !clips.contains(&l.clip)) {
+        return Err(format!(
+            "{}:{}: no input clip is named {:?} (names are file stems)",
+            path.display(),
+            l.line,
+            l.clip
+        ));
+    }
+    Ok(lines.into_iter().map(|l| (l.clip, l.labels)).collect())
 }
 
 /// Splits `LEFT,RIGHT` foot names.
@@ -199,11 +223,12 @@ mod tests {
     #[test]
     fn the_paper_preset_sets_every_item() {
         let a = run_args(&["--paper", "--top-k", "5", "--prune", "scc", "--search", "astar", "--tmin", "7"]);
-        let extract = a.preset.apply(crate::cmd::extract::config(&a.extract).unwrap());
+        let extract = a.preset.apply(crate::cmd::extract::config(&a.extract, &[]).unwrap());
         let graph = a.preset.apply(crate::cmd::graph::config(&a.graph).unwrap());
         let plan = a.preset.apply(crate::cmd::plan::config(&a.plan).unwrap());
         let assemble = a.preset.apply(a.assemble.config());
         assert_eq!(extract.threshold, mps_extract::PAPER_THRESHOLD);
+        assert_eq!(plan.cost_basis, mps_plan::motion::CostBasis::PerPrimitive);
         assert_eq!(extract.t_min, 7, "T_min is left open by the paper: the flag stays");
         assert_eq!(graph.search, Search::Exact);
         assert_eq!(graph.top_k, ALL_SUCCESSORS);
@@ -224,7 +249,7 @@ mod tests {
         );
         assert_eq!(plain.preset.apply(crate::cmd::plan::config(&plain.plan).unwrap()), mps_plan::Config::default());
         assert_eq!(
-            plain.preset.apply(crate::cmd::extract::config(&plain.extract).unwrap()),
+            plain.preset.apply(crate::cmd::extract::config(&plain.extract, &[]).unwrap()),
             mps_extract::Config::default()
         );
         assert_eq!(plain.preset.apply(plain.assemble.config()), mps_assemble::Config::default());

@@ -42,6 +42,15 @@ fn version_of(kind: ArtifactKind) -> u32 {
     }
 }
 
+/// The oldest version of `kind` this build still reads.
+fn oldest_of(kind: ArtifactKind) -> u32 {
+    match kind {
+        ArtifactKind::Library => library::OLDEST_VERSION,
+        ArtifactKind::Graph => graph::OLDEST_VERSION,
+        ArtifactKind::Plan => plan::VERSION,
+    }
+}
+
 /// Loads `path` with the reader of `kind` (header, checksums, decode, validation).
 fn load(kind: ArtifactKind, path: &Path) -> Result<(), ArtifactError> {
     match kind {
@@ -294,14 +303,15 @@ fn an_artifact_of_another_kind_gets_advice_on_what_to_make() {
 }
 
 #[test]
-fn committed_artifacts_of_the_current_versions_still_read() {
+fn committed_artifacts_of_the_versions_this_build_reads_still_read() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     for kind in ArtifactKind::ALL {
         let path = compat(kind);
         let bytes = std::fs::read(&path).unwrap();
         let h = decode_header(&path, &bytes).unwrap();
-        assert_eq!((h.kind, h.format_version), (kind, version_of(kind)), "{}", path.display());
+        assert_eq!(h.kind, kind, "{}", path.display());
+        assert!((oldest_of(kind)..=version_of(kind)).contains(&h.format_version), "{}", path.display());
         load(kind, &path).unwrap_or_else(|e| panic!("{e}"));
         let o = mps(d, &["inspect", path.to_str().unwrap(), "--json"]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -310,9 +320,30 @@ fn committed_artifacts_of_the_current_versions_still_read() {
     let o = mps(d, &["assemble", p.to_str().unwrap(), "--graph", g.to_str().unwrap(), "-o", "w.bvh", "-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // The plan records the committed graph's fingerprint.
-    let (gh, _) = graph::GraphFile::load(&g).unwrap();
+    let (gh, g_file) = graph::GraphFile::load(&g).unwrap();
     let (_, plan) = plan::PlanFile::load(&p).unwrap();
     assert_eq!(plan.graph_fingerprint, gh.fingerprint.0);
+    // The current formats carry each clip's labels (its name's words by default).
+    assert_eq!((gh.format_version, plan::VERSION), (graph::VERSION, 2));
+    assert_eq!(g_file.clips[0].labels, ["walk", "normal"]);
+    let (lh, lib) = library::LibraryFile::load(&compat(ArtifactKind::Library)).unwrap();
+    assert_eq!(
+        (lh.format_version, lib.clips[0].labels.as_slice()),
+        (library::VERSION, ["walk".to_string(), "normal".into()].as_slice())
+    );
+    // Planning the committed plan's route again gives it step for step.
+    let o = mps(d, &["plan", g.to_str().unwrap(), "--route", &plan.route, "-o", "again.mpsplan", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (_, again) = plan::PlanFile::load(&d.join("again.mpsplan")).unwrap();
+    assert_eq!(again.steps, plan.steps);
+    assert_eq!((again.cost, again.frames, again.end_s_m), (plan.cost, plan.frames, plan.end_s_m));
+    // A graph built from the v1 library (before labels) is of the current version and
+    // has the default labels of its clips' names.
+    let l = previous(ArtifactKind::Library);
+    let o = mps(d, &["graph", l.to_str().unwrap(), "-o", "new.mpsgraph", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (nh, ng) = graph::GraphFile::load(&d.join("new.mpsgraph")).unwrap();
+    assert_eq!((nh.format_version, ng.clips[0].labels.as_slice()), (graph::VERSION, g_file.clips[0].labels.as_slice()));
 }
 
 #[test]
@@ -339,6 +370,10 @@ fn the_previous_versions_still_read_with_the_same_results() {
     let new = library::LibraryFile::load(&compat(ArtifactKind::Library)).unwrap().1;
     assert_eq!(old.clips.len(), new.clips.len());
     assert!(old == new, "the v1 library reads as the library v2 holds");
+    // Both were written before labels: they read with their clips' names' words.
+    assert_eq!(old.clips[0].labels, ["walk", "normal"]);
+    let old_graph = graph::GraphFile::load(&previous(ArtifactKind::Graph)).unwrap().1;
+    assert_eq!(old_graph.clips[0].labels, ["walk", "normal"]);
     // Planning on the v2 graph again gives the plan the previous build made on it.
     let o = mps(d, &["plan", g.to_str().unwrap(), "--route", "line:length=3", "-o", "again.mpsplan", "-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));

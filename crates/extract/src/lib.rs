@@ -46,6 +46,9 @@ pub struct Config {
     pub backend: Backend,
     /// The left and right foot joints by name (default: found by name).
     pub feet: Option<(String, String)>,
+    /// Labels by clip name (`mps extract --labels`), replacing the default labels of the
+    /// clips they name ([`mps_model::labels::labels_of`]); every name must be an input's.
+    pub labels: Vec<(String, Vec<String>)>,
 }
 
 impl Default for Config {
@@ -57,6 +60,7 @@ impl Default for Config {
             threshold: 0.15,
             backend: Backend::Nalgebra,
             feet: None,
+            labels: Vec::new(),
         }
     }
 }
@@ -179,6 +183,7 @@ pub fn extract(
     if files.is_empty() {
         return Err(ExtractError::NoInput);
     }
+    check_labels(files, cfg)?;
     progress.start("clips", files.len() as u64);
     let mut hashes = Vec::with_capacity(files.len());
     let mut builder: Option<Builder> = None;
@@ -201,6 +206,16 @@ pub fn extract(
     Ok((lib, fp))
 }
 
+/// Labels given (`--labels`) only for clips that are inputs.
+fn check_labels(files: &[PathBuf], cfg: &Config) -> Result<(), ExtractError> {
+    match cfg.labels.iter().find(|(n, _)| !files.iter().any(|f| clip_name(f) == *n)) {
+        Some((name, _)) => {
+            Err(ExtractError::Config(format!("labels are given for {name:?}, which is not an input clip")))
+        }
+        None => Ok(()),
+    }
+}
+
 fn parse_clip(path: &Path, bytes: &[u8]) -> Result<Clip, ExtractError> {
     let r = match mps_io::Format::of_path(path) {
         Some(mps_io::Format::Bvh) => mps_io::bvh::parse_bvh(path, bytes),
@@ -218,6 +233,7 @@ pub fn build_library(
     cfg: &Config,
     progress: &dyn Progress,
 ) -> Result<LibraryFile, ExtractError> {
+    check_labels(files, cfg)?;
     let (Some(first), Some(reference)) = (files.first(), clips.first()) else { return Err(ExtractError::NoInput) };
     let mut builder = Builder::new(first, reference, cfg)?;
     progress.start("clips", clips.len() as u64);
@@ -299,6 +315,9 @@ impl Builder {
             None => vec![0; c.frames()],
         };
         let mut record = clip_file(path, c, &canon, source_hash, clip, &ground, flags);
+        if let Some((_, labels)) = cfg.labels.iter().find(|(n, _)| *n == record.name) {
+            record.labels = labels.clone();
+        }
         let feet32 = feet.map(|f| [f[0] as u32, f[1] as u32]);
         record.facts =
             ClipFacts::of(ref_skeleton, hips, feet32, cfg.canon.fps, &record.translations, &record.rotations);
@@ -331,8 +350,10 @@ fn clip_file(
     contacts: Vec<u8>,
 ) -> ClipFile {
     let f32x3 = |v: mps_model::DVec3| [v.x as f32, v.y as f32, v.z as f32];
+    let name = clip_name(path);
     ClipFile {
-        name: clip_name(path),
+        labels: mps_model::labels::labels_of(&name),
+        name,
         source_fingerprint: source_hash.0,
         source_frames: source.frames() as u32,
         skipped_frames: canon.skipped as u32,

@@ -72,6 +72,7 @@ fn clip(name: &str, frames: usize, speed: f64, turn: f64, rate: f64, phase: f64)
         ground,
         contacts: vec![0; frames],
         facts: Default::default(),
+        labels: mps_model::labels::labels_of(name),
     }
 }
 

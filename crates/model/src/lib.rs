@@ -38,6 +38,7 @@ pub mod codec;
 pub mod contact;
 pub mod fingerprint;
 pub mod formats;
+pub mod labels;
 pub mod locomotion;
 pub mod progress;
 pub mod rotation;

@@ -34,6 +34,7 @@ fn clip(name: &str, frames: u32, speed: f64, turn: f64) -> ClipFile {
         ground,
         contacts: vec![0; frames as usize],
         facts: Default::default(),
+        labels: mps_model::labels::labels_of(name),
     }
 }
 

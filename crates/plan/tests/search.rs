@@ -35,6 +35,7 @@ fn clip(name: &str, turn: f64) -> ClipFile {
         ground,
         contacts: vec![0; FRAMES as usize],
         facts: Default::default(),
+        labels: mps_model::labels::labels_of(name),
     }
 }
 

@@ -1,6 +1,6 @@
 //! `mps extract`: clips → primitive library.
 
-use crate::args::{parse_feet, ExtractArgs, ExtractKnobs};
+use crate::args::{parse_feet, read_labels, ExtractArgs, ExtractKnobs};
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
@@ -14,7 +14,9 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     mps_io::motion_files(inputs).map_err(|e| bad(e.to_string()))
 }
 
-pub fn config(a: &ExtractKnobs) -> Result<Config> {
+/// The extract configuration from the flags, for the clip files `files`.
+pub fn config(a: &ExtractKnobs, files: &[PathBuf]) -> Result<Config> {
+    let stems: Vec<String> = files.iter().map(|f| mps_extract::clip_name(f)).collect();
     Ok(Config {
         canon: CanonConfig {
             scale: a.scale,
@@ -34,13 +36,14 @@ pub fn config(a: &ExtractKnobs) -> Result<Config> {
         threshold: a.threshold,
         backend: if a.svd == "lapack" { Backend::Lapack } else { Backend::Nalgebra },
         feet: a.feet.as_deref().map(parse_feet).transpose().map_err(bad)?,
+        labels: a.labels.as_deref().map(|p| read_labels(p, &stems)).transpose().map_err(bad)?.unwrap_or_default(),
     })
 }
 
 /// Runs `mps extract`.
 pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
-    let cfg = a.preset.apply(config(&a.knobs)?);
     let files = expand_inputs(&a.inputs)?;
+    let cfg = a.preset.apply(config(&a.knobs, &files)?);
     let bar = Bar::new(out.quiet || out.json);
     let (lib, fp) = mps_extract::extract(&files, &cfg, &bar).map_err(bad)?;
     lib.save(&a.output, &fp).map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;

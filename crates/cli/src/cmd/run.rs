@@ -15,7 +15,7 @@ use crate::cmd::assemble::{output_kinds, render, write_all, AssembleKnobs};
 use crate::cmd::graph::GraphKnobs;
 use crate::cmd::plan::PlanKnobs;
 use crate::cmd::Output;
-use crate::failure::{bad, Failure, Result};
+use crate::failure::{bad, Result};
 use crate::progress::Bar;
 use clap::Args;
 use mps_model::fingerprint::Fingerprint;
@@ -154,7 +154,8 @@ fn save_to(path: Option<&Path>, save: impl Fn(&Path) -> std::io::Result<()>) -> 
 pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let kinds = output_kinds(&a.output)?;
     let route = Route::parse(&a.route).map_err(|e| bad(format!("--route: {e}")))?;
-    let extract_cfg = a.preset.apply(crate::cmd::extract::config(&a.extract)?);
+    let files = crate::cmd::extract::expand_inputs(&a.inputs)?;
+    let extract_cfg = a.preset.apply(crate::cmd::extract::config(&a.extract, &files)?);
     let graph_cfg = a.preset.apply(crate::cmd::graph::config(&a.graph)?);
     graph_cfg.validate().map_err(bad)?;
     let plan_cfg = a.preset.apply(crate::cmd::plan::config(&a.plan)?);
@@ -165,7 +166,6 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let mut rebuilt: Vec<(&str, String)> = Vec::new();
 
     // Library.
-    let files = crate::cmd::extract::expand_inputs(&a.inputs)?;
     let bytes: Vec<Vec<u8>> = files
         .iter()
         .map(|f| std::fs::read(f).map_err(|e| bad(format!("{}: cannot read: {e}", f.display()))))
@@ -208,12 +208,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         ("plan", &mut reused, &mut rebuilt, out.quiet),
         |p| PlanFile::load(p).map(|(h, pl)| (h.fingerprint, pl)).map_err(|e| e.to_string()),
         || {
-            let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg).map_err(|e| match e {
-                mps_plan::PlanError::Config(m) => bad(m),
-                mps_plan::PlanError::NoPlan(why) => {
-                    Failure::NoResult(format!("no plan for route {}: {why}", route.spec()))
-                }
-            })?;
+            let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg)
+                .map_err(|e| crate::cmd::plan::plan_failure(e, Path::new("the graph"), &a.route, &route))?;
             Ok((planned.plan, planned.fingerprint))
         },
         |plan, p, fp| plan.save(p, fp),

@@ -44,6 +44,7 @@ fn record(c: &ClipFile) -> ClipFile {
         ground: _,
         contacts: _,
         facts,
+        labels,
     } = c;
     ClipFile {
         name: name.clone(),
@@ -58,6 +59,7 @@ fn record(c: &ClipFile) -> ClipFile {
         ground: Vec::new(),
         contacts: Vec::new(),
         facts: *facts,
+        labels: labels.clone(),
     }
 }
 

@@ -92,7 +92,8 @@ pub struct GraphFileV2 {
     pub pruning: PruningFile,
 }
 
-/// The current clip record of an old clip, its facts computed (a skeleton that does not
+/// The current clip record of an old clip, labelled by the default rule of its name
+/// ([`crate::labels::labels_of`]), its facts computed (a skeleton that does not
 /// validate gets none: the file's validation then refuses it).
 fn upgrade_clips(
     clips: Vec<ClipFileV1>,
@@ -123,6 +124,7 @@ fn upgrade_clips(
                 contacts,
             } = c;
             ClipFile {
+                labels: crate::labels::labels_of(&name),
                 name,
                 source_fingerprint,
                 source_frames,

@@ -117,6 +117,9 @@ pub struct ClipFile {
     pub contacts: Vec<u8>,
     /// Facts computed once from the frames.
     pub facts: ClipFacts,
+    /// The clip's labels (lower-case words; `mps plan --style` picks clips by them):
+    /// [`crate::labels::labels_of`] its name, or what `mps extract --labels` gave.
+    pub labels: Vec<String>,
 }
 
 impl ClipFacts {
@@ -305,6 +308,9 @@ pub(crate) fn validate_body(
         let absent = partial && !c.has_frames();
         if !ok && !absent {
             return Err(format!("clip {i} ({}) has arrays of the wrong length", c.name));
+        }
+        if c.labels.iter().any(|l| l.is_empty() || l.contains(',') || l.chars().any(char::is_whitespace)) {
+            return Err(format!("clip {i} ({}) has an empty label or one with a comma or whitespace", c.name));
         }
     }
     Ok(())
