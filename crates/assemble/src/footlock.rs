@@ -1,9 +1,10 @@
 //! Foot locking: planted feet stay put (beyond the paper).
 //!
 //! Bending a primitive onto a route and smoothing its junctions make planted feet slide.
-//! A foot is planted where the source clip says so (the library's contact bits, SPEC §5's
-//! rule applied to each captured clip) or where that rule, applied to the assembled motion
-//! itself, finds it in contact, in runs of at least [`MIN_CONTACT_S`]. [`locked_path`] turns each foot's contact point
+//! A foot is planted where the source clip says so (the library's contact bits: the
+//! contact rule of docs/CLI.md#metrics applied to each captured clip) or where that rule,
+//! applied to the assembled motion itself, finds it in contact, in runs of at least
+//! [`MIN_CONTACT_S`]. [`locked_path`] turns each foot's contact point
 //! (toe, else foot joint) into a ground path that is continuous by construction:
 //!
 //! - when a run of planted frames begins, the foot is *anchored* where it is shown at that
@@ -351,7 +352,7 @@ pub fn lock_feet(
         .enumerate()
         .map(|(li, (_, source_planted))| {
             // Planted where the source clip says so, and where the foot is in contact by
-            // SPEC §5's rule over this motion itself: clips whose floors lie at different
+            // The rule of docs/CLI.md#metrics over this motion itself: clips whose floors lie at different
             // heights (CMU's rise by centimetres per step) put this motion's ground level
             // elsewhere than each clip's own, and a low foot that slides is skating.
             let own = mps_model::contact::planted(&heights[li]);

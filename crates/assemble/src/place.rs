@@ -131,7 +131,7 @@ pub fn continuous_sway(
 ) -> Vec<(f64, f64)> {
     let raw = |s: &FrameSource| (locos[s.clip].sway_m[s.frame], locos[s.clip].sway_rad[s.frame]);
     let mut out: Vec<(f64, f64)> = sources.iter().map(raw).collect();
-    // The motion starts on the route, facing along it (SPEC §3): the first frame's own
+    // The motion starts on the route, facing along it (docs/CLI.md#routes): the first frame's own
     // sway is faded in like a junction's.
     let first = sources.first().map_or((0.0, 0.0), raw);
     let mut correction = (-first.0, -first.1);

@@ -1,4 +1,4 @@
-//! `mps-bench`: the whole-stage benchmarks of `make bench` (SPEC §6, docs/BENCHMARKS.md).
+//! `mps-bench`: the whole-stage benchmarks of `make bench` (docs/BENCHMARKS.md).
 //!
 //! Runs the release `mps` on the real clips, on synthetic libraries of the given sizes
 //! (made beforehand by `make bench-data`) and on tiled real-clip libraries of the given
@@ -30,7 +30,7 @@ const SEARCHES: [&str; 3] = ["bounded", "optimal", "paper"];
 /// The short route planned and assembled on the paper graph and on the largest tiled
 /// graph (issue 16: a graph built once serves plans at any size).
 pub const SHORT_ROUTE: (&str, &str) = ("line 5 m", "line:length=5");
-/// The paper-analogue library (SPEC §8; `make demo-real`).
+/// The paper-analogue library (`make demo-real`, docs/RESULTS.md).
 const PAPER_CLIPS: [&str; 2] =
     ["bandai_namco_1/dataset-1_walk_normal_001.bvh", "bandai_namco_1/dataset-1_walk_feminine_001.bvh"];
 

@@ -1,4 +1,4 @@
-//! The command line: every subcommand and flag, with a one-line help each (SPEC §3).
+//! The command line: every subcommand and flag, with a one-line help each (docs/CLI.md#commands).
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -34,7 +34,7 @@ pub enum Command {
     Run(Box<crate::cmd::run::RunArgs>),
     /// Re-export one clip in another format (BVH ↔ GLB), same skeleton and frames.
     Convert(ConvertArgs),
-    /// Measure a motion's quality: speed, route fit, foot skating, jumps (SPEC §5).
+    /// Measure a motion's quality: speed, route fit, foot skating, jumps (docs/CLI.md#metrics).
     Eval(EvalArgs),
     /// Show an artifact's header and a summary of its payload (also BVH/glTF clips).
     Inspect(InspectArgs),

@@ -1,4 +1,4 @@
-//! eval: motion quality metrics (SPEC §5), the figures `mps eval` prints.
+//! eval: motion quality metrics (docs/CLI.md#metrics), the figures `mps eval` prints.
 //!
 //! [`evaluate`] measures one clip, optionally against a [`Route`], and returns a
 //! [`Report`]: size of the motion, how the root travels (path, speed, largest step),
@@ -59,9 +59,9 @@ pub struct EvalConfig {
     pub scale: Scale,
     /// The left and right foot joints by name, instead of finding them (`--feet L,R`).
     pub feet: Option<(String, String)>,
-    /// A foot is low while less than this above its ground level (SPEC: 2 cm).
+    /// A foot is low while less than this above its ground level (docs/CLI.md#metrics: 2 cm).
     pub contact_height_m: f64,
-    /// A foot in contact faster than this skates (SPEC: 0.5 m/s).
+    /// A foot in contact faster than this skates (docs/CLI.md#metrics: 0.5 m/s).
     pub skate_speed_threshold_m_per_s: f64,
     /// Frames whose root is farther than this from the route do not count towards
     /// `route_coverage` (1 m: well beyond a walk's sway, well short of cutting across).

@@ -1,4 +1,4 @@
-//! The metrics of SPEC §5, each a plain function over trajectories in metres.
+//! The metrics of docs/CLI.md#metrics, each a plain function over trajectories in metres.
 //!
 //! Frames are `0..n`; a *step* is a pair of consecutive frames `(f, f + 1)`,
 //! `f in 0..n − 1`, and every per-frame rate (speed, displacement, rotation change) is
@@ -99,7 +99,7 @@ pub struct FootMetrics {
     pub skate_ratio: f64,
 }
 
-/// Foot skate as SPEC §5 defines it, for feet given as world positions (metres).
+/// Foot skate as docs/CLI.md#metrics defines it, for feet given as world positions (metres).
 ///
 /// Each foot's ground level is the 5th percentile of its height y over the motion. A
 /// foot is *low* in frame f while y_f < level + `contact_height_m`, and *in contact* over

@@ -1,4 +1,4 @@
-//! Canonical clips (SPEC §4 "Input clips"): metres, y up, one frame rate, no synthetic
+//! Canonical clips (docs/CLI.md#mps-extract): metres, y up, one frame rate, no synthetic
 //! first frame.
 //!
 //! The order of operations: drop leading frames (a detected synthetic T-pose, or

@@ -3,7 +3,7 @@
 //! The paper writes a frame as `F_t = (T_root, Q_root, Q_1 … Q_n)` and stacks frames into
 //! a `T × D` matrix. Taken literally, the root's absolute ground position and heading
 //! grow without bound over a clip and swamp every joint rotation in the SVD. So the root
-//! part is expressed relative to the clip's own progress (SPEC §4):
+//! part is expressed relative to the clip's own progress (docs/DECISIONS.md):
 //!
 //! - the hips' ground velocity in the body's heading frame (forward and lateral), and
 //!   its yaw rate, in body heights per second and radians per second;

@@ -16,7 +16,7 @@
 //! precedent and gets the paper's 0.5. The natural successor (the next primitive of the
 //! same clip) has an in-window equal to the out-window, hence similarity 1.
 //!
-//! Beyond the paper (SPEC §4), the graph is sparse and has no dead ends:
+//! Beyond the paper (docs/DECISIONS.md), the graph is sparse and has no dead ends:
 //!
 //! 1. [`motion`]: the windows and the frames they read.
 //! 2. [`search`]: for each vertex, candidates from a kd-tree over compact window

@@ -1,6 +1,6 @@
 //! BVH (Biovision hierarchy) reading and writing.
 //!
-//! What the reader accepts (SPEC §4 "Input clips"): any channel order per joint, 0 to 6
+//! What the reader accepts (docs/CLI.md#mps-extract): any channel order per joint, 0 to 6
 //! channels per joint (a joint without a `CHANNELS` line has none), position channels on
 //! any joint (they replace that component of the joint's offset, as in Bandai Namco's
 //! files, where every joint has six), `End Site` blocks, LF or CRLF line ends, tabs, a

@@ -1,4 +1,4 @@
-//! Foot contact, as SPEC §5 defines it: the one rule that eval measures with, extract
+//! Foot contact, as docs/CLI.md#metrics defines it: the one rule that eval measures with, extract
 //! stores per source frame, and the SVG preview draws.
 //!
 //! A foot is one point (its toe joint, else its foot joint). Its ground level is the 5th

@@ -9,7 +9,7 @@
 //! - [`clip`]: a motion: per-frame local translations and rotations, and forward
 //!   kinematics.
 //! - [`units`]: unit detection from a skeleton's standing height.
-//! - [`contact`]: SPEC §5's foot-contact rule.
+//! - [`contact`]: the foot-contact rule of docs/CLI.md#metrics.
 //! - [`artifact`] and [`codec`]: the versioned, checksummed on-disk container and the one
 //!   place that knows bincode.
 //! - [`locomotion`]: per-frame forward progress, turning and sway along a clip.

@@ -1,7 +1,7 @@
 //! Routes on the ground plane: the one place routes are parsed and evaluated.
 //!
 //! A route is a curve on the ground, in metres, in mps' canonical frame: points are
-//! `(x, z)` pairs (a [`DVec2`] whose `y` field holds z), y is up. SPEC §3 fixes the
+//! `(x, z)` pairs (a [`DVec2`] whose `y` field holds z), y is up. docs/CLI.md#routes fixes the
 //! accepted forms (parsed by [`Route::parse`]):
 //!
 //! - `line:length=L` runs from (0, 0) to (0, L).
@@ -126,7 +126,7 @@ pub struct Route {
 }
 
 impl Route {
-    /// Parses a route spec of SPEC §3 (see the module docs); text that is not one of the
+    /// Parses a route spec of docs/CLI.md#routes (see the module docs); text that is not one of the
     /// built-in shapes is read as a path to a JSON route file.
     pub fn parse(spec: &str) -> Result<Route, RouteError> {
         parse::parse(spec)

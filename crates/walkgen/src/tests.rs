@@ -1,10 +1,10 @@
-//! Tests of whole clips against the project's quality measures (SPEC §5).
+//! Tests of whole clips against the project's quality measures (docs/CLI.md#metrics).
 
 use crate::*;
 use mps_model::rotation::{angle_between, wrap_angle, yaw_of};
 use mps_model::Clip;
 
-/// Contact statistics of one foot point, as SPEC §5 defines `foot_skate_m_per_s`.
+/// Contact statistics of one foot point, as docs/CLI.md#metrics defines `foot_skate_m_per_s`.
 #[derive(Debug, Clone, Copy)]
 struct Contact {
     /// Sum of horizontal speeds over contact frames, m/s.

@@ -1,4 +1,4 @@
-//! The SVG preview of a synthesized motion (SPEC §4 "Output"): one self-contained picture
+//! The SVG preview of a synthesized motion (docs/CLI.md#outputs): one self-contained picture
 //! with a title line, a top view, a legend and a side-view strip.
 //!
 //! - **Top view.** The ground plane seen from above, at 1:1 aspect, fitted to the route
@@ -20,7 +20,7 @@
 //! below, a mirror image in which a left turn looks like a right turn and the left foot's
 //! prints fall on the walker's right. [`X_TO_THE_LEFT`](crate::svg::X_TO_THE_LEFT) keeps
 //! the true view from above: the default `circle:radius=R` (centre (R, 0), a left turn)
-//! is drawn counter-clockwise, as SPEC §3 calls it. The caption under the view says so.
+//! is drawn counter-clockwise, as docs/CLI.md#routes calls it. The caption under the view says so.
 //!
 //! The body's facing is `forward = (left hip − right hip) × up` from the hip joints on
 //! the chains from the hips to the two feet (the facing extract uses); without feet, the
@@ -72,7 +72,7 @@ pub struct SvgInput<'a> {
     /// Left and right foot joint indices (toe or foot joints).
     pub feet: Option<[usize; 2]>,
     /// Per frame: bit 1 = left foot planted, bit 2 = right. Empty: derived from `feet` by
-    /// SPEC §5's rule.
+    /// The rule of docs/CLI.md#metrics.
     pub contacts: &'a [u8],
     /// The primitives the motion was assembled from, in order (may be empty).
     pub segments: &'a [SvgSegment],

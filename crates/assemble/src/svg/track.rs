@@ -109,7 +109,7 @@ pub(crate) fn ground_marks(
     (track.hips, prints)
 }
 
-/// SPEC §5's contact rule per foot ([`mps_model::contact::planted`]) as contact bits.
+/// The contact rule of docs/CLI.md#metrics, per foot ([`mps_model::contact::planted`]) as contact bits.
 pub(super) fn derive_contacts(feet: &[[DVec3; 2]]) -> Vec<u8> {
     mps_model::body::contact_bits(&feet.iter().map(|p| [p[0].y, p[1].y]).collect::<Vec<_>>())
 }

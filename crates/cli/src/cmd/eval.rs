@@ -1,4 +1,4 @@
-//! `mps eval`: the quality metrics of SPEC §5 for one motion, source clip or synthesized.
+//! `mps eval`: the quality metrics of docs/CLI.md#metrics for one motion, source clip or synthesized.
 
 use crate::args::EvalArgs;
 use crate::cmd::Output;

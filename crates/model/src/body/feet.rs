@@ -1,6 +1,6 @@
 //! Finding the feet by joint name, across the naming styles of motion-capture skeletons.
 //!
-//! SPEC §5: "each foot is one point (its toe joint, else its foot joint)". A joint name is
+//! docs/CLI.md#metrics: "each foot is one point (its toe joint, else its foot joint)". A joint name is
 //! read as a side and a part:
 //!
 //! - the name is first stripped of namespaces (`mixamorig:LeftToeBase` → `LeftToeBase`,

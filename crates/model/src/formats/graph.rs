@@ -1,7 +1,7 @@
 //! The motion graph (`.mpsgraph`), written by `mps graph`, read by `mps plan` and
 //! `mps assemble`.
 //!
-//! Self-contained (SPEC §2): besides the vertices (primitives) and weighted edges it
+//! Self-contained (docs/CLI.md#artifacts): besides the vertices (primitives) and weighted edges it
 //! carries every canonical clip's frames and per-frame data, the skeleton and the feet, so
 //! planning and assembling never need the library. Edges are stored as compressed sparse
 //! rows: the successors of vertex `i` are `targets[offsets[i]..offsets[i + 1]]`, sorted by

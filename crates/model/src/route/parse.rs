@@ -1,4 +1,4 @@
-//! Parsing route specs (SPEC §3) and JSON route files into checked [`Shape`]s.
+//! Parsing route specs (docs/CLI.md#routes) and JSON route files into checked [`Shape`]s.
 
 use super::build::{Shape, SAME_POINT_M};
 use super::{DVec2, Route, RouteError, MAX_EXTENT_M};

@@ -335,7 +335,10 @@ fn windowed_projection_is_local() {
 proptest! {
     #[test]
     fn canonical_spec_round_trips(radius in 0.05f64..50.0, turns in 0.1f64..4.0, cw in any::<bool>(),
-                                  a in -3.0f64..3.0, w in 0.5f64..20.0, l in 0.5f64..60.0) {
+                                  a in -1.0f64..1.0, w in 0.5f64..20.0, l in 0.5f64..60.0) {
+        // Amplitudes up to half the wavelength: a steeper sine (2.9 m at 0.5 m, 52 m long)
+        // needs more than MAX_VERTICES to stay within SAGITTA_M, and is refused.
+        let a = a * (w / 2.0).min(3.0);
         let dir = if cw { "cw" } else { "ccw" };
         for spec in [format!("circle:radius={radius},turns={turns},direction={dir}"),
                      format!("sine:amplitude={a},wavelength={w},length={l}")] {
