@@ -1,6 +1,6 @@
 //! The command line: every subcommand and flag, with a one-line help each (docs/CLI.md#commands).
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// Motion path synthesis: cut motion capture into primitives, build a motion graph, and
@@ -142,8 +142,8 @@ pub struct ExtractKnobs {
     #[arg(long, value_parser = parse_scale, default_value = "auto")]
     pub scale: Scale,
     /// Up axis of the inputs: auto, y or z.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "y", "z"])]
-    pub up: String,
+    #[arg(long, value_enum, default_value = "auto")]
+    pub up: UpArg,
     /// Frame rate of the library; clips are resampled (slerp) to it.
     #[arg(long, default_value_t = mps_extract::Config::default().canon.fps)]
     pub fps: f64,
@@ -163,8 +163,8 @@ pub struct ExtractKnobs {
     #[arg(long, default_value_t = mps_extract::Config::default().threshold)]
     pub threshold: f64,
     /// SVD backend: nalgebra (pure Rust) or lapack (needs a build with --features lapack).
-    #[arg(long, default_value = "nalgebra", value_parser = ["nalgebra", "lapack"])]
-    pub svd: String,
+    #[arg(long, value_enum, default_value = "nalgebra")]
+    pub svd: SvdArg,
     /// The left and right foot joints, `LEFT,RIGHT` (default: found by name).
     #[arg(long)]
     pub feet: Option<String>,
@@ -172,6 +172,45 @@ pub struct ExtractKnobs {
     /// file name, split on `_`, `-` and digits, `dataset` dropped; see docs/DECISIONS.md).
     #[arg(long, value_name = "FILE")]
     pub labels: Option<std::path::PathBuf>,
+}
+
+/// `--up`: the inputs' up axis.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UpArg {
+    /// Found from the first frame's pose.
+    Auto,
+    /// +Y is up.
+    Y,
+    /// +Z is up.
+    Z,
+}
+
+impl From<UpArg> for mps_extract::Up {
+    fn from(u: UpArg) -> Self {
+        match u {
+            UpArg::Auto => mps_extract::Up::Auto,
+            UpArg::Y => mps_extract::Up::Y,
+            UpArg::Z => mps_extract::Up::Z,
+        }
+    }
+}
+
+/// `--svd`: the SVD backend.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SvdArg {
+    /// Pure Rust (nalgebra).
+    Nalgebra,
+    /// LAPACK through ndarray-linalg (a build with `--features lapack`).
+    Lapack,
+}
+
+impl From<SvdArg> for mps_extract::Backend {
+    fn from(s: SvdArg) -> Self {
+        match s {
+            SvdArg::Nalgebra => mps_extract::Backend::Nalgebra,
+            SvdArg::Lapack => mps_extract::Backend::Lapack,
+        }
+    }
 }
 
 /// Reads a labels TSV (`mps extract --labels`) for the clips named `clips` (file stems);

@@ -4,7 +4,7 @@ use crate::args::{parse_feet, read_labels, ExtractArgs, ExtractKnobs};
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
-use mps_extract::{Backend, CanonConfig, Components, Config, Up};
+use mps_extract::{CanonConfig, Components, Config};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -18,23 +18,14 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
 pub fn config(a: &ExtractKnobs, files: &[PathBuf]) -> Result<Config> {
     let stems: Vec<String> = files.iter().map(|f| mps_extract::clip_name(f)).collect();
     Ok(Config {
-        canon: CanonConfig {
-            scale: a.scale,
-            up: match a.up.as_str() {
-                "y" => Up::Y,
-                "z" => Up::Z,
-                _ => Up::Auto,
-            },
-            fps: a.fps,
-            skip_frames: a.skip_frames,
-        },
+        canon: CanonConfig { scale: a.scale, up: a.up.into(), fps: a.fps, skip_frames: a.skip_frames },
         components: match a.components {
             Some(c) => Components::Count(c),
             None => Components::Variance(a.variance),
         },
         t_min: a.tmin,
         threshold: a.threshold,
-        backend: if a.svd == "lapack" { Backend::Lapack } else { Backend::Nalgebra },
+        backend: a.svd.into(),
         feet: a.feet.as_deref().map(parse_feet).transpose().map_err(bad)?,
         labels: a.labels.as_deref().map(|p| read_labels(p, &stems)).transpose().map_err(bad)?.unwrap_or_default(),
     })

@@ -3,7 +3,7 @@
 use crate::cmd::Output;
 use crate::failure::{bad, Result};
 use crate::progress::Bar;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use mps_graph_build::{Config, CostModel, GraphError, GraphStats, JointWeights, JunctionCosts, Prune, Search};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::GraphFile;
@@ -63,11 +63,11 @@ pub struct GraphKnobs {
     #[arg(long, default_value_t = mps_graph_build::config::DEFAULT_MIN_LOOP_S, allow_hyphen_values = true)]
     pub min_loop: f64,
     /// Dead-end pruning: connect joins every other component to the largest strongly connected one by each vertex's best edge out and in, then keeps it; scc keeps the largest strongly connected component as found; none keeps all.
-    #[arg(long, default_value = "connect", value_parser = ["connect", "scc", "none"])]
-    pub prune: String,
+    #[arg(long, value_enum, default_value = "connect")]
+    pub prune: PruneArg,
     /// Transition costs: junction prices each jump by how visible its junction is (natural continuations free); paper is −lg of the normalised similarity.
-    #[arg(long, default_value = "junction", value_parser = ["junction", "paper"])]
-    pub costs: String,
+    #[arg(long, value_enum, default_value = "junction")]
+    pub costs: CostsArg,
     /// Junction costs: what any jump costs (decimal-log units, like the fitness).
     #[arg(long, default_value_t = mps_graph_build::JunctionCosts::default().jump, allow_hyphen_values = true)]
     pub jump_cost: f64,
@@ -91,20 +91,40 @@ pub fn config(a: &GraphKnobs) -> Result<Config> {
         sigma_p: a.sigma_p,
         top_k: a.top_k,
         search: if a.exact { Search::Exact } else { Search::Nearest { per_k: a.candidates } },
-        prune: match a.prune.as_str() {
-            "none" => Prune::None,
-            "scc" => Prune::Scc,
-            _ => Prune::Connect,
+        prune: match a.prune {
+            PruneArg::None => Prune::None,
+            PruneArg::Scc => Prune::Scc,
+            PruneArg::Connect => Prune::Connect,
         },
-        costs: match a.costs.as_str() {
-            "paper" => CostModel::Paper,
-            _ => {
+        costs: match a.costs {
+            CostsArg::Paper => CostModel::Paper,
+            CostsArg::Junction => {
                 CostModel::Junction(JunctionCosts { jump: a.jump_cost, junction: a.junction_cost, style: a.style_cost })
             }
         },
         no_precedent: a.no_precedent,
         min_loop_s: a.min_loop,
     })
+}
+
+/// `--prune`: what dead-end pruning keeps.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PruneArg {
+    /// Join the other components to the largest strongly connected one, then keep it.
+    Connect,
+    /// Keep the largest strongly connected component as found.
+    Scc,
+    /// Keep every vertex.
+    None,
+}
+
+/// `--costs`: the transition cost model.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CostsArg {
+    /// Each jump priced by how visible its junction is.
+    Junction,
+    /// −lg of the normalised similarity (the paper's).
+    Paper,
 }
 
 /// Runs `mps graph`.

@@ -2,7 +2,7 @@
 
 use crate::cmd::Output;
 use crate::failure::{bad, Failure, Result};
-use clap::{ArgGroup, Args};
+use clap::{ArgGroup, Args, ValueEnum};
 use mps_model::formats::graph::{Frames, GraphFile};
 use mps_model::formats::plan::PlanFile;
 use mps_model::route::Route;
@@ -39,12 +39,34 @@ pub struct PlanArgs {
     pub preset: crate::args::Preset,
 }
 
+/// `--search`: the planner's search.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchArg {
+    /// Weighted A*: cost ≤ (1 + ε) × optimal.
+    Bounded,
+    /// Exact A* (`astar` is its old name).
+    #[value(alias = "astar")]
+    Optimal,
+    /// The paper's adapted Dijkstra.
+    Paper,
+}
+
+impl From<SearchArg> for Search {
+    fn from(s: SearchArg) -> Self {
+        match s {
+            SearchArg::Bounded => Search::Bounded,
+            SearchArg::Optimal => Search::Optimal,
+            SearchArg::Paper => Search::Paper,
+        }
+    }
+}
+
 /// The planner flags (shared with `mps run`).
 #[derive(Args, Debug, Clone)]
 pub struct PlanKnobs {
     /// The search: bounded (A* with the heuristic weighted by 1 + ε: cost ≤ (1 + ε) × optimal), optimal (exact A*; `astar` is the old name) or paper (the paper's adapted Dijkstra).
-    #[arg(long, default_value = "bounded", value_parser = ["bounded", "optimal", "astar", "paper"])]
-    pub search: String,
+    #[arg(long, value_enum, default_value = "bounded")]
+    pub search: SearchArg,
     /// The bounded search's ε: its plan costs at most (1 + ε) × the optimal plan's.
     #[arg(long, default_value_t = Config::default().epsilon)]
     pub epsilon: f64,
@@ -91,7 +113,7 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
         ),
     };
     Ok(Config {
-        search: Search::parse(&a.search).ok_or_else(|| bad(format!("--search: unknown search {:?}", a.search)))?,
+        search: a.search.into(),
         start,
         end_tolerance_m: a.end_tolerance,
         fitness_scale_rad: a.fitness_scale,
