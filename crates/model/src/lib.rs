@@ -11,7 +11,10 @@
 //! - [`units`]: unit detection from a skeleton's standing height.
 //! - [`contact`]: the foot-contact rule of docs/CLI.md#metrics.
 //! - [`artifact`] and [`codec`]: the versioned, checksummed on-disk container and the one
-//!   place that knows bincode.
+//!   place that knows bincode; [`sections`]: the sectioned, memory-mapped form of
+//!   libraries and graphs; [`cache`]: the content-addressed artifact cache of `mps run`.
+//! - [`body`]: the feet, the facing and the contact bits of a skeleton's motion.
+//! - [`labels`] and [`style`]: clips' labels (styles) from their names or a labels file.
 //! - [`locomotion`]: per-frame forward progress, turning and sway along a clip.
 //! - [`formats`]: the artifact payload types (library, graph, plan).
 //! - [`progress`]: how library code reports progress without printing.
@@ -33,6 +36,7 @@
 pub mod artifact;
 pub mod body;
 pub mod build;
+pub mod cache;
 pub mod clip;
 pub mod codec;
 pub mod contact;
