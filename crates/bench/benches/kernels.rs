@@ -17,9 +17,9 @@
 //! (or `MPS_MOCAP_DIR`) for the real clips.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use mps_graph_build::motion::{Motion, Window};
 use mps_graph_build::similarity::distances;
 use mps_graph_build::weights::PoseWeights;
+use mps_graph_build::windows::{Motion, Window};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::library::LibraryFile;

@@ -6,9 +6,9 @@
 //! cargo run --release -p mps-graph-build --example distances -- LIB.mpslib [SIGMA_T SIGMA_P ALPHA WINDOW]
 //! ```
 
-use mps_graph_build::motion::{Motion, Window};
 use mps_graph_build::similarity::{distances, SimParams};
 use mps_graph_build::weights::PoseWeights;
+use mps_graph_build::windows::{Motion, Window};
 use mps_graph_build::Config;
 use mps_model::formats::library::LibraryFile;
 use rayon::prelude::*;

@@ -36,8 +36,8 @@
 //!
 //! [`CostModel::Paper`] is the paper's −lg P of the normalised rows, unchanged.
 
-use crate::motion::{Motion, Window};
 use crate::similarity::{pose_distance, window_trajectory};
+use crate::windows::{Motion, Window};
 use mps_model::formats::library::{PrimitiveFile, CONTACT_LEFT, CONTACT_RIGHT};
 
 /// (Out-window, in-window) pairs sampled to calibrate the junction distances.

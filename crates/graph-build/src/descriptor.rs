@@ -22,7 +22,7 @@
 //! [`PCA_SAMPLE`] windows, reduces the vector to [`DIMS`] dimensions, where a kd-tree
 //! still prunes well.
 
-use crate::motion::{Motion, Window};
+use crate::windows::{Motion, Window};
 use mps_model::rotation::{align_hemisphere, quat_to_rotvec};
 use mps_model::DQuat;
 use nalgebra::{DMatrix, SymmetricEigen};

@@ -18,7 +18,7 @@
 //!
 //! Beyond the paper (docs/DECISIONS.md), the graph is sparse and has no dead ends:
 //!
-//! 1. [`motion`]: the windows and the frames they read.
+//! 1. [`windows`]: the windows and the frames they read.
 //! 2. [`search`]: for each vertex, candidates from a kd-tree over compact window
 //!    descriptors ([`descriptor`]: root motion in the window's own frame and the pose,
 //!    PCA-reduced to 8 dimensions), ranked by the exact similarity; the best `top_k` are
@@ -35,7 +35,7 @@
 //!
 //! # Definitions
 //!
-//! - **Windows** ([`motion::Window`]): the out-window of vertex i is frames
+//! - **Windows** ([`windows::Window`]): the out-window of vertex i is frames
 //!   `max(0, end − L)..end` of its clip (reaching back before the primitive's start when
 //!   it is shorter than L); the in-window of vertex j is frames `max(0, start − L)..start`
 //!   (as many as exist; none when j starts its clip, and then P = 0.5 as in the paper).
@@ -128,7 +128,6 @@
 pub mod config;
 pub mod cost;
 pub mod descriptor;
-pub mod motion;
 pub mod prune;
 pub mod search;
 pub mod similarity;
@@ -136,6 +135,7 @@ pub mod stats;
 #[cfg(test)]
 mod testlib;
 pub mod weights;
+pub mod windows;
 
 pub use config::{Config, JointWeights, Prune, Search};
 pub use cost::{CostModel, JunctionCosts};
@@ -233,7 +233,7 @@ pub fn build(
     let skeleton = library.reference_skeleton().map_err(GraphError::Library)?;
     let weights = weights::PoseWeights::new(&skeleton, library.hips as usize, &cfg.joint_weights)?;
     let l = cfg.window_frames(library.fps);
-    let motion = motion::Motion::new(&library, weights);
+    let motion = windows::Motion::new(&library, weights);
     let rows = search::Rows {
         motion: &motion,
         primitives: &library.primitives,
@@ -254,13 +254,13 @@ pub fn build(
     drop(motion);
     let params = params(cfg, library.fps);
     let fingerprint = fingerprint(library_fingerprint, &params);
-    let graph = assemble(library, library_fingerprint, params, &pruned, &natural, costs);
+    let graph = graph_file(library, library_fingerprint, params, &pruned, &natural, costs);
     graph.validate().map_err(|e| GraphError::Library(format!("internal error, the graph is inconsistent: {e}")))?;
     Ok(Built { graph, fingerprint })
 }
 
 /// The graph file from the pruned rows; the library's clips move into it.
-fn assemble(
+fn graph_file(
     library: LibraryFile,
     library_fingerprint: &Fingerprint,
     params: Vec<(String, String)>,
@@ -337,8 +337,8 @@ fn edge_costs(rows: &search::Rows, pruned: &prune::Pruned, natural: &[Option<u32
                     return 0.0;
                 }
                 let (pi, pj) = (&p[i as usize], &p[j as usize]);
-                let measured = motion::Window::in_of(pj, l)
-                    .map(|b| cost::junction(rows.motion, motion::Window::out_of(pi, l), b, cfg.alpha));
+                let measured = windows::Window::in_of(pj, l)
+                    .map(|b| cost::junction(rows.motion, windows::Window::out_of(pi, l), b, cfg.alpha));
                 let d = JunctionCosts::distance(cal, measured.as_ref());
                 model.cost(d, styles[pi.clip as usize] != styles[pj.clip as usize]) as f32
             })
@@ -410,7 +410,7 @@ mod tests {
         let lib = testlib::library(6);
         let sk = lib.reference_skeleton().unwrap();
         let weights = weights::PoseWeights::new(&sk, 0, &JointWeights::Length).unwrap();
-        let motion = motion::Motion::new(&lib, weights);
+        let motion = windows::Motion::new(&lib, weights);
         for (k, beta) in [(3, 0.5), (8, 0.2), (4, 1.0)] {
             let rows = search::Rows {
                 motion: &motion,

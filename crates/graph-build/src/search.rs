@@ -14,8 +14,8 @@
 
 use crate::config::Search;
 use crate::descriptor::{Describer, DIMS};
-use crate::motion::{Motion, Window};
 use crate::similarity::{bounded_similarity, window_trajectory, SimParams};
+use crate::windows::{Motion, Window};
 use crate::GraphError;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use mps_model::formats::library::PrimitiveFile;

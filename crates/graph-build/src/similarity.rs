@@ -32,7 +32,7 @@
 //! [0, 1] ([`atan_unit`], within 1.2·10⁻¹⁶ of `f64::atan`): this angle is the inner loop of
 //! the whole build, and the library `atan2` took a third of it.
 
-use crate::motion::{Motion, RootFrame, Window};
+use crate::windows::{Motion, RootFrame, Window};
 use mps_model::rotation::wrap_angle;
 
 /// The knobs of the similarity.
