@@ -25,7 +25,7 @@ fn main() {
     if let Some(path) = a.iter().position(|x| x == "--csv").and_then(|i| a.get(i + 1)) {
         let other = Config { foot_lock: !cfg.foot_lock, ..cfg.clone() };
         let alt = assemble(&graph, &gh.fingerprint, &plan, &other).expect("assemble").clip;
-        let feet = graph.feet.expect("feet");
+        let feet = graph.body.feet.expect("feet");
         let mut csv = String::from("frame,junction,contacts,lx,ly,lz,rx,ry,rz,alx,aly,alz,arx,ary,arz\n");
         for f in 0..clip.frames() {
             let (p, q) = (clip.world_points(f), alt.world_points(f));
@@ -48,8 +48,8 @@ fn main() {
             .min_by_key(|d| d.abs());
         near.map_or("-".to_string(), |d| format!("{d:+}"))
     };
-    let Some(feet) = graph.feet else { return };
-    let fps = graph.fps;
+    let Some(feet) = graph.body.feet else { return };
+    let fps = graph.body.fps;
     for (side, j, bit) in [("L", feet[0] as usize, CONTACT_LEFT), ("R", feet[1] as usize, CONTACT_RIGHT)] {
         let pts: Vec<_> = (0..clip.frames()).map(|f| clip.world_points(f)[j]).collect();
         let mut hs: Vec<f64> = pts.iter().map(|p| p.y).collect();

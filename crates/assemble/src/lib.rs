@@ -125,7 +125,7 @@ pub fn preview_svg(out: &Assembled, graph: &GraphFile, title: &str) -> String {
     svg::render_svg(&svg::SvgInput {
         motion: &out.clip,
         route: Some(&out.route),
-        feet: graph.feet.map(|f| [f[0] as usize, f[1] as usize]),
+        feet: graph.body.feet.map(|f| [f[0] as usize, f[1] as usize]),
         contacts: &out.contacts,
         segments: &segments,
         title,
@@ -136,8 +136,8 @@ pub fn preview_svg(out: &Assembled, graph: &GraphFile, title: &str) -> String {
 /// performer are played on the reference skeleton, so their hips height is scaled by this
 /// ratio to keep the feet on the ground (1 where no legs are known).
 fn leg_scales(graph: &GraphFile, sk: &mps_model::Skeleton) -> Vec<f64> {
-    let Some(feet) = graph.feet else { return vec![1.0; graph.clips.len()] };
-    let hips = graph.hips as usize;
+    let Some(feet) = graph.body.feet else { return vec![1.0; graph.clips.len()] };
+    let hips = graph.body.hips as usize;
     // The joints from just below the hips down to a foot.
     let chain = |foot: usize| {
         let mut c = Vec::new();
@@ -286,14 +286,14 @@ pub fn assemble(
         return Err(AssembleError::Invalid(format!("--smooth-sigma must be positive, got {}", cfg.smooth_sigma)));
     }
     let route = Route::parse_spec(&plan.route).map_err(|e| AssembleError::Invalid(format!("the plan's route: {e}")))?;
-    let sk = graph.skeleton.to_skeleton().map_err(|e| AssembleError::Invalid(e.to_string()))?;
+    let sk = graph.body.skeleton.to_skeleton().map_err(|e| AssembleError::Invalid(e.to_string()))?;
     let nj = sk.len();
     let locos = place::clip_locomotion(graph);
     let (mut sources, mut replaced) = place::frame_sources(plan, graph, &locos);
     if cfg.finish {
         place::finish_at_end(&mut sources, &mut replaced, &locos, route.length_m());
     }
-    let hips = graph.hips as usize;
+    let hips = graph.body.hips as usize;
     let on_hips_path: Vec<bool> = (0..nj).map(|j| sk.is_in_subtree(hips, j)).collect();
     let leg_scale = leg_scales(graph, &sk);
     let sway = place::continuous_sway(&sources, &locos, &replaced);
@@ -335,7 +335,7 @@ pub fn assemble(
     let junctions: Vec<usize> = (1..sources.len()).filter(|&i| sources[i].step != sources[i - 1].step).collect();
     smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &facing, &junctions, cfg);
     if cfg.foot_lock {
-        if let Some(feet) = graph.feet {
+        if let Some(feet) = graph.body.feet {
             let legs: Vec<_> = [(feet[0], CONTACT_LEFT), (feet[1], CONTACT_RIGHT)]
                 .iter()
                 .filter_map(|&(j, bit)| {
@@ -343,10 +343,19 @@ pub fn assemble(
                 })
                 .collect();
             let cap = FOOT_SPEED_MARGIN * source_foot_speed(graph, &sources);
-            footlock::lock_feet(&sk, &legs, &translations, &mut rotations, &facing, graph.fps, cfg.lock_blend, cap);
+            footlock::lock_feet(
+                &sk,
+                &legs,
+                &translations,
+                &mut rotations,
+                &facing,
+                graph.body.fps,
+                cfg.lock_blend,
+                cap,
+            );
         }
     }
-    let clip = Clip::new("synthesized", sk, 1.0 / graph.fps, translations, rotations)
+    let clip = Clip::new("synthesized", sk, 1.0 / graph.body.fps, translations, rotations)
         .map_err(|e| AssembleError::Invalid(e.to_string()))?;
     Ok(Assembled { clip, sources, contacts, route })
 }

@@ -188,7 +188,7 @@ pub fn ground_move(
 
 /// The locomotion of every clip of a graph.
 pub fn clip_locomotion(graph: &GraphFile) -> Vec<Locomotion> {
-    graph.clips.iter().map(|c| locomotion(&c.ground, graph.fps)).collect()
+    graph.clips.iter().map(|c| locomotion(&c.ground, graph.body.fps)).collect()
 }
 
 #[cfg(test)]

@@ -59,9 +59,9 @@ fn bvh_parse(c: &mut Criterion) {
 fn window_distances(c: &mut Criterion) {
     let (lib, _) = paper_library();
     let cfg = mps_graph_build::Config::default();
-    let l = cfg.window_frames(lib.fps);
+    let l = cfg.window_frames(lib.body.fps);
     let sk = lib.reference_skeleton().unwrap();
-    let motion = Motion::new(&lib, PoseWeights::new(&sk, lib.hips as usize, &cfg.joint_weights).unwrap());
+    let motion = Motion::new(&lib, PoseWeights::new(&sk, lib.body.hips as usize, &cfg.joint_weights).unwrap());
     let outs: Vec<Window> = lib.primitives.iter().map(|p| Window::out_of(p, l)).collect();
     let ins: Vec<Window> = lib.primitives.iter().filter_map(|p| Window::in_of(p, l)).collect();
     let mut g = c.benchmark_group("graph");

@@ -23,7 +23,7 @@ pub mod svd;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
 use mps_model::formats::library::{self, ClipFacts, ClipFile, GroundFrame, LibraryFile, PrimitiveFile};
-use mps_model::formats::skeleton::SkeletonFile;
+use mps_model::formats::skeleton::{BodyFile, SkeletonFile};
 use mps_model::progress::Progress;
 use mps_model::{Clip, Skeleton};
 use std::path::{Path, PathBuf};
@@ -328,11 +328,13 @@ impl Builder {
     fn finish(self, cfg: &Config) -> Result<LibraryFile, ExtractError> {
         let skeleton = self.ref_skeleton.map(|s| SkeletonFile::from_skeleton(&s)).ok_or(ExtractError::NoInput)?;
         Ok(LibraryFile {
-            skeleton,
-            fps: cfg.canon.fps,
-            hips: self.hips as u32,
-            hip_joints: self.hip_joints.map(|h| [h[0] as u32, h[1] as u32]),
-            feet: self.feet.map(|f| [f[0] as u32, f[1] as u32]),
+            body: BodyFile {
+                skeleton,
+                fps: cfg.canon.fps,
+                hips: self.hips as u32,
+                hip_joints: self.hip_joints.map(|h| [h[0] as u32, h[1] as u32]),
+                feet: self.feet.map(|f| [f[0] as u32, f[1] as u32]),
+            },
             params: params(cfg),
             clips: self.clips,
             primitives: self.primitives,

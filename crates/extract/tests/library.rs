@@ -28,7 +28,7 @@ fn fixture_library_extracts_deterministically() {
     b.save(&pb, &fb).unwrap();
     assert!(std::fs::read(&pa).unwrap() == std::fs::read(&pb).unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
-    assert!(a.feet.is_some() && a.hip_joints.is_some());
+    assert!(a.body.feet.is_some() && a.body.hip_joints.is_some());
     // Primitives tile every clip exactly, in order.
     for (ci, clip) in a.clips.iter().enumerate() {
         let prims: Vec<_> = a.primitives.iter().filter(|p| p.clip as usize == ci).collect();

@@ -35,9 +35,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let d = Config::default();
     let (sigma_t, sigma_p, alpha) = (num(1, d.sigma_t), num(2, d.sigma_p), num(3, d.alpha));
     let (_, lib) = LibraryFile::load(std::path::Path::new(path))?;
-    let l = num(4, d.window_frames(lib.fps) as f64) as usize;
+    let l = num(4, d.window_frames(lib.body.fps) as f64) as usize;
     let sk = lib.reference_skeleton()?;
-    let motion = Motion::new(&lib, PoseWeights::new(&sk, lib.hips as usize, &d.joint_weights)?);
+    let motion = Motion::new(&lib, PoseWeights::new(&sk, lib.body.hips as usize, &d.joint_weights)?);
     let p = SimParams { alpha, beta: d.beta, sigma_t, sigma_p };
     let prims = &lib.primitives;
     let ins: Vec<Window> = prims.iter().filter_map(|q| Window::in_of(q, l)).collect();

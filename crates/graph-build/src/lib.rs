@@ -231,8 +231,8 @@ pub fn build(
         return Err(GraphError::Empty);
     }
     let skeleton = library.reference_skeleton().map_err(GraphError::Library)?;
-    let weights = weights::PoseWeights::new(&skeleton, library.hips as usize, &cfg.joint_weights)?;
-    let l = cfg.window_frames(library.fps);
+    let weights = weights::PoseWeights::new(&skeleton, library.body.hips as usize, &cfg.joint_weights)?;
+    let l = cfg.window_frames(library.body.fps);
     let motion = windows::Motion::new(&library, weights);
     let rows = search::Rows {
         motion: &motion,
@@ -241,7 +241,7 @@ pub fn build(
         params: similarity::SimParams { alpha: cfg.alpha, beta: cfg.beta, sigma_t: cfg.sigma_t, sigma_p: cfg.sigma_p },
         top_k: cfg.top_k,
         no_precedent: cfg.no_precedent,
-        min_loop_frames: cfg.min_loop_frames(library.fps),
+        min_loop_frames: cfg.min_loop_frames(library.body.fps),
     };
     let natural = rows.natural();
     let (mut scored, describer) = rows.all_and_describer(cfg.search, progress)?;
@@ -252,7 +252,7 @@ pub fn build(
     let pruned = prune::prune(&scored, cfg.prune)?;
     let costs = edge_costs(&rows, &pruned, &natural, cfg);
     drop(motion);
-    let params = params(cfg, library.fps);
+    let params = params(cfg, library.body.fps);
     let fingerprint = fingerprint(library_fingerprint, &params);
     let graph = graph_file(library, library_fingerprint, params, &pruned, &natural, costs);
     graph.validate().map_err(|e| GraphError::Library(format!("internal error, the graph is inconsistent: {e}")))?;
@@ -292,15 +292,11 @@ fn graph_file(
         .map(|&old| natural[old as usize].and_then(|n| pruned.new_index[n as usize]).unwrap_or(NO_VERTEX))
         .collect();
     let pruning = pruning_file(&library, pruned);
-    let steps = VertexSteps::derive(&library.clips, &vertices, library.fps);
+    let steps = VertexSteps::derive(&library.clips, &vertices, library.body.fps);
     GraphFile {
         steps,
         library_fingerprint: library_fingerprint.0,
-        skeleton: library.skeleton,
-        fps: library.fps,
-        hips: library.hips,
-        hip_joints: library.hip_joints,
-        feet: library.feet,
+        body: library.body,
         params,
         clips: library.clips,
         vertices,

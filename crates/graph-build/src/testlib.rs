@@ -2,7 +2,7 @@
 //! of walking at different speeds, turn rates and gait phases, cut every 7–11 frames.
 
 use mps_model::formats::library::{ClipFile, GroundFrame, LibraryFile, PrimitiveFile};
-use mps_model::formats::skeleton::SkeletonFile;
+use mps_model::formats::skeleton::{BodyFile, SkeletonFile};
 use mps_model::rotation::Axis;
 use mps_model::{Channel, DQuat, DVec3, Joint, Skeleton};
 
@@ -117,11 +117,13 @@ pub fn tiled(clips: usize, copies: usize) -> LibraryFile {
         }
     }
     LibraryFile {
-        skeleton: SkeletonFile::from_skeleton(&skeleton()),
-        fps: 30.0,
-        hips: 0,
-        hip_joints: Some([1, 4]),
-        feet: Some([3, 6]),
+        body: BodyFile {
+            skeleton: SkeletonFile::from_skeleton(&skeleton()),
+            fps: 30.0,
+            hips: 0,
+            hip_joints: Some([1, 4]),
+            feet: Some([3, 6]),
+        },
         params: Vec::new(),
         clips: out,
         primitives,

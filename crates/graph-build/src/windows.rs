@@ -102,7 +102,7 @@ fn quat(q: &[f32; 4]) -> DQuat {
 fn chain_to(lib: &LibraryFile, hips: usize) -> Vec<usize> {
     let mut chain = vec![hips];
     let mut k = hips;
-    while let Some(p) = lib.skeleton.joints.get(k).and_then(|j| j.parent) {
+    while let Some(p) = lib.body.skeleton.joints.get(k).and_then(|j| j.parent) {
         chain.push(p as usize);
         k = p as usize;
     }
@@ -113,8 +113,8 @@ fn chain_to(lib: &LibraryFile, hips: usize) -> Vec<usize> {
 impl<'a> Motion<'a> {
     /// Prepares the library's clips (already validated by [`LibraryFile::load`]).
     pub fn new(lib: &'a LibraryFile, weights: PoseWeights) -> Motion<'a> {
-        let nj = lib.skeleton.joints.len();
-        let chain = chain_to(lib, lib.hips as usize);
+        let nj = lib.body.skeleton.joints.len();
+        let chain = chain_to(lib, lib.body.hips as usize);
         let root = lib.clips.iter().map(|c| c.ground.iter().map(RootFrame::from).collect()).collect();
         let tilt = lib
             .clips

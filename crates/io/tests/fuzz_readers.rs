@@ -433,7 +433,7 @@ fn use_artifact(kind: ArtifactKind, path: &Path) -> Result<(), String> {
             let (_, lib) = LibraryFile::load(path).map_err(err)?;
             let skeleton = lib.reference_skeleton()?;
             for c in &lib.clips {
-                c.to_clip(&skeleton, lib.fps)?;
+                c.to_clip(&skeleton, lib.body.fps)?;
             }
         }
         ArtifactKind::Graph => {

@@ -317,7 +317,7 @@ pub fn clip_speeds(graph: &GraphFile, pg: &PlanGraph) -> Vec<Option<f64>> {
     for v in (0..pg.len()).filter(|&v| pg.advance_m[v] > 1e-4) {
         let c = &mut sum[pg.clip[v] as usize];
         c.0 += pg.advance_m[v];
-        c.1 += pg.added_frames[v] as f64 / graph.fps;
+        c.1 += pg.added_frames[v] as f64 / graph.body.fps;
     }
     sum.into_iter().map(|(d, t)| (t > 0.0).then(|| d / t)).collect()
 }

@@ -319,7 +319,7 @@ pub fn plan_on_with(
     let cost_fitness: f64 = steps.iter().map(|s| s.cost_fitness).sum();
     let frames = 1 + found.steps.iter().map(|s| pg.added_frames[s.vertex]).sum::<u32>();
     let mut params = params(cfg);
-    params.push(("fps".into(), graph.fps.to_string()));
+    params.push(("fps".into(), graph.body.fps.to_string()));
     if let Some(c) = &control {
         params.push(("control".into(), c.describe()));
     }

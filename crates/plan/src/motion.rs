@@ -157,7 +157,7 @@ impl PlanGraph {
             }
             pg.advance_m.push(adv);
             pg.added_frames.push((b - a) as u32);
-            pg.speed_m_per_s.push(chain_speed(st, &g.natural, &before, v, g.fps));
+            pg.speed_m_per_s.push(chain_speed(st, &g.natural, &before, v, g.body.fps));
         }
         pg.step_start.push(pg.forward_m.len() as u32);
         let reference = pg.median_speed();

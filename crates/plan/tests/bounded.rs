@@ -1,15 +1,15 @@
 //! The bounded search's promise on random small graphs: whenever the optimal search finds
 //! a plan, the bounded one finds one too, costing at most (1 + ε) × the optimal plan's.
 
+mod common;
+
+use common::{Rows, FPS};
 use mps_model::fingerprint::Fingerprint;
-use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
 use mps_model::formats::library::{ClipFile, GroundFrame};
-use mps_model::formats::skeleton::{JointFile, SkeletonFile};
 use mps_model::route::Route;
 use mps_plan::{plan, Config, Search};
 use proptest::prelude::*;
-
-const FPS: f64 = 30.0;
 
 /// A clip of `frames` frames walking at `speed` m/s and turning at `turn` rad/s.
 fn clip(name: &str, frames: u32, speed: f64, turn: f64) -> ClipFile {
@@ -98,34 +98,7 @@ fn graph(spec: &Spec) -> GraphFile {
         offsets.push(targets.len() as u32);
     }
     let weights = costs.iter().map(|c| 10f32.powf(-c)).collect();
-    let mut g = GraphFile {
-        library_fingerprint: [0; 32],
-        skeleton: SkeletonFile {
-            joints: vec![JointFile {
-                name: "Hips".into(),
-                parent: None,
-                offset: [0.0; 3],
-                channels: vec![0, 1, 2, 5, 3, 4],
-                end_site: None,
-            }],
-        },
-        fps: FPS,
-        hips: 0,
-        hip_joints: None,
-        feet: None,
-        params: vec![],
-        clips,
-        vertices,
-        offsets,
-        targets,
-        costs,
-        weights,
-        natural,
-        pruning: PruningFile::default(),
-        steps: VertexSteps::default(),
-    };
-    g.steps = VertexSteps::derive(&g.clips, &g.vertices, g.fps);
-    g
+    common::graph(clips, vertices, natural, Rows { offsets, targets, costs, weights })
 }
 
 fn route_strategy() -> impl Strategy<Value = String> {

@@ -1,16 +1,17 @@
 //! Style and speed control ([`mps_plan::control`]) and the per-metre cost basis on a small
 //! constructed graph of straight clips walking at different paces.
 
+mod common;
+
+use common::{Rows, FPS};
 use mps_model::fingerprint::Fingerprint;
-use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
 use mps_model::formats::library::{ClipFile, GroundFrame};
-use mps_model::formats::skeleton::{JointFile, SkeletonFile};
 use mps_model::route::Route;
 use mps_plan::control::{Control, ControlError};
 use mps_plan::motion::{CostBasis, PlanGraph};
 use mps_plan::{plan, Config, PlanError};
 
-const FPS: f64 = 30.0;
 const FRAMES: u32 = 120;
 const PRIM: u32 = 10;
 
@@ -63,34 +64,12 @@ fn graph() -> GraphFile {
         }
         offsets.push(targets.len() as u32);
     }
-    let mut g = GraphFile {
-        library_fingerprint: [0; 32],
-        skeleton: SkeletonFile {
-            joints: vec![JointFile {
-                name: "Hips".into(),
-                parent: None,
-                offset: [0.0; 3],
-                channels: vec![0, 1, 2, 5, 3, 4],
-                end_site: None,
-            }],
-        },
-        fps: FPS,
-        hips: 0,
-        hip_joints: None,
-        feet: None,
-        params: vec![],
+    common::graph(
         clips,
         vertices,
-        offsets,
-        weights: vec![1.0 / nv as f32; targets.len()],
-        targets,
-        costs,
         natural,
-        pruning: PruningFile::default(),
-        steps: VertexSteps::default(),
-    };
-    g.steps = VertexSteps::derive(&g.clips, &g.vertices, g.fps);
-    g
+        Rows { offsets, costs, weights: vec![1.0 / nv as f32; targets.len()], targets },
+    )
 }
 
 fn route_file(dir: &std::path::Path, json: &str) -> Route {

@@ -1,14 +1,15 @@
 //! Both searches on a small constructed graph: straight, left-arc and right-arc walking.
 
+mod common;
+
+use common::{Rows, FPS};
 use mps_model::fingerprint::Fingerprint;
-use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
 use mps_model::formats::library::{ClipFile, GroundFrame};
-use mps_model::formats::skeleton::{JointFile, SkeletonFile};
 use mps_model::route::Route;
 use mps_plan::{plan, Config, PlanError, Search, Start};
 use proptest::prelude::*;
 
-const FPS: f64 = 30.0;
 const FRAMES: u32 = 120;
 const PRIM: u32 = 10;
 
@@ -67,34 +68,12 @@ fn graph() -> GraphFile {
         }
         offsets.push(targets.len() as u32);
     }
-    let mut g = GraphFile {
-        library_fingerprint: [0; 32],
-        skeleton: SkeletonFile {
-            joints: vec![JointFile {
-                name: "Hips".into(),
-                parent: None,
-                offset: [0.0; 3],
-                channels: vec![0, 1, 2, 5, 3, 4],
-                end_site: None,
-            }],
-        },
-        fps: FPS,
-        hips: 0,
-        hip_joints: None,
-        feet: None,
-        params: vec![],
+    common::graph(
         clips,
         vertices,
-        offsets,
-        targets,
-        costs: weights.iter().map(|w| -w.log10()).collect(),
-        weights,
         natural,
-        pruning: PruningFile::default(),
-        steps: VertexSteps::default(),
-    };
-    g.steps = VertexSteps::derive(&g.clips, &g.vertices, g.fps);
-    g
+        Rows { offsets, targets, costs: weights.iter().map(|w| -w.log10()).collect(), weights },
+    )
 }
 
 fn run(g: &GraphFile, route: &Route, search: Search) -> Result<mps_plan::Planned, PlanError> {

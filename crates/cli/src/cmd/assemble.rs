@@ -127,7 +127,7 @@ fn html_page(out: &Assembled, graph: &GraphFile, title: &str) -> String {
         glb: &glb,
         motion: &out.clip,
         route: Some(&out.route),
-        feet: graph.feet.map(|f| [f[0] as usize, f[1] as usize]),
+        feet: graph.body.feet.map(|f| [f[0] as usize, f[1] as usize]),
         contacts: &out.contacts,
         title,
     })

@@ -47,7 +47,7 @@ pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
         "frames": frames,
         "primitives": lib.primitives.len(),
         "mean_primitive_frames": mean_len,
-        "mean_primitive_s": mean_len / lib.fps,
+        "mean_primitive_s": mean_len / lib.body.fps,
         "fingerprint": fp.to_hex(),
     });
     let human = format!(
@@ -57,7 +57,7 @@ pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
         frames,
         lib.primitives.len(),
         mean_len,
-        mean_len / lib.fps
+        mean_len / lib.body.fps
     );
     out.emit(&summary, &human)
 }

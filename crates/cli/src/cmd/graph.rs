@@ -183,7 +183,7 @@ pub fn stats_json(s: &GraphStats, g: &GraphFile) -> Value {
         "natural_is_top_fraction": s.natural_is_top_fraction,
         "clips": s.clips,
         "frames": s.frames,
-        "fps": g.fps,
+        "fps": g.body.fps,
         "library_fingerprint": Fingerprint(g.library_fingerprint).to_hex(),
         "dropped_by_clip": dropped,
         "clips_without_cross_clip_edges": s.clips_without_cross_edges,

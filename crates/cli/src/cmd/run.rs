@@ -114,7 +114,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     )?;
 
     // Graph.
-    let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.fps));
+    let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.body.fps));
     let graph = reuse_or_build(
         entry("graph", &graph_fp, "mpsgraph"),
         &graph_fp,

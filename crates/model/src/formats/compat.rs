@@ -6,7 +6,7 @@
 
 use super::graph::{GraphFile, PruningFile, VertexFile, VertexSteps};
 use super::library::{ClipFacts, ClipFile, GroundFrame, LibraryFile, PrimitiveFile};
-use super::skeleton::SkeletonFile;
+use super::skeleton::BodyFile;
 use serde::{Deserialize, Serialize};
 
 /// A clip of library v1 and graph v2.
@@ -39,16 +39,8 @@ pub struct ClipFileV1 {
 /// Library format v1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LibraryFileV1 {
-    /// See [`LibraryFile`].
-    pub skeleton: SkeletonFile,
-    /// See [`LibraryFile`].
-    pub fps: f64,
-    /// See [`LibraryFile`].
-    pub hips: u32,
-    /// See [`LibraryFile`].
-    pub hip_joints: Option<[u32; 2]>,
-    /// See [`LibraryFile`].
-    pub feet: Option<[u32; 2]>,
+    /// See [`LibraryFile::body`].
+    pub body: BodyFile,
     /// See [`LibraryFile`].
     pub params: Vec<(String, String)>,
     /// See [`LibraryFile`].
@@ -62,16 +54,8 @@ pub struct LibraryFileV1 {
 pub struct GraphFileV2 {
     /// See [`GraphFile`].
     pub library_fingerprint: [u8; 32],
-    /// See [`GraphFile`].
-    pub skeleton: SkeletonFile,
-    /// See [`GraphFile`].
-    pub fps: f64,
-    /// See [`GraphFile`].
-    pub hips: u32,
-    /// See [`GraphFile`].
-    pub hip_joints: Option<[u32; 2]>,
-    /// See [`GraphFile`].
-    pub feet: Option<[u32; 2]>,
+    /// See [`GraphFile::body`].
+    pub body: BodyFile,
     /// See [`GraphFile`].
     pub params: Vec<(String, String)>,
     /// See [`GraphFile`].
@@ -95,13 +79,9 @@ pub struct GraphFileV2 {
 /// The current clip record of an old clip, labelled by the default rule of its name
 /// ([`crate::labels::labels_of`]), its facts computed (a skeleton that does not
 /// validate gets none: the file's validation then refuses it).
-fn upgrade_clips(
-    clips: Vec<ClipFileV1>,
-    skeleton: &SkeletonFile,
-    hips: u32,
-    feet: Option<[u32; 2]>,
-    fps: f64,
-) -> Vec<ClipFile> {
+fn upgrade_clips(clips: Vec<ClipFileV1>, body: &BodyFile) -> Vec<ClipFile> {
+    let BodyFile { skeleton, fps, hips, feet, .. } = body;
+    let (fps, hips, feet) = (*fps, *hips, *feet);
     let sk = skeleton.to_skeleton().ok();
     clips
         .into_iter()
@@ -145,32 +125,19 @@ fn upgrade_clips(
 impl LibraryFileV1 {
     /// The working library.
     pub fn upgrade(self) -> LibraryFile {
-        let clips = upgrade_clips(self.clips, &self.skeleton, self.hips, self.feet, self.fps);
-        LibraryFile {
-            skeleton: self.skeleton,
-            fps: self.fps,
-            hips: self.hips,
-            hip_joints: self.hip_joints,
-            feet: self.feet,
-            params: self.params,
-            clips,
-            primitives: self.primitives,
-        }
+        let clips = upgrade_clips(self.clips, &self.body);
+        LibraryFile { body: self.body, params: self.params, clips, primitives: self.primitives }
     }
 }
 
 impl GraphFileV2 {
     /// The working graph (the planner's steps derived from the clips' ground tracks).
     pub fn upgrade(self) -> GraphFile {
-        let clips = upgrade_clips(self.clips, &self.skeleton, self.hips, self.feet, self.fps);
-        let steps = VertexSteps::derive(&clips, &self.vertices, self.fps);
+        let clips = upgrade_clips(self.clips, &self.body);
+        let steps = VertexSteps::derive(&clips, &self.vertices, self.body.fps);
         GraphFile {
             library_fingerprint: self.library_fingerprint,
-            skeleton: self.skeleton,
-            fps: self.fps,
-            hips: self.hips,
-            hip_joints: self.hip_joints,
-            feet: self.feet,
+            body: self.body,
             params: self.params,
             clips,
             vertices: self.vertices,

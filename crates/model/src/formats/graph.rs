@@ -29,7 +29,7 @@
 
 use super::clips;
 use super::library::ClipFile;
-use super::skeleton::SkeletonFile;
+use super::skeleton::BodyFile;
 use crate::artifact::{self, ArtifactError, ArtifactKind, Header};
 use crate::fingerprint::Fingerprint;
 use crate::sections::{write_le, SectionedFile, Tag};
@@ -60,16 +60,8 @@ pub const NO_VERTEX: u32 = u32::MAX;
 pub struct GraphFile {
     /// Fingerprint of the library it was built from.
     pub library_fingerprint: [u8; 32],
-    /// The reference skeleton (metres).
-    pub skeleton: SkeletonFile,
-    /// Frames per second of every clip.
-    pub fps: f64,
-    /// The hips joint.
-    pub hips: u32,
-    /// Left and right hip joints defining the facing, if known.
-    pub hip_joints: Option<[u32; 2]>,
-    /// Left and right foot contact points, if known.
-    pub feet: Option<[u32; 2]>,
+    /// The reference skeleton (metres), the frame rate and the joints every clip shares.
+    pub body: BodyFile,
     /// The graph-build parameters, as (name, value) text.
     pub params: Vec<(String, String)>,
     /// The canonical clips (the library's, unchanged), for frames and per-frame data.
@@ -98,16 +90,8 @@ pub struct GraphFile {
 pub struct GraphMeta {
     /// See [`GraphFile::library_fingerprint`].
     pub library_fingerprint: [u8; 32],
-    /// See [`GraphFile::skeleton`].
-    pub skeleton: SkeletonFile,
-    /// See [`GraphFile::fps`].
-    pub fps: f64,
-    /// See [`GraphFile::hips`].
-    pub hips: u32,
-    /// See [`GraphFile::hip_joints`].
-    pub hip_joints: Option<[u32; 2]>,
-    /// See [`GraphFile::feet`].
-    pub feet: Option<[u32; 2]>,
+    /// See [`GraphFile::body`].
+    pub body: BodyFile,
     /// See [`GraphFile::params`].
     pub params: Vec<(String, String)>,
     /// See [`GraphFile::pruning`].
@@ -276,16 +260,12 @@ impl GraphFile {
             Frames::None => false,
             Frames::OfVertices(_) => wanted.get(i).copied().unwrap_or(false),
         };
-        let clips = clips::read(file, meta.skeleton.joints.len(), &load)?;
-        let GraphMeta { library_fingerprint, skeleton, fps, hips, hip_joints, feet, params, pruning, .. } = meta;
+        let clips = clips::read(file, meta.body.skeleton.joints.len(), &load)?;
+        let GraphMeta { library_fingerprint, body, params, pruning, .. } = meta;
         if !edges {
             return Ok(GraphFile {
                 library_fingerprint,
-                skeleton,
-                fps,
-                hips,
-                hip_joints,
-                feet,
+                body,
                 params,
                 clips,
                 vertices,
@@ -305,11 +285,7 @@ impl GraphFile {
         };
         Ok(GraphFile {
             library_fingerprint,
-            skeleton,
-            fps,
-            hips,
-            hip_joints,
-            feet,
+            body,
             params,
             clips,
             vertices,
@@ -327,11 +303,7 @@ impl GraphFile {
     pub fn save(&self, path: &Path, fingerprint: &Fingerprint) -> std::io::Result<()> {
         let meta = GraphMeta {
             library_fingerprint: self.library_fingerprint,
-            skeleton: self.skeleton.clone(),
-            fps: self.fps,
-            hips: self.hips,
-            hip_joints: self.hip_joints,
-            feet: self.feet,
+            body: self.body.clone(),
             params: self.params.clone(),
             pruning: self.pruning.clone(),
             vertices: self.vertices.len() as u64,
@@ -369,14 +341,7 @@ impl GraphFile {
     /// [`GraphFile::validate`]; with `partial`, clips may lack their frames; without
     /// `edges`, only the vertices and clips are checked (see [`GraphFile::load_for_assembly`]).
     fn validate_loaded(&self, partial: bool, edges: bool) -> Result<(), String> {
-        super::library::validate_body(
-            &self.skeleton,
-            self.fps,
-            self.hips,
-            [self.feet, self.hip_joints],
-            &self.clips,
-            partial,
-        )?;
+        super::library::validate_body(&self.body, &self.clips, partial)?;
         let nv = self.vertices.len();
         for (i, v) in self.vertices.iter().enumerate() {
             let Some(c) = self.clips.get(v.clip as usize) else {

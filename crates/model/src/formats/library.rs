@@ -11,7 +11,7 @@
 //! payload, [`super::compat::LibraryFileV1`]) still reads, its facts computed on loading.
 
 use super::clips;
-use super::skeleton::SkeletonFile;
+use super::skeleton::BodyFile;
 use crate::artifact::{self, ArtifactError, ArtifactKind, Header};
 use crate::clip::Clip;
 use crate::fingerprint::Fingerprint;
@@ -39,17 +39,8 @@ pub const CONTACT_RIGHT: u8 = 2;
 /// The whole library (the working form; on disk it is [`LibraryMeta`] and sections).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LibraryFile {
-    /// The reference skeleton (the first clip's, in metres): the output skeleton.
-    pub skeleton: SkeletonFile,
-    /// Frames per second of every canonical clip.
-    pub fps: f64,
-    /// The hips joint: the body's root for ground position and heading.
-    pub hips: u32,
-    /// Left and right hip joints whose lateral vector defines the body's facing
-    /// (forward = (left − right) × up); `None`: facing is the hips' yaw.
-    pub hip_joints: Option<[u32; 2]>,
-    /// Left and right foot contact points (toe joints, else foot joints), if found.
-    pub feet: Option<[u32; 2]>,
+    /// The skeleton, frame rate and joints every clip shares.
+    pub body: BodyFile,
     /// The extract parameters, as (name, value) text, for `mps inspect`.
     pub params: Vec<(String, String)>,
     /// The canonical clips, in input order.
@@ -61,16 +52,8 @@ pub struct LibraryFile {
 /// The library's small fields: its `meta` section.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LibraryMeta {
-    /// See [`LibraryFile::skeleton`].
-    pub skeleton: SkeletonFile,
-    /// See [`LibraryFile::fps`].
-    pub fps: f64,
-    /// See [`LibraryFile::hips`].
-    pub hips: u32,
-    /// See [`LibraryFile::hip_joints`].
-    pub hip_joints: Option<[u32; 2]>,
-    /// See [`LibraryFile::feet`].
-    pub feet: Option<[u32; 2]>,
+    /// See [`LibraryFile::body`].
+    pub body: BodyFile,
     /// See [`LibraryFile::params`].
     pub params: Vec<(String, String)>,
 }
@@ -223,11 +206,11 @@ impl LibraryFile {
                 let file = SectionedFile::open(path, ArtifactKind::Library, VERSION)
                     .map_err(|e| e.readable(OLDEST_VERSION))?;
                 let meta: LibraryMeta = file.decode(META)?;
-                let nj = meta.skeleton.joints.len();
+                let nj = meta.body.skeleton.joints.len();
                 let clips = clips::read(&file, nj, &|_| true)?;
                 let primitives = file.decode(PRIMITIVES)?;
-                let LibraryMeta { skeleton, fps, hips, hip_joints, feet, params } = meta;
-                LibraryFile { skeleton, fps, hips, hip_joints, feet, params, clips, primitives }
+                let LibraryMeta { body, params } = meta;
+                LibraryFile { body, params, clips, primitives }
             }
         };
         lib.validate().map_err(|reason| ArtifactError::Invalid {
@@ -240,14 +223,7 @@ impl LibraryFile {
 
     /// Writes the library atomically (format v2), streaming the frames.
     pub fn save(&self, path: &Path, fingerprint: &Fingerprint) -> std::io::Result<()> {
-        let meta = LibraryMeta {
-            skeleton: self.skeleton.clone(),
-            fps: self.fps,
-            hips: self.hips,
-            hip_joints: self.hip_joints,
-            feet: self.feet,
-            params: self.params.clone(),
-        };
+        let meta = LibraryMeta { body: self.body.clone(), params: self.params.clone() };
         let n = 2 + clips::section_count(&self.clips);
         crate::sections::save(path, ArtifactKind::Library, VERSION, fingerprint, n, &mut |s| {
             s.bincode(META, &meta)?;
@@ -258,7 +234,7 @@ impl LibraryFile {
 
     /// Checks every cross-reference and array length.
     pub fn validate(&self) -> Result<(), String> {
-        validate_body(&self.skeleton, self.fps, self.hips, [self.feet, self.hip_joints], &self.clips, false)?;
+        validate_body(&self.body, &self.clips, false)?;
         for (i, p) in self.primitives.iter().enumerate() {
             let Some(c) = self.clips.get(p.clip as usize) else {
                 return Err(format!("primitive {i} refers to a missing clip"));
@@ -272,7 +248,7 @@ impl LibraryFile {
 
     /// The reference skeleton (already validated by [`LibraryFile::load`]).
     pub fn reference_skeleton(&self) -> Result<Skeleton, String> {
-        self.skeleton.to_skeleton().map_err(|e| e.to_string())
+        self.body.skeleton.to_skeleton().map_err(|e| e.to_string())
     }
 }
 
@@ -281,14 +257,9 @@ impl LibraryFile {
 ///
 /// With `partial`, a clip may also have no per-frame arrays at all (a graph loaded
 /// without the frames of that clip, see [`super::graph::Frames`]).
-pub(crate) fn validate_body(
-    skeleton: &SkeletonFile,
-    fps: f64,
-    hips: u32,
-    joint_pairs: [Option<[u32; 2]>; 2],
-    clips: &[ClipFile],
-    partial: bool,
-) -> Result<(), String> {
+pub(crate) fn validate_body(body: &BodyFile, clips: &[ClipFile], partial: bool) -> Result<(), String> {
+    let BodyFile { skeleton, fps, hips, hip_joints, feet } = body;
+    let (fps, hips, joint_pairs) = (*fps, *hips, [*feet, *hip_joints]);
     let nj = skeleton.to_skeleton().map_err(|e| e.to_string())?.len();
     if !(fps.is_finite() && fps > 0.0) {
         return Err(format!("frame rate {fps} is not positive"));

@@ -79,3 +79,21 @@ impl SkeletonFile {
         Skeleton::new(joints)
     }
 }
+
+/// The body every clip of a library (and of the graph made from it) shares: the
+/// reference skeleton, the clips' frame rate and the joints later stages read. On disk it
+/// encodes as its fields in order, inside each artifact's small fields.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BodyFile {
+    /// The reference skeleton (the first clip's, in metres): the output skeleton.
+    pub skeleton: SkeletonFile,
+    /// Frames per second of every canonical clip.
+    pub fps: f64,
+    /// The hips joint: the body's root for ground position and heading.
+    pub hips: u32,
+    /// Left and right hip joints whose lateral vector defines the body's facing
+    /// (forward = (left − right) × up); `None`: facing is the hips' yaw.
+    pub hip_joints: Option<[u32; 2]>,
+    /// Left and right foot contact points (toe joints, else foot joints), if found.
+    pub feet: Option<[u32; 2]>,
+}

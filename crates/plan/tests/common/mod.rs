@@ -1,0 +1,47 @@
+//! What the planner's integration tests share: a graph from its parts.
+
+use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps};
+use mps_model::formats::library::ClipFile;
+use mps_model::formats::skeleton::{BodyFile, JointFile, SkeletonFile};
+
+/// Frames per second of the test clips.
+pub const FPS: f64 = 30.0;
+
+/// Edges as compressed rows: row starts, targets, transition costs and weights.
+pub struct Rows {
+    pub offsets: Vec<u32>,
+    pub targets: Vec<u32>,
+    pub costs: Vec<f32>,
+    pub weights: Vec<f32>,
+}
+
+/// A graph of these clips, vertices, natural successors and edges, on a skeleton of one
+/// root joint (no feet), with the planner's steps derived.
+pub fn graph(clips: Vec<ClipFile>, vertices: Vec<VertexFile>, natural: Vec<u32>, rows: Rows) -> GraphFile {
+    let root = JointFile {
+        name: "Hips".into(),
+        parent: None,
+        offset: [0.0; 3],
+        channels: vec![0, 1, 2, 5, 3, 4],
+        end_site: None,
+    };
+    let body =
+        BodyFile { skeleton: SkeletonFile { joints: vec![root] }, fps: FPS, hips: 0, hip_joints: None, feet: None };
+    let Rows { offsets, targets, costs, weights } = rows;
+    let mut g = GraphFile {
+        library_fingerprint: [0; 32],
+        body,
+        params: vec![],
+        clips,
+        vertices,
+        offsets,
+        targets,
+        weights,
+        costs,
+        natural,
+        pruning: PruningFile::default(),
+        steps: VertexSteps::default(),
+    };
+    g.steps = VertexSteps::derive(&g.clips, &g.vertices, FPS);
+    g
+}
