@@ -3,40 +3,12 @@
 
 mod common;
 
-use common::{Rows, FPS};
+use common::{clip, Rows};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
-use mps_model::formats::library::{ClipFile, GroundFrame};
 use mps_model::route::Route;
 use mps_plan::{plan, Config, Search};
 use proptest::prelude::*;
-
-/// A clip of `frames` frames walking at `speed` m/s and turning at `turn` rad/s.
-fn clip(name: &str, frames: u32, speed: f64, turn: f64) -> ClipFile {
-    let (mut x, mut z, mut h) = (0.0f64, 0.0f64, 0.0f64);
-    let mut ground = Vec::new();
-    for _ in 0..frames {
-        ground.push(GroundFrame { x: x as f32, z: z as f32, heading_rad: h as f32, height_m: 0.9 });
-        x += speed / FPS * h.sin();
-        z += speed / FPS * h.cos();
-        h += turn / FPS;
-    }
-    ClipFile {
-        name: name.into(),
-        source_fingerprint: [0; 32],
-        source_frames: frames,
-        skipped_frames: 0,
-        source_fps: FPS,
-        metres_per_unit: 1.0,
-        frames,
-        translations: vec![[0.0, 0.9, 0.0]; frames as usize],
-        rotations: vec![[0.0, 0.0, 0.0, 1.0]; frames as usize],
-        ground,
-        contacts: vec![0; frames as usize],
-        facts: Default::default(),
-        labels: mps_model::labels::labels_of(name),
-    }
-}
 
 /// A random graph: clips of random speed and turning cut into primitives of random
 /// lengths, each vertex followed by its natural successor (cost 0) and by a random set of

@@ -3,10 +3,10 @@
 
 mod common;
 
-use common::{Rows, FPS};
+use common::{clip, Rows};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
-use mps_model::formats::library::{ClipFile, GroundFrame};
+use mps_model::formats::library::ClipFile;
 use mps_model::route::Route;
 use mps_plan::control::{Control, ControlError};
 use mps_plan::motion::{CostBasis, PlanGraph};
@@ -20,30 +20,13 @@ const CLIPS: [(&str, f64); 4] =
     [("walk_normal_001", 1.2), ("walk_tired_001", 0.8), ("walk_feminine_001", 1.0), ("run_001", 3.0)];
 
 /// A straight clip at `speed` m/s.
-fn clip(name: &str, speed: f64) -> ClipFile {
-    let ground = (0..FRAMES)
-        .map(|f| GroundFrame { x: 0.0, z: (f as f64 * speed / FPS) as f32, heading_rad: 0.0, height_m: 0.9 })
-        .collect();
-    ClipFile {
-        name: name.into(),
-        source_fingerprint: [0; 32],
-        source_frames: FRAMES,
-        skipped_frames: 0,
-        source_fps: FPS,
-        metres_per_unit: 1.0,
-        frames: FRAMES,
-        translations: vec![[0.0, 0.9, 0.0]; FRAMES as usize],
-        rotations: vec![[0.0, 0.0, 0.0, 1.0]; FRAMES as usize],
-        ground,
-        contacts: vec![0; FRAMES as usize],
-        facts: Default::default(),
-        labels: mps_model::labels::labels_of(name),
-    }
+fn straight(name: &str, speed: f64) -> ClipFile {
+    clip(name, FRAMES, speed, 0.0)
 }
 
 /// Every vertex may follow every other: the natural successor for free, a jump for 1.
 fn graph() -> GraphFile {
-    let clips: Vec<ClipFile> = CLIPS.iter().map(|(n, v)| clip(n, *v)).collect();
+    let clips: Vec<ClipFile> = CLIPS.iter().map(|(n, v)| straight(n, *v)).collect();
     let per_clip = FRAMES / PRIM;
     let vertices: Vec<VertexFile> = (0..clips.len() as u32 * per_clip)
         .map(|i| VertexFile {

@@ -2,10 +2,10 @@
 
 mod common;
 
-use common::{Rows, FPS};
+use common::{clip, Rows};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
-use mps_model::formats::library::{ClipFile, GroundFrame};
+use mps_model::formats::library::ClipFile;
 use mps_model::route::Route;
 use mps_plan::{plan, Config, PlanError, Search, Start};
 use proptest::prelude::*;
@@ -13,37 +13,15 @@ use proptest::prelude::*;
 const FRAMES: u32 = 120;
 const PRIM: u32 = 10;
 
-/// A clip walking at 1.2 m/s turning at `turn` rad/s.
-fn clip(name: &str, turn: f64) -> ClipFile {
-    let (mut x, mut z, mut h) = (0.0f64, 0.0f64, 0.0f64);
-    let mut ground = Vec::new();
-    for _ in 0..FRAMES {
-        ground.push(GroundFrame { x: x as f32, z: z as f32, heading_rad: h as f32, height_m: 0.9 });
-        x += 1.2 / FPS * h.sin();
-        z += 1.2 / FPS * h.cos();
-        h += turn / FPS;
-    }
-    ClipFile {
-        name: name.into(),
-        source_fingerprint: [0; 32],
-        source_frames: FRAMES,
-        skipped_frames: 0,
-        source_fps: FPS,
-        metres_per_unit: 1.0,
-        frames: FRAMES,
-        translations: vec![[0.0, 0.9, 0.0]; FRAMES as usize],
-        rotations: vec![[0.0, 0.0, 0.0, 1.0]; FRAMES as usize],
-        ground,
-        contacts: vec![0; FRAMES as usize],
-        facts: Default::default(),
-        labels: mps_model::labels::labels_of(name),
-    }
+/// A clip walking at 1.2 m/s and turning at `turn` rad/s.
+fn turning(name: &str, turn: f64) -> ClipFile {
+    clip(name, FRAMES, 1.2, turn)
 }
 
 /// Clips turning at 0, +0.6 and −0.6 rad/s, cut into 10-frame vertices; every vertex may
 /// follow every other, the natural successor being the likeliest.
 fn graph() -> GraphFile {
-    let clips = vec![clip("straight", 0.0), clip("left", 0.6), clip("right", -0.6)];
+    let clips = vec![turning("straight", 0.0), turning("left", 0.6), turning("right", -0.6)];
     let mut vertices = Vec::new();
     for c in 0..3u32 {
         for k in 0..FRAMES / PRIM {

@@ -1,7 +1,7 @@
 //! What the planner's integration tests share: a graph from its parts.
 
 use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps};
-use mps_model::formats::library::ClipFile;
+use mps_model::formats::library::{ClipFile, GroundFrame};
 use mps_model::formats::skeleton::{BodyFile, JointFile, SkeletonFile};
 
 /// Frames per second of the test clips.
@@ -44,4 +44,31 @@ pub fn graph(clips: Vec<ClipFile>, vertices: Vec<VertexFile>, natural: Vec<u32>,
     };
     g.steps = VertexSteps::derive(&g.clips, &g.vertices, FPS);
     g
+}
+
+/// A clip of `frames` frames walking at `speed` m/s and turning at `turn` rad/s.
+pub fn clip(name: &str, frames: u32, speed: f64, turn: f64) -> ClipFile {
+    let (mut x, mut z, mut h) = (0.0f64, 0.0f64, 0.0f64);
+    let mut ground = Vec::new();
+    for _ in 0..frames {
+        ground.push(GroundFrame { x: x as f32, z: z as f32, heading_rad: h as f32, height_m: 0.9 });
+        x += speed / FPS * h.sin();
+        z += speed / FPS * h.cos();
+        h += turn / FPS;
+    }
+    ClipFile {
+        name: name.into(),
+        source_fingerprint: [0; 32],
+        source_frames: frames,
+        skipped_frames: 0,
+        source_fps: FPS,
+        metres_per_unit: 1.0,
+        frames,
+        translations: vec![[0.0, 0.9, 0.0]; frames as usize],
+        rotations: vec![[0.0, 0.0, 0.0, 1.0]; frames as usize],
+        ground,
+        contacts: vec![0; frames as usize],
+        facts: Default::default(),
+        labels: mps_model::labels::labels_of(name),
+    }
 }
