@@ -423,6 +423,21 @@ const POW10: [f64; 23] = [
     1e21, 1e22,
 ];
 
+/// Appends the run of decimal digits at `tok[*i..]` to `mantissa` (moving `i` past it,
+/// counting in `digits` those from the first non-zero one on): how many were read, or
+/// `None` when the mantissa overflows.
+fn mantissa_digits(tok: &[u8], i: &mut usize, mantissa: &mut u64, digits: &mut u32) -> Option<usize> {
+    let start = *i;
+    while let Some(&b) = tok.get(*i).filter(|b| b.is_ascii_digit()) {
+        *mantissa = mantissa.checked_mul(10)?.checked_add(u64::from(b - b'0'))?;
+        if *mantissa > 0 {
+            *digits += 1;
+        }
+        *i += 1;
+    }
+    Some(*i - start)
+}
+
 /// `[sign] digits [. digits] [e [sign] digits]` with a mantissa below 2⁵³ and a decimal
 /// exponent within ±22: then `m · 10^e` (or `m / 10^−e`) is one correctly rounded
 /// operation on exact operands, so the result equals the standard parser's.
@@ -442,34 +457,14 @@ fn fast_f64(tok: &[u8]) -> Option<f64> {
     let mut mantissa: u64 = 0;
     let mut digits = 0u32;
     let mut exp: i32 = 0;
-    let mut any = false;
-    while let Some(&b) = tok.get(i) {
-        if !b.is_ascii_digit() {
-            break;
-        }
-        mantissa = mantissa.checked_mul(10)?.checked_add(u64::from(b - b'0'))?;
-        if mantissa > 0 {
-            digits += 1;
-        }
-        any = true;
-        i += 1;
-    }
+    let whole = mantissa_digits(tok, &mut i, &mut mantissa, &mut digits)?;
+    let mut fraction = 0;
     if tok.get(i) == Some(&b'.') {
         i += 1;
-        while let Some(&b) = tok.get(i) {
-            if !b.is_ascii_digit() {
-                break;
-            }
-            mantissa = mantissa.checked_mul(10)?.checked_add(u64::from(b - b'0'))?;
-            if mantissa > 0 {
-                digits += 1;
-            }
-            exp -= 1;
-            any = true;
-            i += 1;
-        }
+        fraction = mantissa_digits(tok, &mut i, &mut mantissa, &mut digits)?;
+        exp -= fraction as i32;
     }
-    if !any {
+    if whole + fraction == 0 {
         return None;
     }
     if let Some(b'e' | b'E') = tok.get(i) {
