@@ -95,6 +95,49 @@ pub struct CurvatureIndex {
     run_end: Vec<u32>,
     /// Arc length the table covers, metres.
     length_m: f64,
+    /// `theta_lo[j][i]`, `theta_hi[j][i]`: least and greatest heading sample of samples
+    /// `i..i + 2^j` (for [`CurvatureIndex::heading_range`]).
+    theta_lo: Vec<Vec<f64>>,
+    theta_hi: Vec<Vec<f64>>,
+}
+
+/// A sparse table over `values` (levels of spans 1, 2, 4, … up to 2^[`TOP_LEVEL`]) for
+/// range minima and maxima.
+fn sparse_min_max(values: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut span = 1;
+    let (mut lo, mut hi) = (vec![values.to_vec()], vec![values.to_vec()]);
+    while let (Some(l), Some(h)) = (lo.last(), hi.last()) {
+        if 2 * span > lo[0].len() || lo.len() > TOP_LEVEL {
+            break;
+        }
+        let count = l.len() - span;
+        let next_lo: Vec<f64> = (0..count).map(|i| l[i].min(l[i + span])).collect();
+        let next_hi: Vec<f64> = (0..count).map(|i| h[i].max(h[i + span])).collect();
+        lo.push(next_lo);
+        hi.push(next_hi);
+        span *= 2;
+    }
+    (lo, hi)
+}
+
+/// Least and greatest entry of `first..end` (non-empty, within the table) of a
+/// [`sparse_min_max`] table: two overlapping spans of 2^j entries cover it; longer than
+/// twice the top level's span, it is walked in top-level spans.
+fn sparse_query(lo_t: &[Vec<f64>], hi_t: &[Vec<f64>], first: usize, end: usize) -> (f64, f64) {
+    let j = ((usize::BITS - 1 - (end - first).leading_zeros()) as usize).min(lo_t.len() - 1);
+    let span = 1 << j;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut at = first;
+    loop {
+        let k = at.min(end - span);
+        lo = lo.min(lo_t[j][k]);
+        hi = hi.max(hi_t[j][k]);
+        if k + span >= end {
+            break;
+        }
+        at += span;
+    }
+    (lo, hi)
 }
 
 /// The sparse table's top level: spans of up to 2^5 cells (32 cm), more than a frame's
@@ -126,19 +169,8 @@ impl CurvatureIndex {
     /// The index of a tabulated heading's curvature cells.
     fn new(heading_rad: &[f64]) -> CurvatureIndex {
         let cells: Vec<f64> = heading_rad.windows(2).map(|w| (w[1] - w[0]) / TABLE_STEP_M).collect();
-        let mut span = 1;
-        let (mut lo, mut hi) = (vec![cells.clone()], vec![cells]);
-        while let (Some(l), Some(h)) = (lo.last(), hi.last()) {
-            if 2 * span > lo[0].len() || lo.len() > TOP_LEVEL {
-                break;
-            }
-            let count = l.len() - span;
-            let next_lo: Vec<f64> = (0..count).map(|i| l[i].min(l[i + span])).collect();
-            let next_hi: Vec<f64> = (0..count).map(|i| h[i].max(h[i + span])).collect();
-            lo.push(next_lo);
-            hi.push(next_hi);
-            span *= 2;
-        }
+        let (lo, hi) = sparse_min_max(&cells);
+        let (theta_lo, theta_hi) = sparse_min_max(heading_rad);
         let cells = &lo[0];
         let (mut run_start, mut run_end) = (vec![0u32; cells.len()], vec![0u32; cells.len()]);
         let mut start = 0;
@@ -151,7 +183,19 @@ impl CurvatureIndex {
             run_end[start..=end].fill(end as u32);
             start = end + 1;
         }
-        CurvatureIndex { lo, hi, run_start, run_end, length_m: (heading_rad.len() - 1) as f64 * TABLE_STEP_M }
+        let length_m = (heading_rad.len() - 1) as f64 * TABLE_STEP_M;
+        CurvatureIndex { lo, hi, run_start, run_end, length_m, theta_lo, theta_hi }
+    }
+
+    /// The least and greatest heading [`HeadingTable::at`] gives at any arc position in
+    /// `[from_m, to_m]` (held beyond the ends). The heading is interpolated linearly
+    /// between samples, so it stays within the samples bracketing the interval; one more
+    /// sample either side absorbs rounding of the positions.
+    pub fn heading_range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
+        let samples = self.theta_lo[0].len();
+        let first = cell_floor(from_m).saturating_sub(1).min(samples - 1);
+        let end = (cell_ceil(to_m) + 2).clamp(first + 1, samples);
+        sparse_query(&self.theta_lo, &self.theta_hi, first, end)
     }
 
     /// The curvature over arc positions `[from_m, to_m]` if it is one value there (within
@@ -213,24 +257,12 @@ impl CurvatureIndex {
     fn range_of(&self, from_m: f64, to_m: f64, beyond: bool) -> (f64, f64) {
         let cells = self.lo.first().map_or(0, Vec::len);
         let outside = (beyond && (from_m < 0.0 || to_m > self.length_m)) || cells == 0;
-        let first = (from_m / TABLE_STEP_M).floor().clamp(0.0, cells as f64) as usize;
-        let end = (to_m / TABLE_STEP_M).ceil().clamp(0.0, cells as f64) as usize;
+        let (first, end) = (cell_floor(from_m).min(cells), cell_ceil(to_m).min(cells));
         let (mut lo, mut hi) = if outside { (0.0, 0.0) } else { (f64::INFINITY, f64::NEG_INFINITY) };
         if first < end {
-            // Two overlapping spans of 2^j cells cover the interval; longer than twice the
-            // top level's span, it is walked in top-level spans.
-            let j = ((usize::BITS - 1 - (end - first).leading_zeros()) as usize).min(self.lo.len() - 1);
-            let span = 1 << j;
-            let mut at = first;
-            loop {
-                let k = at.min(end - span);
-                lo = lo.min(self.lo[j][k]);
-                hi = hi.max(self.hi[j][k]);
-                if k + span >= end {
-                    break;
-                }
-                at += span;
-            }
+            let (l, h) = sparse_query(&self.lo, &self.hi, first, end);
+            lo = lo.min(l);
+            hi = hi.max(h);
         }
         if lo > hi {
             (0.0, 0.0)

@@ -30,22 +30,42 @@
 //! `F ≥ Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi]) / (σ ln 10)`. For the table the stretch of each
 //! frame is known to within Δ (range queries on [`crate::fitness::CurvatureIndex`]); for
 //! λ it is the whole route. On a line or a circle the range is a point and the bound is
-//! w's exact fitness; near a polyline's corner it is wide and the bound falls towards 0.
+//! w's exact fitness. Near a polyline's (filleted) corner the range is wide; there the
+//! table's bounds also use the route's headings ([`least_forced_yaw_in`]): a frame's
+//! turning lies between the heading differences of where it can start and end, and a
+//! run of frames near the corner cannot all be spared it,
+//! `Σ_f |Δθ_f − Δh_f| ≥ |Σ_f Δθ_f − Σ_f Δh_f|`, with the run's turning bounded the same
+//! way.
 //! Every bound also adds w's [`PlanGraph::step_floor`], the least its control terms
 //! ([`crate::control`]) can cost wherever it is placed.
 //!
 //! Vertices that do not move forward are left out, as in the searches. The table has
-//! `vertices × (K + 1)` entries with `Δ = max(MIN_STEP_M, reach / MAX_LEVELS)`; building it
+//! `vertices × (K + 1)` entries with `Δ = max(MIN_STEP_M, reach / MAX_LEVELS)` (the
+//! finer [`FINE_STEP_M`] on routes that are largely stretches of one curvature but not
+//! one throughout: a polyline's fillets are placed twice as precisely); building it
 //! costs `edges × K` steps (levels in parallel over vertices) plus, on routes whose
 //! curvature varies, one fitness bound per vertex and level.
 
-use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
+use crate::fitness::{CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::motion::PlanGraph;
 use crate::ratio::RatioBound;
 use rayon::prelude::*;
 
 /// Finest distance step of the table, metres.
 pub const MIN_STEP_M: f64 = 0.1;
+/// The table's distance step on routes made mostly of stretches of one curvature (a
+/// polyline's straight segments and fillets; [`FINE_SHARED`]), metres. There the per-level
+/// fitness bounds are mostly shared rows, so halving the step costs about twice the
+/// table's relaxation, and the finer windows place the fillets twice as precisely: on the
+/// 12k-primitive tiled graph the zig-zag `polyline:0,0;2,3;0,6;2,9;0,12` went from 200k
+/// expanded states to 153 (docs/DECISIONS.md, "Bounded search"). On routes whose
+/// curvature varies everywhere (a sine) every level's row is its own and the step stays
+/// [`MIN_STEP_M`].
+pub const FINE_STEP_M: f64 = 0.05;
+/// Least share of levels whose vertices see one curvature for [`FINE_STEP_M`] (the
+/// zig-zag's is 0.45, a sine's and the figure-eight's 0). A route of one curvature (a
+/// line, a circle) keeps [`MIN_STEP_M`]: its fitness bounds are exact already.
+pub const FINE_SHARED: f64 = 0.25;
 /// Most distance levels of the table.
 pub const MAX_LEVELS: usize = 1024;
 /// Fewest distance levels the edge budget may leave.
@@ -79,25 +99,94 @@ pub struct CostToGo {
     fitness: Vec<f32>,
 }
 
-/// The least and greatest prefix sums of each vertex's forward steps (how far behind and
-/// ahead of its start position its frames can be), over all vertices.
-fn reach_extent(g: &PlanGraph) -> (f64, f64) {
-    let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for v in 0..g.len() {
-        let mut s = 0.0;
-        for (d, _) in g.steps(v) {
-            s += d;
-            lo = lo.min(s);
-            hi = hi.max(s);
-        }
+/// The least and greatest prefix sums of a vertex's forward steps (how far behind and
+/// ahead of its start position its frames can be).
+fn vertex_reach(g: &PlanGraph, v: usize) -> (f64, f64) {
+    let (mut lo, mut hi, mut s) = (0.0f64, 0.0f64, 0.0);
+    for (d, _) in g.steps(v) {
+        s += d;
+        lo = lo.min(s);
+        hi = hi.max(s);
     }
     (lo, hi)
+}
+
+/// [`vertex_reach`]'s extremes over all vertices.
+fn reach_extent(g: &PlanGraph) -> (f64, f64) {
+    (0..g.len()).map(|v| vertex_reach(g, v)).fold((0.0, 0.0), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)))
 }
 
 /// `Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi])`: the least forced yaw of vertex v on any route whose
 /// curvature stays in `[κ_lo, κ_hi]`.
 fn least_forced_yaw(g: &PlanGraph, v: usize, kappa: (f64, f64)) -> f64 {
     g.steps(v).map(|(d, turn)| outside(turn, d * kappa.0, d * kappa.1)).sum()
+}
+
+/// Widest interval of a frame's route turning (radians) that the curvature bound alone
+/// gives before [`least_forced_yaw_in`] consults the headings (a corner in its stretch).
+const WIDE_TURN_RAD: f64 = 0.01;
+
+/// The route's turning between positions `s + from` and `s + to` for any start `s` in
+/// `window`: between the least and greatest difference of the headings there.
+fn turn_between(curvature: &CurvatureIndex, window: (f64, f64), from: f64, to: f64) -> (f64, f64) {
+    let (a_lo, a_hi) = curvature.heading_range(window.0 + from, window.1 + from);
+    let (b_lo, b_hi) = curvature.heading_range(window.0 + to, window.1 + to);
+    (b_lo - a_hi, b_hi - a_lo)
+}
+
+/// The least forced yaw of vertex w whose first frame starts anywhere in `window`.
+///
+/// Frame f's route turning `Δθ_f` lies in `d_f·[κ_lo, κ_hi]` over the stretch it can
+/// cover, and also within the heading differences between where it can start and end
+/// ([`turn_between`]); its forced yaw is at least the distance of its own turning from
+/// that interval. Near a corner the curvature range is useless (a polyline's corner is a
+/// cell of huge curvature) and, the corner's cell being uncertain within the window,
+/// each of the frames that may hold it can be spared it, but not all of them: for a run
+/// of such frames `Σ_f |Δθ_f − Δh_f| ≥ |Σ_f Δθ_f − Σ_f Δh_f|`, and the run's total
+/// route turning is bounded by the heading differences between its ends. A run's bound
+/// is the greater of the two.
+fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, window: (f64, f64)) -> f64 {
+    let (lo, hi) = window;
+    let mut at = 0.0;
+    let mut yaw = 0.0;
+    // The open run of wide frames: where it starts, Σ own turning, Σ of the frames'
+    // intervals (lo, hi), Σ of the frames' own bounds.
+    let mut run: Option<(f64, f64, f64, f64, f64)> = None;
+    let close = |run: (f64, f64, f64, f64, f64), end: f64| -> f64 {
+        let (start, turn, sum_lo, sum_hi, each) = run;
+        let (t_lo, t_hi) = turn_between(curvature, window, start, end);
+        let (r_lo, r_hi) = (sum_lo.max(t_lo), sum_hi.min(t_hi));
+        if r_lo <= r_hi {
+            outside(turn, r_lo, r_hi).max(each)
+        } else {
+            each
+        }
+    };
+    for (d, turn) in g.steps(w) {
+        let next = at + d;
+        let (a, b) = if at <= next { (at, next) } else { (next, at) };
+        let kappa = curvature.range(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
+        let (mut i_lo, mut i_hi) = if d >= 0.0 { (d * kappa.0, d * kappa.1) } else { (d * kappa.1, d * kappa.0) };
+        if i_hi - i_lo > WIDE_TURN_RAD {
+            let (t_lo, t_hi) = turn_between(curvature, window, at, next);
+            if i_lo.max(t_lo) <= i_hi.min(t_hi) {
+                (i_lo, i_hi) = (i_lo.max(t_lo), i_hi.min(t_hi));
+            }
+            let own = outside(turn, i_lo, i_hi);
+            let r = run.get_or_insert((at, 0.0, 0.0, 0.0, 0.0));
+            (r.1, r.2, r.3, r.4) = (r.1 + turn, r.2 + i_lo, r.3 + i_hi, r.4 + own);
+        } else {
+            if let Some(r) = run.take() {
+                yaw += close(r, at);
+            }
+            yaw += outside(turn, i_lo, i_hi);
+        }
+        at = next;
+    }
+    if let Some(r) = run.take() {
+        yaw += close(r, at);
+    }
+    yaw
 }
 
 /// How far `x` lies outside the interval spanned by `a` and `b`.
@@ -118,11 +207,6 @@ impl CostToGo {
     pub fn new(g: &PlanGraph, table: &HeadingTable, goal_m: f64, sigma_rad: f64) -> CostToGo {
         let n = g.len();
         let reach = goal_m.max(0.0);
-        // As fine as MIN_STEP_M allows, within MAX_LEVELS and the table's memory budget.
-        let budget = (TABLE_CELLS / n.max(1)).clamp(MIN_LEVELS, MAX_LEVELS);
-        let step_m = (reach / budget as f64).max(MIN_STEP_M);
-        let levels = (reach / step_m).ceil() as usize;
-        let width = levels + 1;
         let (behind, ahead) = reach_extent(g);
         let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
         // Fitness bounds. The frames of a vertex w placed at level k (starting somewhere
@@ -130,6 +214,29 @@ impl CostToGo {
         // turns on it by the frame's forward step times a curvature in that stretch's range.
         let curvature = table.curvature_index();
         let whole_kappa = curvature.range(behind - TABLE_STEP_M, goal_m + ahead + TABLE_STEP_M);
+        // On a line or a circle one bound holds everywhere.
+        let constant = whole_kappa.0 == whole_kappa.1;
+        // As fine as the least step allows, within MAX_LEVELS and the table's memory
+        // budget: FINE_STEP_M where the route is largely stretches of one curvature but not
+        // one curvature throughout (many levels then share a row of fitness bounds, see
+        // below), else MIN_STEP_M.
+        let budget = (TABLE_CELLS / n.max(1)).clamp(MIN_LEVELS, MAX_LEVELS);
+        let shared = |step_m: f64| {
+            let levels = (reach / step_m).ceil() as usize;
+            let one = (0..=levels)
+                .filter(|&k| {
+                    let (lo, hi) = (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
+                    curvature.one_curvature(lo + behind - TABLE_STEP_M, hi + ahead + TABLE_STEP_M).is_some()
+                })
+                .count();
+            one as f64 / (levels + 1) as f64
+        };
+        let inside_kappa = curvature.range_within(0.0, goal_m);
+        let fine = inside_kappa.1 - inside_kappa.0 > ONE_CURVATURE && shared(FINE_STEP_M) >= FINE_SHARED;
+        let least_step = if fine { FINE_STEP_M } else { MIN_STEP_M };
+        let step_m = (reach / budget as f64).max(least_step);
+        let levels = (reach / step_m).ceil() as usize;
+        let width = levels + 1;
         // Per-vertex fitness bounds for one curvature range over the whole stretch.
         let bounds_for = |kappa: (f64, f64)| -> Vec<f32> {
             (0..n)
@@ -143,8 +250,6 @@ impl CostToGo {
                 .collect()
         };
         let whole = bounds_for(whole_kappa);
-        // On a line or a circle one bound holds everywhere.
-        let constant = whole_kappa.0 == whole_kappa.1;
         let per_level: Vec<f32> = if constant {
             Vec::new()
         } else {
@@ -160,6 +265,7 @@ impl CostToGo {
                 })
                 .collect();
             let spread = 2.0 * ONE_CURVATURE;
+            let reaches: Vec<(f64, f64)> = (0..n).map(|v| vertex_reach(g, v)).collect();
             let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
             for kappa in level_kappa.iter().flatten() {
                 if !rows.iter().any(|r| (r.0 - kappa).abs() <= ONE_CURVATURE) {
@@ -172,6 +278,7 @@ impl CostToGo {
                 .flat_map_iter(|k| {
                     let (lo, hi) = window(k);
                     let curvature = &curvature;
+                    let reaches = &reaches;
                     let row = level_kappa[k]
                         .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
                         .map(|r| &r.1);
@@ -182,15 +289,13 @@ impl CostToGo {
                         if !g.moves_forward(w) {
                             return 0.0;
                         }
-                        let mut at = 0.0;
-                        let mut yaw = 0.0;
-                        for (d, turn) in g.steps(w) {
-                            let next = at + d;
-                            let (a, b) = if at <= next { (at, next) } else { (next, at) };
-                            let kappa = curvature.range(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
-                            yaw += outside(turn, d * kappa.0, d * kappa.1);
-                            at = next;
-                        }
+                        // One curvature over all that this vertex can reach (not every
+                        // vertex's reach): its bound is that curvature's, as in `rows`.
+                        let (back, on) = reaches[w];
+                        let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
+                            Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
+                            None => least_forced_yaw_in(g, curvature, w, (lo, hi)),
+                        };
                         (yaw * scale + g.step_floor[w]) as f32
                     })
                 })
@@ -210,7 +315,6 @@ impl CostToGo {
         // 0: the table is still exact then, unless a level's relaxation does not settle,
         // and then it is rebuilt with bounds that hold past the end too (reduced costs
         // ≥ 0 everywhere).
-        let inside_kappa = curvature.range_within(0.0, goal_m);
         let inside = bounds_for(inside_kappa);
         let build = |fit_for_ratio: &[f32], strict: bool| -> Option<(Vec<f32>, f64, Vec<f64>)> {
             let ratio = RatioBound::new(g, fit_for_ratio);
@@ -328,5 +432,103 @@ impl CostToGo {
         // Positive, so truncation is the floor.
         let k = ((remaining_m / self.step_m) as usize).min(self.levels);
         (self.lambda * remaining_m + self.potential[v] + self.table[k * self.n + v] as f64).max(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fitness::forced_yaw;
+    use mps_model::route::Route;
+
+    /// A graph of `vertices` (each its steps (forward m, turn rad)) and no edges: enough
+    /// for the fitness bounds, which read only the steps.
+    fn steps_graph(vertices: &[Vec<(f64, f64)>]) -> PlanGraph {
+        let mut step_start = vec![0u32];
+        let (mut forward_m, mut turn_rad, mut offset_m, mut advance_m) = (vec![], vec![], vec![], vec![]);
+        for steps in vertices {
+            let mut at = 0.0;
+            for &(d, t) in steps {
+                at += d;
+                forward_m.push(d);
+                turn_rad.push(t);
+                offset_m.push(at);
+            }
+            advance_m.push(at);
+            step_start.push(forward_m.len() as u32);
+        }
+        let n = vertices.len();
+        PlanGraph {
+            allowed: vec![true; n],
+            clip: vec![0; n],
+            speed_m_per_s: vec![1.0; n],
+            step_floor: vec![0.0; n],
+            cost_weight: vec![1.0; n],
+            step_start,
+            forward_m,
+            turn_rad,
+            offset_m,
+            advance_m,
+            added_frames: vec![1; n],
+            offsets: vec![0; n + 1],
+            targets: vec![],
+            cost: vec![],
+        }
+    }
+
+    /// The corner-aware bound never exceeds the forced yaw of any placement in its window,
+    /// on routes with fillets, corners that turn back, smooth curvature and none.
+    #[test]
+    fn the_windowed_forced_yaw_bound_holds_for_every_start_in_the_window() {
+        // A small deterministic generator (no extra dependency).
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let vertices: Vec<Vec<(f64, f64)>> = (0..40)
+            .map(|i| {
+                let frames = 2 + i % 14;
+                let rate = uniform(-1.5, 1.5);
+                (0..frames)
+                    .map(|_| {
+                        let d = uniform(-0.01, 0.07);
+                        (d, d * rate + uniform(-0.03, 0.03))
+                    })
+                    .collect()
+            })
+            .collect();
+        let g = steps_graph(&vertices);
+        let routes = [
+            "polyline:0,0;2,3;0,6;2,9;0,12",
+            "polyline:0,0;0,1;0.2,1.1;0.1,1.3;0.3,1.4;0.2,1.6;0,0",
+            "sine:amplitude=1,wavelength=3,length=6",
+            "circle:radius=1.5",
+            "line:length=3",
+        ];
+        let mut tight = 0usize;
+        for spec in routes {
+            let route = Route::parse(spec).unwrap();
+            let table = HeadingTable::new(&route);
+            let index = table.curvature_index();
+            let length = route.length_m();
+            let mut lo = -0.15;
+            while lo < length + 0.1 {
+                let window = (lo, lo + 0.1);
+                for w in 0..g.len() {
+                    let bound = least_forced_yaw_in(&g, index, w, window);
+                    let least = (0..=20)
+                        .map(|i| forced_yaw(&table, lo + 0.1 * i as f64 / 20.0, g.steps(w)))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(bound <= least + 1e-9, "{spec}: vertex {w} from {lo:.3}: bound {bound} > {least}");
+                    tight += usize::from(bound > 0.5 * least && least > 0.05);
+                }
+                lo += 0.037;
+            }
+        }
+        // Not vacuous.
+        assert!(tight > 100, "{tight}");
     }
 }
