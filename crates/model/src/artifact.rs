@@ -578,7 +578,7 @@ fn process_is_gone(_pid: u32) -> bool {
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::indexing_slicing)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn sample() -> Vec<u8> {
@@ -598,19 +598,24 @@ mod tests {
         assert_eq!(h.fingerprint, Fingerprint([7; 32]));
     }
 
-    #[test]
-    fn every_truncation_and_bit_flip_is_caught() {
-        let b = sample();
-        for cut in 0..b.len() {
-            assert!(check(&b[..cut]).is_err(), "truncation at {cut} passed");
+    /// Asserts that `refused` holds for every truncation of `bytes` and for every single
+    /// bit flipped in it.
+    pub(crate) fn assert_all_damage_refused(bytes: &[u8], refused: impl Fn(&[u8]) -> bool) {
+        for cut in 0..bytes.len() {
+            assert!(refused(&bytes[..cut]), "truncation at {cut} passed");
         }
-        for byte in 0..b.len() {
+        for byte in 0..bytes.len() {
             for bit in 0..8 {
-                let mut d = b.clone();
+                let mut d = bytes.to_vec();
                 d[byte] ^= 1 << bit;
-                assert!(check(&d).is_err(), "flip at {byte}.{bit} passed");
+                assert!(refused(&d), "flip at {byte}.{bit} passed");
             }
         }
+    }
+
+    #[test]
+    fn every_truncation_and_bit_flip_is_caught() {
+        assert_all_damage_refused(&sample(), |d| check(d).is_err());
     }
 
     #[test]

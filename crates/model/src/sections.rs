@@ -521,16 +521,7 @@ mod tests {
     fn every_truncation_and_bit_flip_is_caught_by_a_reader_of_every_section() {
         let dir = tempfile::tempdir().unwrap();
         let b = sample(dir.path());
-        for cut in 0..b.len() {
-            assert!(read_all(&b[..cut]).is_err(), "truncation at {cut} passed");
-        }
-        for byte in 0..b.len() {
-            for bit in 0..8 {
-                let mut d = b.clone();
-                d[byte] ^= 1 << bit;
-                assert!(read_all(&d).is_err(), "flip at {byte}.{bit} passed");
-            }
-        }
+        crate::artifact::tests::assert_all_damage_refused(&b, |d| read_all(d).is_err());
     }
 
     #[test]
