@@ -81,17 +81,18 @@ fn window_distances(c: &mut Criterion) {
     g.finish();
 }
 
+/// The planner's configuration for each search, by name.
+fn search_configs() -> [(&'static str, mps_plan::Config); 3] {
+    [mps_plan::Search::Bounded, mps_plan::Search::Optimal, mps_plan::Search::Paper]
+        .map(|search| (search.name(), mps_plan::Config { search, ..mps_plan::Config::default() }))
+}
+
 fn plan_searches(c: &mut Criterion) {
     let (graph, fp) = paper_graph();
     let route = mps_model::route::Route::parse("circle:radius=3").unwrap();
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
-    for (name, search) in [
-        ("bounded", mps_plan::Search::Bounded),
-        ("optimal", mps_plan::Search::Optimal),
-        ("paper", mps_plan::Search::Paper),
-    ] {
-        let cfg = mps_plan::Config { search, ..mps_plan::Config::default() };
+    for (name, cfg) in search_configs() {
         let expanded = mps_plan::plan(&graph, &fp, &route, &cfg).expect("a plan").plan.expanded;
         g.throughput(Throughput::Elements(expanded.max(1)));
         g.bench_function(format!("{name}_circle"), |b| b.iter(|| mps_plan::plan(&graph, &fp, &route, &cfg).unwrap()));
@@ -138,12 +139,7 @@ fn synthesis(c: &mut Criterion) {
     let assemble_cfg = mps_assemble::Config::default();
     let mut g = c.benchmark_group("synthesis");
     g.sample_size(10);
-    for (name, search) in [
-        ("bounded", mps_plan::Search::Bounded),
-        ("optimal", mps_plan::Search::Optimal),
-        ("paper", mps_plan::Search::Paper),
-    ] {
-        let cfg = mps_plan::Config { search, ..mps_plan::Config::default() };
+    for (name, cfg) in search_configs() {
         let synthesize = || {
             let planned = mps_plan::plan(&graph, &fp, &route, &cfg).unwrap();
             let out = mps_assemble::assemble(&graph, &fp, &planned.plan, &assemble_cfg).unwrap();
