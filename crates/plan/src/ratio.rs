@@ -18,9 +18,12 @@
 //! distances, which on long routes loses a little at every step.
 
 use crate::motion::PlanGraph;
+use rayon::prelude::*;
 
 /// Most policy-iteration rounds before giving up (the bound is then switched off).
 const MAX_ROUNDS: usize = 200;
+/// Vertices per parallel task of a policy-improvement pass.
+const PARALLEL_VERTICES: usize = 4096;
 
 /// The cost-per-metre bound: λ and the potentials x.
 #[derive(Debug, Clone)]
@@ -78,17 +81,18 @@ fn howard(g: &PlanGraph, fit: &[f32]) -> Option<(f64, Vec<f64>)> {
     if !alive.iter().any(|&a| a) {
         return None;
     }
-    // Initial policy: each vertex's cheapest kept successor per metre.
-    let mut policy = vec![usize::MAX; n];
+    // Initial policy: each vertex's cheapest kept successor per metre, with its
+    // transition cost (so that evaluating a policy never searches a row).
+    let mut policy = vec![(usize::MAX, 0.0); n];
     for v in (0..n).filter(|&v| alive[v]) {
-        let mut best = (f64::INFINITY, usize::MAX);
+        let mut best = (f64::INFINITY, usize::MAX, 0.0);
         for (w, c) in g.successors(v).filter(|&(w, _)| alive[w]) {
             let (cost, len) = edge(g, fit, w, c);
             if cost / len < best.0 {
-                best = (cost / len, w);
+                best = (cost / len, w, c);
             }
         }
-        policy[v] = best.1;
+        policy[v] = (best.1, best.2);
     }
     let mut eta = vec![0.0; n];
     let mut x = vec![0.0; n];
@@ -96,34 +100,42 @@ fn howard(g: &PlanGraph, fit: &[f32]) -> Option<(f64, Vec<f64>)> {
     let mut converged = false;
     for _ in 0..MAX_ROUNDS {
         evaluate(g, fit, &alive, &policy, &mut eta, &mut x);
-        // Improve the reachable cycle ratio first, then the potentials.
-        let mut changed = false;
-        for v in (0..n).filter(|&v| alive[v]) {
+        // Improve the reachable cycle ratio first, then the potentials; each vertex's
+        // choice depends only on η and x, so the rows are scanned in parallel.
+        let by_ratio = |v: usize| -> Option<(usize, f64)> {
             let best = g
                 .successors(v)
                 .filter(|&(w, _)| alive[w])
-                .map(|(w, _)| (eta[w], w))
-                .fold((f64::INFINITY, usize::MAX), |a, b| if b.0 < a.0 { b } else { a });
-            if best.0 < eta[v] - eps {
-                policy[v] = best.1;
-                changed = true;
+                .map(|(w, c)| (eta[w], w, c))
+                .fold((f64::INFINITY, usize::MAX, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+            (best.0 < eta[v] - eps).then_some((best.1, best.2))
+        };
+        let by_potential = |v: usize| -> Option<(usize, f64)> {
+            let mut best = (x[v] - eps * (1.0 + x[v].abs()), usize::MAX, 0.0);
+            for (w, c) in g.successors(v).filter(|&(w, _)| alive[w] && (eta[w] - eta[v]).abs() <= eps) {
+                let (cost, len) = edge(g, fit, w, c);
+                let value = cost - eta[v] * len + x[w];
+                if value < best.0 {
+                    best = (value, w, c);
+                }
             }
+            (best.1 != usize::MAX).then_some((best.1, best.2))
+        };
+        let improve = |choose: &(dyn Fn(usize) -> Option<(usize, f64)> + Sync)| -> Vec<(usize, (usize, f64))> {
+            (0..n)
+                .into_par_iter()
+                .with_min_len(PARALLEL_VERTICES)
+                .filter(|&v| alive[v])
+                .filter_map(|v| choose(v).map(|p| (v, p)))
+                .collect()
+        };
+        let mut better = improve(&by_ratio);
+        if better.is_empty() {
+            better = improve(&by_potential);
         }
-        if !changed {
-            for v in (0..n).filter(|&v| alive[v]) {
-                let mut best = (x[v] - eps * (1.0 + x[v].abs()), usize::MAX);
-                for (w, c) in g.successors(v).filter(|&(w, _)| alive[w] && (eta[w] - eta[v]).abs() <= eps) {
-                    let (cost, len) = edge(g, fit, w, c);
-                    let value = cost - eta[v] * len + x[w];
-                    if value < best.0 {
-                        best = (value, w);
-                    }
-                }
-                if best.1 != usize::MAX {
-                    policy[v] = best.1;
-                    changed = true;
-                }
-            }
+        let changed = !better.is_empty();
+        for (v, p) in better {
+            policy[v] = p;
         }
         if !changed {
             converged = true;
@@ -167,14 +179,13 @@ fn relax(g: &PlanGraph, fit: &[f32], lambda: f64, mut pot: Vec<f64>) -> Option<V
 
 /// Howard's value determination: for the policy graph (one successor per vertex), the
 /// ratio η of the cycle each vertex reaches and potentials x along the way.
-fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[usize], eta: &mut [f64], x: &mut [f64]) {
+fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[(usize, f64)], eta: &mut [f64], x: &mut [f64]) {
     let n = g.len();
     // 0: unvisited, 1: on the current walk, 2: done.
     let mut state = vec![0u8; n];
     let mut walk: Vec<usize> = Vec::new();
     let cost_of = |v: usize| {
-        let w = policy[v];
-        let c = g.successors(v).find(|&(t, _)| t == w).map_or(0.0, |(_, c)| c);
+        let (w, c) = policy[v];
         edge(g, fit, w, c)
     };
     for s in (0..n).filter(|&v| alive[v]) {
@@ -186,7 +197,7 @@ fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[usize], eta: &
         while state[v] == 0 {
             state[v] = 1;
             walk.push(v);
-            v = policy[v];
+            v = policy[v].0;
         }
         if state[v] == 1 {
             // A new cycle, from v round to v.
@@ -204,7 +215,7 @@ fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[usize], eta: &
             for &u in walk[at + 1..].iter().rev() {
                 let (c, l) = cost_of(u);
                 eta[u] = ratio;
-                x[u] = c - ratio * l + x[policy[u]];
+                x[u] = c - ratio * l + x[policy[u].0];
             }
             for &u in &walk[at..] {
                 state[u] = 2;
@@ -214,7 +225,7 @@ fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[usize], eta: &
         // The walk's remaining vertices lead into a finished part.
         for &u in walk.iter().rev() {
             let (c, l) = cost_of(u);
-            let w = policy[u];
+            let w = policy[u].0;
             eta[u] = eta[w];
             x[u] = c - eta[w] * l + x[w];
             state[u] = 2;
