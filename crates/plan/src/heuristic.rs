@@ -322,17 +322,20 @@ impl CostToGo {
             // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
             // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
             let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
-            // Each vertex's edges to moving successors, flattened for the inner loop: target,
-            // reduced cost without the level's fitness (c − λ·a_w + x(w) − x(v)) and ⌈a_w/Δ⌉.
+            // Each vertex's edges to moving successors, flattened for the inner loop (as two
+            // arrays, which the first pass of every level streams): target and reduced cost
+            // without the level's fitness (c − λ·a_w + x(w) − x(v)).
             let mut edge_start = Vec::with_capacity(n + 1);
-            let mut edges: Vec<(u32, f32, i32)> = Vec::with_capacity(g.targets.len());
+            let mut edge_to: Vec<u32> = Vec::with_capacity(g.targets.len());
+            let mut edge_reduced: Vec<f32> = Vec::with_capacity(g.targets.len());
             for v in 0..n {
-                edge_start.push(edges.len());
+                edge_start.push(edge_to.len());
                 for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
-                    edges.push((w as u32, (c - lambda * g.advance_m[w] + x[w] - x[v]) as f32, covers[w] as i32));
+                    edge_to.push(w as u32);
+                    edge_reduced.push((c - lambda * g.advance_m[w] + x[w] - x[v]) as f32);
                 }
             }
-            edge_start.push(edges.len());
+            edge_start.push(edge_to.len());
             // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
             let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
             let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
@@ -356,9 +359,10 @@ impl CostToGo {
                 // Levels below k are final; level-k terms start at +∞.
                 let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
                     let mut best = f32::INFINITY;
-                    for &(w, reduced, covers) in &edges[edge_start[v]..edge_start[v + 1]] {
+                    let (a, b) = (edge_start[v], edge_start[v + 1]);
+                    for (&w, &reduced) in edge_to[a..b].iter().zip(&edge_reduced[a..b]) {
                         let w = w as usize;
-                        let j = k as i64 - covers as i64;
+                        let j = k as i64 - covers[w];
                         let first = below(j, w);
                         let second = if j + 1 < k as i64 {
                             below(j + 1, w)
@@ -374,13 +378,30 @@ impl CostToGo {
                     }
                     best
                 };
-                let inf = vec![f32::INFINITY; n];
-                let first: Vec<f32> = if n >= PARALLEL_VERTICES {
-                    (0..n).into_par_iter().map(|v| relax(v, &inf, false)).collect()
-                } else {
-                    (0..n).map(|v| relax(v, &inf, false)).collect()
+                // First pass, with level k's own terms at +∞: an edge v → w adds to its
+                // reduced cost a term that depends on w alone (w's fitness bound and the
+                // smaller of its two levels below), so that term is computed once per
+                // vertex and each edge reads one value of it.
+                let ahead = |w: usize| -> f32 {
+                    if !g.moves_forward(w) {
+                        return f32::INFINITY; // no edge leads to it
+                    }
+                    let j = k as i64 - covers[w];
+                    let second = if j + 1 < k as i64 { below(j + 1, w) } else { f32::INFINITY };
+                    fit[w] + below(j, w).min(second)
                 };
-                row.copy_from_slice(&first);
+                let cheapest = |ahead: &[f32], v: usize| -> f32 {
+                    let (a, b) = (edge_start[v], edge_start[v + 1]);
+                    let to = edge_to[a..b].iter();
+                    to.zip(&edge_reduced[a..b]).map(|(&w, &r)| r + ahead[w as usize]).fold(f32::INFINITY, f32::min)
+                };
+                if n >= PARALLEL_VERTICES {
+                    let ahead: Vec<f32> = (0..n).into_par_iter().map(ahead).collect();
+                    row.par_iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
+                } else {
+                    let ahead: Vec<f32> = (0..n).map(ahead).collect();
+                    row.iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
+                }
                 // A vertex advancing at most Δ can leave the remaining length on level k
                 // itself: those rows are relaxed until they stop changing (Bellman-Ford from
                 // +∞). If that takes too long, a strict build gives up; otherwise (reduced
