@@ -266,7 +266,21 @@ fn header_checksum(bytes: &[u8]) -> [u8; 8] {
 
 /// Lays out the full artifact bytes (header and payload).
 pub fn encode_artifact(kind: ArtifactKind, version: u32, fingerprint: &Fingerprint, payload: &[u8]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
+    let mut out = encode_header(kind, version, fingerprint, payload.len() as u64, blake3::hash(payload).as_bytes());
+    out.extend_from_slice(payload);
+    out
+}
+
+/// The [`HEADER_LEN`] header bytes of an artifact whose payload has this length and
+/// blake3 checksum (a sectioned file's "payload checksum" is its section table's).
+pub(crate) fn encode_header(
+    kind: ArtifactKind,
+    version: u32,
+    fingerprint: &Fingerprint,
+    payload_len: u64,
+    payload_sum: &[u8; 32],
+) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_LEN);
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&kind.tag());
     out.extend_from_slice(&version.to_le_bytes());
@@ -276,13 +290,44 @@ pub fn encode_artifact(kind: ArtifactKind, version: u32, fingerprint: &Fingerpri
     }
     out.extend_from_slice(&producer);
     out.extend_from_slice(&fingerprint.0);
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(blake3::hash(payload).as_bytes());
+    out.extend_from_slice(&payload_len.to_le_bytes());
+    out.extend_from_slice(payload_sum);
     // `out` now holds exactly the 120 checksummed header bytes.
     let sum = header_checksum(&out);
     out.extend_from_slice(&sum);
-    out.extend_from_slice(payload);
     out
+}
+
+/// The checks of a decoded header that every reader of a whole artifact makes: the
+/// expected kind, exactly format version `version`, and `found` payload bytes where the
+/// header says `payload_len`.
+pub(crate) fn check_header(
+    path: &Path,
+    header: &Header,
+    kind: ArtifactKind,
+    version: u32,
+    found: u64,
+) -> Result<(), ArtifactError> {
+    let path_buf = || path.to_path_buf();
+    if header.kind != kind {
+        return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
+    }
+    if header.format_version != version {
+        return Err(ArtifactError::Version {
+            path: path_buf(),
+            kind,
+            found: header.format_version,
+            oldest: version,
+            newest: version,
+        });
+    }
+    if found < header.payload_len {
+        return Err(ArtifactError::TruncatedPayload { path: path_buf(), kind, expected: header.payload_len, found });
+    }
+    if found > header.payload_len {
+        return Err(ArtifactError::TrailingBytes { path: path_buf(), kind, extra: found - header.payload_len });
+    }
+    Ok(())
 }
 
 /// The header's fields in order, each taken off the front of the remaining bytes.
@@ -356,29 +401,10 @@ pub fn check_artifact_versions<'a>(
 ) -> Result<(Header, &'a [u8]), ArtifactError> {
     let version = *versions.end();
     let header = decode_header(path, bytes)?;
-    let path_buf = || path.to_path_buf();
-    if header.kind != kind {
-        return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
-    }
-    if header.format_version != version {
-        return Err(ArtifactError::Version {
-            path: path_buf(),
-            kind,
-            found: header.format_version,
-            oldest: version,
-            newest: version,
-        });
-    }
     let payload = bytes.get(HEADER_LEN..).unwrap_or_default();
-    let found = payload.len() as u64;
-    if found < header.payload_len {
-        return Err(ArtifactError::TruncatedPayload { path: path_buf(), kind, expected: header.payload_len, found });
-    }
-    if found > header.payload_len {
-        return Err(ArtifactError::TrailingBytes { path: path_buf(), kind, extra: found - header.payload_len });
-    }
+    check_header(path, &header, kind, version, payload.len() as u64)?;
     if blake3::hash(payload).as_bytes() != &header.payload_checksum {
-        return Err(ArtifactError::PayloadDamaged { path: path_buf(), kind });
+        return Err(ArtifactError::PayloadDamaged { path: path.to_path_buf(), kind });
     }
     Ok((header, payload))
 }

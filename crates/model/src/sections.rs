@@ -24,7 +24,7 @@
 //! lets a reader take arrays in place.
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
-use crate::artifact::{self, decode_header, ArtifactError, ArtifactKind, Header, HEADER_LEN, MAGIC};
+use crate::artifact::{self, decode_header, ArtifactError, ArtifactKind, Header, HEADER_LEN};
 use crate::fingerprint::Fingerprint;
 use std::fs::File;
 use std::io::{Seek, SeekFrom, Write};
@@ -131,37 +131,18 @@ pub fn save(
             table.extend_from_slice(&e.len.to_le_bytes());
             table.extend_from_slice(&e.checksum);
         }
-        let header = header_bytes(kind, version, fingerprint, pos - HEADER_LEN as u64, blake3::hash(&table).as_bytes());
+        let header = artifact::encode_header(
+            kind,
+            version,
+            fingerprint,
+            pos - HEADER_LEN as u64,
+            blake3::hash(&table).as_bytes(),
+        );
         file.seek(SeekFrom::Start(0))?;
         file.write_all(&header)?;
         file.write_all(&table)?;
         Ok(())
     })
-}
-
-/// The 128 header bytes (the layout of [`crate::artifact`]).
-fn header_bytes(
-    kind: ArtifactKind,
-    version: u32,
-    fingerprint: &Fingerprint,
-    payload_len: u64,
-    sum: &[u8; 32],
-) -> Vec<u8> {
-    let mut out = Vec::with_capacity(HEADER_LEN);
-    out.extend_from_slice(&MAGIC);
-    out.extend_from_slice(&kind.tag());
-    out.extend_from_slice(&version.to_le_bytes());
-    let mut producer = [0u8; 32];
-    for (d, s) in producer.iter_mut().zip(artifact::producer().as_bytes()) {
-        *d = *s;
-    }
-    out.extend_from_slice(&producer);
-    out.extend_from_slice(&fingerprint.0);
-    out.extend_from_slice(&payload_len.to_le_bytes());
-    out.extend_from_slice(sum);
-    let [a, b, c, d, e, f, g, h, ..] = *blake3::hash(&out).as_bytes();
-    out.extend_from_slice(&[a, b, c, d, e, f, g, h]);
-    out
 }
 
 /// Where a writer puts its sections, one after the other.
@@ -308,30 +289,7 @@ impl SectionedFile {
         header: Header,
     ) -> Result<SectionedFile, ArtifactError> {
         let path_buf = || path.to_path_buf();
-        if header.kind != kind {
-            return Err(ArtifactError::WrongKind { path: path_buf(), found: header.kind, expected: kind });
-        }
-        if header.format_version != version {
-            return Err(ArtifactError::Version {
-                path: path_buf(),
-                kind,
-                found: header.format_version,
-                oldest: version,
-                newest: version,
-            });
-        }
-        let found = (bytes.len() - HEADER_LEN) as u64;
-        if found < header.payload_len {
-            return Err(ArtifactError::TruncatedPayload {
-                path: path_buf(),
-                kind,
-                expected: header.payload_len,
-                found,
-            });
-        }
-        if found > header.payload_len {
-            return Err(ArtifactError::TrailingBytes { path: path_buf(), kind, extra: found - header.payload_len });
-        }
+        artifact::check_header(path, &header, kind, version, (bytes.len() - HEADER_LEN) as u64)?;
         let damaged = || ArtifactError::PayloadDamaged { path: path_buf(), kind };
         let count = bytes
             .get(HEADER_LEN..HEADER_LEN + 8)
