@@ -25,12 +25,18 @@
 //! continuous and the curvature is constant on each piece.
 //!
 //! Polyline corners are rounded by a circular fillet tangent to both segments: nominal
-//! radius [`FILLET_RADIUS_M`] (0.5 m, about a walker's tightest comfortable turn), made
-//! smaller where needed so that the fillet uses at most [`FILLET_SHARE`] (40 %) of the
-//! shorter adjacent segment — two fillets on one segment then never overlap, and the
-//! route still passes within a few centimetres of every corner of a metre-scale
-//! polyline. The first and last points are never moved (a closed polyline's start is
-//! a corner that stays sharp: the avatar starts there). A corner that turns straight
+//! radius [`FILLET_RADIUS_M`] (0.5 m, about a walker's tightest comfortable turn) for a
+//! corner of 90° or more; a gentler corner of φ gets the radius whose arc is as long as a
+//! quarter turn on the nominal one (r = 0.5 m × (π/2)/φ, [`GENTLE_TURN_RAD`]), so that a
+//! polyline sampled from a smooth curve (a route drawn by hand, a figure-eight given as
+//! points) keeps that curve's curvature instead of becoming straight pieces joined by
+//! tight 0.5 m bends. Either radius is made smaller where needed so that the fillet uses
+//! at most [`FILLET_SHARE`] (half) of the shorter adjacent segment — two fillets on one
+//! segment then at most meet, and on a densely sampled curve they do, leaving a chain of
+//! arcs. Each fillet ends exactly on its outgoing segment, so that rounding errors cannot
+//! build up along thousands of short pieces. The first and last points are never moved
+//! (a closed polyline's start is a corner that stays sharp: the avatar starts there). A
+//! corner that turns straight
 //! back (a 180° reversal) cannot be rounded; there the heading jumps by π.
 //!
 //! # Conventions
@@ -66,7 +72,11 @@ pub const SAGITTA_M: f64 = 1e-4;
 /// Nominal radius of the arc that rounds a polyline corner.
 pub const FILLET_RADIUS_M: f64 = 0.5;
 /// Largest share of the shorter adjacent segment a corner's fillet may take.
-pub const FILLET_SHARE: f64 = 0.4;
+pub const FILLET_SHARE: f64 = 0.5;
+/// Corners turning less than this get a fillet radius of [`FILLET_RADIUS_M`] ×
+/// `GENTLE_TURN_RAD / φ`: every fillet's arc is at least a quarter turn of the nominal
+/// radius long (0.785 m), where the segments leave room.
+pub const GENTLE_TURN_RAD: f64 = std::f64::consts::FRAC_PI_2;
 /// Default half-width (arc length) of the window a hinted [`Route::project`] searches.
 pub const PROJECT_WINDOW_M: f64 = 2.0;
 /// A hinted projection also stops where the route has turned this far from the hint's

@@ -1,6 +1,6 @@
 //! Sampling the route shapes into the dense arc-length parametrised polyline.
 
-use super::{DVec2, Route, RouteError, FILLET_RADIUS_M, FILLET_SHARE, MAX_VERTICES, SAGITTA_M};
+use super::{DVec2, Route, RouteError, FILLET_RADIUS_M, FILLET_SHARE, GENTLE_TURN_RAD, MAX_VERTICES, SAGITTA_M};
 use crate::rotation::wrap_angle;
 use std::f64::consts::{PI, TAU};
 
@@ -151,6 +151,14 @@ impl PathBuilder {
         self.push(p, s + len, h_line);
     }
 
+    /// Moves the last vertex to `p` (by rounding errors only), keeping its arc length
+    /// and heading.
+    fn snap_last(&mut self, p: DVec2) {
+        if let Some(last) = self.points.last_mut() {
+            *last = p;
+        }
+    }
+
     /// A circular arc from the current point and heading, turning by `sweep_rad`
     /// (positive: left) on radius `radius_m`.
     ///
@@ -209,9 +217,9 @@ fn sample_sine(path: &mut PathBuilder, amplitude_m: f64, wavelength_m: f64, leng
 /// Straight segments through `points`, each interior corner rounded by a fillet.
 ///
 /// At a corner turning by φ (|φ| < π), a fillet of radius r touches both segments at
-/// the tangent length t = r·tan(|φ|/2) from the corner. r is [`FILLET_RADIUS_M`] unless
-/// t would exceed [`FILLET_SHARE`] of the shorter adjacent segment, in which case r is
-/// reduced to make t exactly that share. Reversals (|φ| ≈ π) and straight-through
+/// the tangent length t = r·tan(|φ|/2) from the corner. r is [`FILLET_RADIUS_M`] ×
+/// max(1, [`GENTLE_TURN_RAD`]/|φ|) unless t would exceed [`FILLET_SHARE`] of the shorter
+/// adjacent segment, in which case r is reduced to make t exactly that share. Reversals (|φ| ≈ π) and straight-through
 /// vertices get no fillet.
 fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), RouteError> {
     check_vertices("polyline", points.len() as f64 * (PI / MAX_STEP_RAD + 3.0))?;
@@ -223,13 +231,22 @@ fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), Route
         let turn = wrap_angle(yaw(d_out) - yaw(d_in));
         let shorter = points[i].distance(points[i - 1]).min(points[i].distance(points[i + 1]));
         let tan_half = (turn.abs() / 2.0).tan();
-        let tangent_m = (FILLET_RADIUS_M * tan_half).min(FILLET_SHARE * shorter);
-        if turn.abs() > PI - REVERSAL_RAD || tangent_m <= SAME_POINT_M {
+        if turn.abs() > PI - REVERSAL_RAD || turn.abs() < REVERSAL_RAD {
+            path.line_to(points[i]);
+            continue;
+        }
+        let radius_m = FILLET_RADIUS_M * (GENTLE_TURN_RAD / turn.abs()).max(1.0);
+        let tangent_m = (radius_m * tan_half).min(FILLET_SHARE * shorter);
+        if tangent_m <= SAME_POINT_M {
             path.line_to(points[i]);
             continue;
         }
         path.line_to(points[i] - d_in * tangent_m);
         path.arc(turn, tangent_m / tan_half);
+        // The arc ends on the outgoing segment to rounding; put it there exactly, so that
+        // the short straight pieces between the fillets of a densely sampled curve keep
+        // their segments' headings instead of compounding millimetre errors.
+        path.snap_last(points[i] + d_out * tangent_m);
     }
     path.line_to(points[points.len() - 1]);
     Ok(())

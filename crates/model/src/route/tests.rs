@@ -157,14 +157,56 @@ fn polyline_corners_are_rounded() {
 
 #[test]
 fn short_segments_get_smaller_fillets() {
-    // Segment of 0.5 m: the fillets may take 0.2 m of it each; a 90° corner then has a
-    // radius of 0.2 m.
+    // Segment of 0.5 m: the fillets may take half of it, 0.25 m, each; a 90° corner then
+    // has a radius of 0.25 m.
     let r = route("polyline:0,0;0,3;0.5,3;0.5,6");
     let (s, _) = r.project([0.0, 3.0], None);
-    assert!((r.curvature_at(s) - 1.0 / 0.2).abs() < 1e-6);
-    let corner_len = FRAC_PI_2 * 0.2;
-    assert!((r.length_m() - (6.5 - 4.0 * 0.2 + 2.0 * corner_len)).abs() < 1e-9);
-    assert!(max_heading_step(&r, 1e-3) < 5.1e-3 + 1e-9);
+    assert!((r.curvature_at(s) - 1.0 / 0.25).abs() < 1e-6);
+    let corner_len = FRAC_PI_2 * 0.25;
+    assert!((r.length_m() - (6.5 - 4.0 * 0.25 + 2.0 * corner_len)).abs() < 1e-9);
+    assert!(max_heading_step(&r, 1e-3) < 4.1e-3 + 1e-9);
+}
+
+#[test]
+fn gentle_corners_turn_over_a_quarter_turn_of_the_nominal_radius() {
+    // A corner of φ < 90° gets the radius whose arc is as long as a quarter turn on the
+    // nominal radius: r = 0.5 m × (π/2) / φ.
+    let r = route("polyline:0,0;0,10;2,20"); // a left turn (towards +x)
+    let phi = (2.0f64 / 10.0).atan();
+    let (s, _) = r.project([0.0, 10.0], None);
+    let radius = FILLET_RADIUS_M * FRAC_PI_2 / phi;
+    assert!((r.curvature_at(s) - 1.0 / radius).abs() < 1e-6, "{}", r.curvature_at(s));
+    // A right angle and sharper keep the nominal radius (polyline_corners_are_rounded).
+}
+
+#[test]
+fn a_densely_sampled_circle_keeps_its_curvature() {
+    // 0.2 m chords of a circle of radius 3 (a drawn curve): the fillets meet, so the
+    // route is a chain of arcs of about the circle's own radius, with no straight pieces
+    // between tight bends, and its length is the arc's.
+    let (radius, chord) = (3.0f64, 0.2f64);
+    let step = 2.0 * (chord / (2.0 * radius)).asin();
+    let points: Vec<String> = (0..=60)
+        .map(|i| {
+            let a = i as f64 * step;
+            format!("{:.6},{:.6}", radius * (1.0 - a.cos()), radius * a.sin())
+        })
+        .collect();
+    let r = route(&format!("polyline:{}", points.join(";")));
+    let sweep = 60.0 * step;
+    // The ends are half a chord of straight line each; the rest is arc of radius ≈ 3.
+    for i in 1..100 {
+        let s = chord + (r.length_m() - 2.0 * chord) * i as f64 / 100.0;
+        assert!((r.curvature_at(s) - 1.0 / radius).abs() < 0.01, "at {s}: {}", r.curvature_at(s));
+    }
+    // Its length: half a chord at either end and 59 arcs from chord middle to middle.
+    assert!((r.length_m() - (chord + radius * (sweep - step))).abs() < 0.01, "{}", r.length_m());
+    // The heading turns steadily: no piece turns back (the pieces join exactly).
+    let n = (r.length_m() / 0.01) as usize;
+    for i in 0..n {
+        let (a, b) = (r.heading_unwrapped_at(i as f64 * 0.01), r.heading_unwrapped_at((i + 1) as f64 * 0.01));
+        assert!(b >= a - 1e-9, "heading turns back at {}", i as f64 * 0.01);
+    }
 }
 
 #[test]
