@@ -57,42 +57,14 @@ use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, T
 use crate::heuristic::CostToGo;
 use crate::motion::PlanGraph;
 use mps_model::progress::{Progress, Silent};
+use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
-use std::hash::{BuildHasherDefault, Hasher};
+use std::collections::BinaryHeap;
 
-/// Node index of each search state, hashed with [`StateHasher`].
-type StateMap<K, V = u32> = HashMap<K, V, BuildHasherDefault<StateHasher>>;
-
-/// A multiplicative hasher for the searches' small integer keys (the default SipHash
-/// costs more than the rest of a relaxation). Not for untrusted keys: these come from
-/// vertex indices and position bins.
-#[derive(Default)]
-struct StateHasher(u64);
-
-impl Hasher for StateHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
-        }
-    }
-
-    fn write_u32(&mut self, x: u32) {
-        self.write_u64(x as u64);
-    }
-
-    fn write_i64(&mut self, x: i64) {
-        self.write_u64(x as u64);
-    }
-
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-}
+/// Node index of each search state. FxHash: the default SipHash costs more than the rest
+/// of a relaxation, and these keys (vertex indices and position bins) are not untrusted.
+/// Nothing iterates the maps, so their order cannot reach a plan.
+type StateMap<K, V = u32> = FxHashMap<K, V>;
 
 /// What a search needs besides the graph.
 #[derive(Clone, Copy)]
