@@ -201,7 +201,7 @@ impl<'a> Problem<'a> {
 /// route turns by κ·d on a step of d, so the forced yaw is `Σ_f |κ·d_f − Δh_f|`, which is
 /// remembered per vertex for the last such κ (most of a line, circle or polyline has
 /// one curvature): a range query instead of a table read per frame.
-struct Fitness<'a> {
+struct FitnessMemo<'a> {
     p: &'a Problem<'a>,
     /// Per vertex: least and greatest offset of its frames from its first.
     reach: Vec<(f64, f64)>,
@@ -224,8 +224,8 @@ struct Memo {
     to: f64,
 }
 
-impl<'a> Fitness<'a> {
-    fn new(p: &'a Problem<'a>) -> Fitness<'a> {
+impl<'a> FitnessMemo<'a> {
+    fn new(p: &'a Problem<'a>) -> FitnessMemo<'a> {
         let reach: Vec<(f64, f64)> = (0..p.graph.len())
             .map(|v| {
                 let offsets = p.graph.offsets(v).0;
@@ -235,7 +235,7 @@ impl<'a> Fitness<'a> {
         let shortest_reach = reach.iter().map(|(lo, hi)| hi - lo + 2.0 * TABLE_STEP_M).fold(f64::INFINITY, f64::min);
         let longest_run_m = p.table.curvature_index().longest_run_m();
         let none = Memo { kappa: f64::NAN, cost: 0.0, from: f64::INFINITY, to: f64::NEG_INFINITY };
-        Fitness { p, reach, shortest_reach, longest_run_m, last: vec![none; p.graph.len()] }
+        FitnessMemo { p, reach, shortest_reach, longest_run_m, last: vec![none; p.graph.len()] }
     }
 
     /// The cost of vertex `v` placed from `s_m` besides its transition: its fitness plus
@@ -303,7 +303,7 @@ const NO_PARENT: u32 = u32::MAX;
 
 impl Node {
     /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness.
-    fn first(p: &Problem, fitness: &mut Fitness, v: usize) -> Node {
+    fn first(p: &Problem, fitness: &mut FitnessMemo, v: usize) -> Node {
         Node { s_end: p.graph.advance_m[v], g: fitness.cost(v, 0.0), vertex: v as u32, parent: NO_PARENT }
     }
 
@@ -336,7 +336,7 @@ impl PartialOrd for Entry {
 
 /// The plan ending at node `at`: each step starts where its parent ended, and its costs
 /// are those the search added (the edge's, and the fitness where it starts).
-fn trace(p: &Problem, fitness: &mut Fitness, nodes: &[Node], mut at: u32, expanded: u64) -> Found {
+fn trace(p: &Problem, fitness: &mut FitnessMemo, nodes: &[Node], mut at: u32, expanded: u64) -> Found {
     let end_s_m = nodes[at as usize].s_end;
     let mut steps = Vec::new();
     while at != NO_PARENT {
@@ -506,7 +506,7 @@ pub fn astar(
     limit: u64,
 ) -> Result<Found, NoPlan> {
     let g = p.graph;
-    let mut fitness = Fitness::new(p);
+    let mut fitness = FitnessMemo::new(p);
     let goal = p.goal_m();
     let h = |v: usize, s: f64| cost_to_go.at(v, goal - s);
     let per_bin = 1.0 / position_step_m;
@@ -576,7 +576,7 @@ pub fn astar(
 /// (`g + h ≥` its cost) are not extended. Needs `n × bins` slots in memory.
 pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
     let g = p.graph;
-    let mut fitness = Fitness::new(p);
+    let mut fitness = FitnessMemo::new(p);
     let n = g.len();
     let goal = p.goal_m();
     let limit = p.length_m + p.tolerance_m;
@@ -712,7 +712,7 @@ pub fn paper_below(
     cost_to_go: Option<&CostToGo>,
 ) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
-    let mut fitness = Fitness::new(p);
+    let mut fitness = FitnessMemo::new(p);
     if !g.moves_forward(start) {
         return Err(NoPlan::NoUsableVertex);
     }
