@@ -267,7 +267,7 @@ mod tests {
         let plan = a.preset.apply(crate::cmd::plan::config(&a.plan).unwrap());
         let assemble = a.preset.apply(a.assemble.config());
         assert_eq!(extract.threshold, mps_extract::PAPER_THRESHOLD);
-        assert_eq!(plan.cost_basis, mps_plan::motion::CostBasis::PerPrimitive);
+        assert_eq!(plan.cost_basis, mps_plan::view::CostBasis::PerPrimitive);
         assert_eq!(extract.t_min, 7, "T_min is left open by the paper: the flag stays");
         assert_eq!(graph.search, Search::Exact);
         assert_eq!(graph.top_k, ALL_SUCCESSORS);

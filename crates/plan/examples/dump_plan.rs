@@ -5,7 +5,7 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let (_, p) = PlanFile::load(a[1].as_ref()).expect("plan");
     let (_, g) = GraphFile::load(a[2].as_ref()).expect("graph");
-    let pg = mps_plan::motion::PlanGraph::new(&g);
+    let pg = mps_plan::view::PlanGraph::new(&g);
     let mut prev: Option<usize> = None;
     for s in &p.steps {
         let v = g.vertices[s.vertex as usize];

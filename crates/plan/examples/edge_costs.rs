@@ -9,7 +9,7 @@ fn quantiles(mut v: Vec<f64>) -> String {
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let (_, g) = GraphFile::load(a[1].as_ref()).expect("graph");
-    let pg = mps_plan::motion::PlanGraph::new(&g);
+    let pg = mps_plan::view::PlanGraph::new(&g);
     let (mut natural, mut other, mut spread) = (Vec::new(), Vec::new(), Vec::new());
     for v in 0..pg.len() {
         let costs: Vec<(usize, f64)> = pg.successors(v).collect();

@@ -6,7 +6,7 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let (_, p) = PlanFile::load(a[1].as_ref()).expect("plan");
     let (_, g) = GraphFile::load(a[2].as_ref()).expect("graph");
-    let pg = mps_plan::motion::PlanGraph::new(&g);
+    let pg = mps_plan::view::PlanGraph::new(&g);
     let route = Route::parse(&p.route).expect("route");
     let table = mps_plan::fitness::HeadingTable::new(&route);
     let tol: f64 = p.params.iter().find(|(k, _)| k == "end_tolerance_m").map_or(0.25, |(_, v)| v.parse().unwrap());

@@ -26,7 +26,7 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let repeat: usize = std::env::var("REPEAT").ok().and_then(|r| r.parse().ok()).unwrap_or(5);
     let (_, g) = GraphFile::load(a[1].as_ref()).expect("graph");
-    let pg = mps_plan::motion::PlanGraph::new(&g);
+    let pg = mps_plan::view::PlanGraph::new(&g);
     let cfg = Config { search: mps_plan::Search::Optimal, ..Config::default() };
     let starts: Vec<usize> = (0..pg.len()).collect();
     for spec in &a[2..] {

@@ -28,7 +28,7 @@
 //! assert_eq!(e.to_string(), "routes.txt:2: duplicate route name \"a\" (first on line 1)");
 //! ```
 
-use crate::{motion::PlanGraph, plan_on, validate, Config, PlanError, Planned};
+use crate::{plan_on, validate, view::PlanGraph, Config, PlanError, Planned};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::GraphFile;
 use mps_model::progress::Progress;

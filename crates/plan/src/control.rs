@@ -18,7 +18,7 @@
 //!   practically nowhere else.
 //! - **Speed.** A vertex pays `speed_per_m · ℓ · |ln(v / V)|` (`--speed-cost`, 15) for the
 //!   ℓ metres it covers in a stretch with target V, v its measured mean forward speed:
-//!   per metre of route ([`crate::motion`]), so a whole route at 10 % off
+//!   per metre of route ([`crate::view`]), so a whole route at 10 % off
 //!   the target costs about 1.4 factors of ten per metre.
 //!
 //! All terms are ≥ 0 and added to the fitness. Their least value wherever a vertex is
@@ -28,7 +28,7 @@
 //! what the allowed clips do (the least and greatest of their mean forward speeds over
 //! their moving vertices) is refused before any search, naming the range.
 
-use crate::motion::PlanGraph;
+use crate::view::PlanGraph;
 use mps_model::formats::graph::GraphFile;
 use mps_model::route::Route;
 

@@ -47,8 +47,8 @@
 //! curvature varies, one fitness bound per vertex and level.
 
 use crate::fitness::{CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
-use crate::motion::PlanGraph;
 use crate::ratio::RatioBound;
+use crate::view::PlanGraph;
 use rayon::prelude::*;
 
 /// Finest distance step of the table, metres.

@@ -23,9 +23,9 @@ pub mod batch;
 pub mod control;
 pub mod fitness;
 pub mod heuristic;
-pub mod motion;
 pub mod ratio;
 pub mod search;
+pub mod view;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
 use mps_model::formats::graph::GraphFile;
@@ -100,8 +100,8 @@ pub struct Config {
     pub speed_m_per_s: Option<f64>,
     /// The weights of the style and speed terms ([`control`]).
     pub control: control::Weights,
-    /// Costs per metre of route, or the paper's per primitive ([`motion::CostBasis`]).
-    pub cost_basis: motion::CostBasis,
+    /// Costs per metre of route, or the paper's per primitive ([`view::CostBasis`]).
+    pub cost_basis: view::CostBasis,
 }
 
 impl Default for Config {
@@ -117,7 +117,7 @@ impl Default for Config {
             style: None,
             speed_m_per_s: None,
             control: control::Weights { off_style_per_m: 10.0, style_window_m: 1.0, speed_per_m: 15.0 },
-            cost_basis: motion::CostBasis::PerMetre,
+            cost_basis: view::CostBasis::PerMetre,
         }
     }
 }
@@ -127,7 +127,7 @@ impl Config {
     /// its cost summed per primitive; the fitness scale and the end tolerance (which the
     /// paper leaves open) and any style or speed asked for stay as given.
     pub fn paper_preset(self) -> Config {
-        Config { search: Search::Paper, cost_basis: motion::CostBasis::PerPrimitive, ..self }
+        Config { search: Search::Paper, cost_basis: view::CostBasis::PerPrimitive, ..self }
     }
 }
 
@@ -232,16 +232,16 @@ pub fn plan_with(
     progress: &dyn Progress,
 ) -> Result<Planned, PlanError> {
     validate(graph, cfg)?;
-    let pg = motion::PlanGraph::with_basis(graph, cfg.cost_basis);
+    let pg = view::PlanGraph::with_basis(graph, cfg.cost_basis);
     plan_on_with(graph, &pg, graph_fingerprint, route, cfg, progress)
 }
 
-/// Plans on an already derived [`motion::PlanGraph`] of `graph` (for many routes on one
+/// Plans on an already derived [`view::PlanGraph`] of `graph` (for many routes on one
 /// graph); `graph` supplies what the plan records of each step's vertex (clip, frames)
 /// and the clip names.
 pub fn plan_on(
     graph: &GraphFile,
-    pg: &motion::PlanGraph,
+    pg: &view::PlanGraph,
     graph_fingerprint: &Fingerprint,
     route: &Route,
     cfg: &Config,
@@ -252,7 +252,7 @@ pub fn plan_on(
 /// [`plan_on`], telling `progress` the states the search expands.
 pub fn plan_on_with(
     graph: &GraphFile,
-    pg: &motion::PlanGraph,
+    pg: &view::PlanGraph,
     graph_fingerprint: &Fingerprint,
     route: &Route,
     cfg: &Config,

@@ -17,7 +17,7 @@
 //! risk overestimating. Unlike a table over distance levels it does not round
 //! distances, which on long routes loses a little at every step.
 
-use crate::motion::PlanGraph;
+use crate::view::PlanGraph;
 use rayon::prelude::*;
 
 /// Most policy-iteration rounds before giving up (the bound is then switched off).

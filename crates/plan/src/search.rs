@@ -55,7 +55,7 @@
 use crate::control::Control;
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::heuristic::CostToGo;
-use crate::motion::PlanGraph;
+use crate::view::PlanGraph;
 use mps_model::progress::{Progress, Silent};
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;

@@ -9,7 +9,7 @@ use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
 use mps_model::formats::library::ClipFile;
 use mps_model::route::Route;
 use mps_plan::control::{Control, ControlError};
-use mps_plan::motion::{CostBasis, PlanGraph};
+use mps_plan::view::{CostBasis, PlanGraph};
 use mps_plan::{plan, Config, PlanError};
 
 const FRAMES: u32 = 120;

@@ -147,7 +147,7 @@ fn astar_not_worse_than_paper_on_a_polyline_where_bins_merged_its_plan() {
 /// The exact least cost of finishing the route from vertex `v` ending at `s` (every
 /// sequence, no merging; positions memoised to 1e-7 m), or +∞ if none.
 fn exact_cost_to_go(
-    pg: &mps_plan::motion::PlanGraph,
+    pg: &mps_plan::view::PlanGraph,
     table: &mps_plan::fitness::HeadingTable,
     (length, tol, sigma): (f64, f64, f64),
     v: usize,
@@ -181,7 +181,7 @@ proptest! {
     #[test]
     fn the_heuristic_never_overestimates(spec in route_strategy(), at in 0.0f64..1.0) {
         let g = graph();
-        let pg = mps_plan::motion::PlanGraph::new(&g);
+        let pg = mps_plan::view::PlanGraph::new(&g);
         let route = Route::parse(&spec).unwrap();
         let table = mps_plan::fitness::HeadingTable::new(&route);
         let (length, tol, sigma) = (route.length_m(), 0.25, Config::default().fitness_scale_rad);
@@ -204,7 +204,7 @@ proptest! {
 /// ended, uses an edge of the graph with its cost, and carries the fitness of the place it
 /// starts at (recomputed exactly).
 fn check_path(
-    pg: &mps_plan::motion::PlanGraph,
+    pg: &mps_plan::view::PlanGraph,
     table: &mps_plan::fitness::HeadingTable,
     f: &mps_plan::search::Found,
 ) -> Result<(), String> {
@@ -247,7 +247,7 @@ proptest! {
     fn astar_and_the_sweep_find_real_paths_of_one_cost(spec in route_strategy()) {
         use mps_plan::search::{astar, sweep, Problem};
         let g = graph();
-        let pg = mps_plan::motion::PlanGraph::new(&g);
+        let pg = mps_plan::view::PlanGraph::new(&g);
         let route = Route::parse(&spec).unwrap();
         let table = mps_plan::fitness::HeadingTable::new(&route);
         let cfg = Config { search: Search::Optimal, ..Config::default() };

@@ -127,7 +127,7 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
             style_window_m: a.style_window,
             speed_per_m: a.speed_cost,
         },
-        cost_basis: mps_plan::motion::CostBasis::PerMetre,
+        cost_basis: mps_plan::view::CostBasis::PerMetre,
     })
 }
 
