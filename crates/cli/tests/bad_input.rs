@@ -29,8 +29,7 @@ fn every_malformed_bvh_is_refused_cleanly() {
 #[test]
 fn text_errors_name_the_line() {
     let tmp = tempfile::tempdir().unwrap();
-    let f = repo().join("fixtures/bad/too_few_numbers.bvh");
-    let o = mps(tmp.path(), &["convert", f.to_str().unwrap(), "-o", "x.bvh"]);
+    let o = mps(tmp.path(), &["convert", &fixture("bad/too_few_numbers.bvh"), "-o", "x.bvh"]);
     assert_bad_input(&o, "too_few_numbers.bvh:20: frame 2 has 8 numbers, but the hierarchy declares 9 channels");
 }
 
@@ -95,8 +94,7 @@ fn convert_prints_json_and_assemble_refuses_format_without_out_dir() {
 #[test]
 fn an_output_in_a_missing_folder_is_named_not_its_temporary() {
     let tmp = tempfile::tempdir().unwrap();
-    let clip = repo().join("fixtures/walks/walk_normal.bvh");
-    let o = mps(tmp.path(), &["convert", clip.to_str().unwrap(), "-o", "nowhere/w.glb"]);
+    let o = mps(tmp.path(), &["convert", &fixture("walks/walk_normal.bvh"), "-o", "nowhere/w.glb"]);
     assert_bad_input(&o, "nowhere/w.glb: cannot write: the folder nowhere does not exist");
     assert!(!stderr(&o).contains(".mps-tmp"), "{}", stderr(&o));
 }

@@ -101,11 +101,8 @@ fn a_plan_on_another_graph_is_refused() {
 
 #[test]
 fn plan_failures_exit_1_with_a_reason() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    let walk = repo().join("fixtures/walks/walk_normal.bvh");
-    assert_eq!(mps(d, &["extract", walk.to_str().unwrap(), "-o", "l.mpslib", "-q"]).status.code(), Some(0));
-    assert_eq!(mps(d, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]).status.code(), Some(0));
     let o = mps(d, &["plan", "g.mpsgraph", "--route", "line:length=40", "--max-expansions", "5", "-o", "p.mpsplan"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).starts_with("error: ") && stderr(&o).contains("--max-expansions"), "{}", stderr(&o));
@@ -118,8 +115,7 @@ fn plan_failures_exit_1_with_a_reason() {
 fn run_caches_by_fingerprint_and_is_deterministic() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let walks = repo().join("fixtures/walks");
-    let w = walks.to_str().unwrap();
+    let w = &fixture("walks");
     let first = json_of(&mps(
         d,
         &["run", w, "--route", "line:length=6", "-o", "a.bvh", "-o", "a.glb", "--cache", "c", "--json"],

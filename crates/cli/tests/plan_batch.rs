@@ -7,12 +7,6 @@ mod common;
 use common::*;
 use std::path::Path;
 
-fn small_graph(dir: &Path) {
-    let walk = repo().join("fixtures/walks/walk_normal.bvh");
-    assert_eq!(mps(dir, &["extract", walk.to_str().unwrap(), "-o", "l.mpslib", "-q"]).status.code(), Some(0));
-    assert_eq!(mps(dir, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]).status.code(), Some(0));
-}
-
 /// Names and routes of the routes file `write_routes` writes (the JSON route as the
 /// path a process started in the test folder would give).
 const ROUTES: [(&str, &str); 6] = [
@@ -42,9 +36,8 @@ fn read(p: impl AsRef<Path>) -> Vec<u8> {
 
 #[test]
 fn a_batch_writes_the_bytes_of_one_process_per_route_and_shards_split_it() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    small_graph(d);
     write_routes(d);
     let o = mps(d, &["plan", "g.mpsgraph", "--routes", "routes/list.txt", "-o", "batch", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -93,9 +86,8 @@ fn a_batch_writes_the_bytes_of_one_process_per_route_and_shards_split_it() {
 
 #[test]
 fn a_route_without_a_plan_does_not_stop_the_others() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    small_graph(d);
     std::fs::write(d.join("r.txt"), "short line:length=1\nfar line:length=60\nnear line:length=2\n").unwrap();
     // The exact search, whose expansions on these lines the budget was set against.
     let o = mps(
@@ -113,9 +105,8 @@ fn a_route_without_a_plan_does_not_stop_the_others() {
 
 #[test]
 fn every_bad_routes_file_is_refused_naming_its_line_and_nothing_is_written() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    small_graph(d);
     let before = files_in(d);
     let files = fixtures_with_ext(&repo().join("fixtures/bad/routes"), &["txt"]);
     assert!(files.len() >= 10, "only {} routes files", files.len());
@@ -165,9 +156,8 @@ fn every_bad_routes_file_is_refused_naming_its_line_and_nothing_is_written() {
 
 #[test]
 fn assemble_out_dir_writes_every_plan_in_every_format() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    small_graph(d);
     std::fs::write(d.join("r.txt"), "a line:length=3\nb circle:radius=2\n").unwrap();
     assert_eq!(mps(d, &["plan", "g.mpsgraph", "--routes", "r.txt", "-o", "plans", "-q"]).status.code(), Some(0));
     let o = mps(

@@ -54,8 +54,7 @@ fn eight_plans_read_one_graph_at_once() {
         (0..8).map(|_| strings(&["plan", "g.mpsgraph", "--route", routes[0], "-o", "same.mpsplan", "-q"])).collect();
     at_once(d, shared).iter().for_each(ok);
     assert_eq!(std::fs::read(d.join("same.mpsplan")).unwrap(), std::fs::read(d.join("p0.mpsplan")).unwrap());
-    let leftovers: Vec<String> = files_in(d).into_iter().filter(|f| f.starts_with(".mps-tmp-")).collect();
-    assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert_no_temporaries(d);
 }
 
 #[test]
@@ -150,8 +149,7 @@ fn a_stage_killed_mid_write_leaves_the_old_or_the_new_artifact() {
     // Whatever temporaries the killed writers left, the next write into the folder
     // removes them (their processes are gone).
     ok(&mps(d, &["plan", "g.mpsgraph", "--route", "line:length=2", "-o", "after.mpsplan", "-q"]));
-    let leftovers: Vec<String> = files_in(d).into_iter().filter(|f| f.starts_with(".mps-tmp-")).collect();
-    assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert_no_temporaries(d);
 }
 
 #[test]

@@ -44,12 +44,18 @@ fn every_bad_gltf_and_glb_is_refused_by_convert_eval_inspect_and_extract() {
     }
 }
 
+/// A folder `clips` in `dir` holding `fixtures/walks/walk_normal.bvh` as `name`.
+fn clips_folder(dir: &Path, name: &str) -> PathBuf {
+    let clips = dir.join("clips");
+    std::fs::create_dir(&clips).unwrap();
+    std::fs::copy(repo().join("fixtures/walks/walk_normal.bvh"), clips.join(name)).unwrap();
+    clips
+}
+
 #[test]
 fn a_bad_file_in_an_input_folder_fails_the_whole_extract() {
     let tmp = tempfile::tempdir().unwrap();
-    let clips = tmp.path().join("clips");
-    std::fs::create_dir(&clips).unwrap();
-    std::fs::copy(repo().join("fixtures/walks/walk_normal.bvh"), clips.join("a.bvh")).unwrap();
+    let clips = clips_folder(tmp.path(), "a.bvh");
     std::fs::copy(bad_dir().join("glb_truncated.glb"), clips.join("b.glb")).unwrap();
     let o = mps(tmp.path(), &["extract", "clips", "-o", "lib.mpslib"]);
     assert_bad_input(&o, "b.glb: truncated or corrupt GLB");
@@ -109,11 +115,12 @@ fn skeletons_beyond_the_joint_limit_are_refused_without_recursion() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
-/// A one-clip graph to plan on.
-fn small_graph(dir: &Path) {
-    let walk = repo().join("fixtures/walks/walk_normal.bvh");
-    assert_eq!(mps(dir, &["extract", walk.to_str().unwrap(), "-o", "l.mpslib", "-q"]).status.code(), Some(0));
-    assert_eq!(mps(dir, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]).status.code(), Some(0));
+/// Plans `route` on [`small_graph`]'s graph in `d` and asserts a clean refusal naming
+/// `needle`; returns the error.
+fn refused_plan(d: &Path, route: &str, needle: &str) -> String {
+    let o = mps(d, &["plan", "g.mpsgraph", "--route", route, "-o", "p.mpsplan"]);
+    assert_bad_input(&o, needle);
+    stderr(&o)
 }
 
 /// Degenerate, non-finite and malformed route specs.
@@ -138,20 +145,17 @@ const BAD_ROUTE_SPECS: [(&str, &str); 16] = [
 
 #[test]
 fn degenerate_and_non_finite_routes_are_refused_and_write_no_plan() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    small_graph(d);
     let before = files_in(d);
     for (spec, needle) in BAD_ROUTE_SPECS {
-        let o = mps(d, &["plan", "g.mpsgraph", "--route", spec, "-o", "p.mpsplan"]);
-        assert_bad_input(&o, needle);
-        assert!(stderr(&o).starts_with("error: --route: "), "{spec}: {}", stderr(&o));
+        let err = refused_plan(d, spec, needle);
+        assert!(err.starts_with("error: --route: "), "{spec}: {err}");
     }
     let routes = fixtures_with_ext(&bad_dir().join("routes"), &["json"]);
     assert!(routes.len() >= 10, "only {} route files", routes.len());
     for r in &routes {
-        let o = mps(d, &["plan", "g.mpsgraph", "--route", r.to_str().unwrap(), "-o", "p.mpsplan"]);
-        assert_bad_input(&o, &name_of(r));
+        refused_plan(d, r.to_str().unwrap(), &name_of(r));
     }
     // `mps run` refuses a bad route before it does any work.
     let walk = repo().join("fixtures/walks/walk_normal.bvh");
@@ -165,8 +169,7 @@ fn degenerate_and_non_finite_routes_are_refused_and_write_no_plan() {
 fn an_output_that_is_a_pipe_or_a_folder_is_refused_not_replaced() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let walk = repo().join("fixtures/walks/walk_normal.bvh");
-    let walk = walk.to_str().unwrap();
+    let walk = &fixture("walks/walk_normal.bvh");
     std::fs::create_dir(d.join("folder.bvh")).unwrap();
     assert_bad_input(&mps(d, &["convert", walk, "-o", "folder.bvh"]), "folder.bvh: cannot write");
     assert_bad_input(&mps(d, &["convert", walk, "-o", "no/such/x.bvh"]), "x.bvh: cannot write");
@@ -185,9 +188,7 @@ fn an_output_that_is_a_pipe_or_a_folder_is_refused_not_replaced() {
 #[test]
 fn links_back_up_an_input_folder_do_not_make_the_search_endless() {
     let tmp = tempfile::tempdir().unwrap();
-    let clips = tmp.path().join("clips");
-    std::fs::create_dir(&clips).unwrap();
-    std::fs::copy(repo().join("fixtures/walks/walk_normal.bvh"), clips.join("walk.bvh")).unwrap();
+    let clips = clips_folder(tmp.path(), "walk.bvh");
     for link in ["a", "b"] {
         std::os::unix::fs::symlink(".", clips.join(link)).unwrap();
     }
@@ -288,38 +289,35 @@ fn every_bad_labels_file_is_refused_by_extract_and_run_naming_its_line() {
     }
 }
 
-/// What each bad route segment's error says.
-const BAD_SEGMENTS: [(&str, &str); 8] = [
-    ("segment_beyond_route.json", "segment 2: to_m = 9 m lies beyond the route's end (6.000 m)"),
-    ("segment_empty_style.json", "segment 1: style is empty"),
-    (
-        "segment_negative_speed.json",
-        "segment 1: speed_m_per_s must be a positive number of metres per second, got -1.2",
-    ),
-    ("segment_unknown_field.json", "unknown field `speed`"),
-    (
-        "segment_unknown_style.json",
-        "route segment 2: no clip is labelled \"sneak\"; the graph's labels are normal, walk",
-    ),
-    ("segment_zero_to.json", "segment 1: to_m = 0 m does not lie beyond the route's start"),
-    ("segments_decrease.json", "segment 2: to_m = 2 m does not lie beyond segment 1's end (4 m)"),
-    ("segments_overlap.json", "segment 2: to_m = 3 m does not lie beyond segment 1's end (3 m)"),
-];
-
 #[test]
 fn bad_route_segments_are_refused_by_plan_and_run_naming_the_file() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = small_graph_dir();
     let d = tmp.path();
-    small_graph(d);
     let before = files_in(d);
-    let walk = repo().join("fixtures/walks/walk_normal.bvh");
-    for (name, words) in BAD_SEGMENTS {
+    let walk = fixture("walks/walk_normal.bvh");
+    // What each bad route segment's error says.
+    let segments: [(&str, &str); 8] = [
+        ("segment_beyond_route.json", "segment 2: to_m = 9 m lies beyond the route's end (6.000 m)"),
+        ("segment_empty_style.json", "segment 1: style is empty"),
+        (
+            "segment_negative_speed.json",
+            "segment 1: speed_m_per_s must be a positive number of metres per second, got -1.2",
+        ),
+        ("segment_unknown_field.json", "unknown field `speed`"),
+        (
+            "segment_unknown_style.json",
+            "route segment 2: no clip is labelled \"sneak\"; the graph's labels are normal, walk",
+        ),
+        ("segment_zero_to.json", "segment 1: to_m = 0 m does not lie beyond the route's start"),
+        ("segments_decrease.json", "segment 2: to_m = 2 m does not lie beyond segment 1's end (4 m)"),
+        ("segments_overlap.json", "segment 2: to_m = 3 m does not lie beyond segment 1's end (3 m)"),
+    ];
+    for (name, words) in segments {
         let r = bad_dir().join("routes").join(name);
         let route = r.to_str().unwrap();
-        let o = mps(d, &["plan", "g.mpsgraph", "--route", route, "-o", "p.mpsplan"]);
-        assert_bad_input(&o, words);
-        assert!(stderr(&o).contains(route), "{name}: {}", stderr(&o));
-        let o = mps(d, &["run", walk.to_str().unwrap(), "--route", route, "-o", "m.bvh", "--cache", "c", "-q"]);
+        let err = refused_plan(d, route, words);
+        assert!(err.contains(route), "{name}: {err}");
+        let o = mps(d, &["run", &walk, "--route", route, "-o", "m.bvh", "--cache", "c", "-q"]);
         assert_bad_input(&o, words);
         assert!(stderr(&o).contains(route), "{name}: {}", stderr(&o));
         // A cache may have been filled up to the graph; no plan and no motion are written.

@@ -14,6 +14,32 @@ pub fn mps(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_mps")).args(args).current_dir(dir).output().unwrap()
 }
 
+/// A path under the repository's `fixtures` folder, as text.
+pub fn fixture(rel: &str) -> String {
+    repo().join("fixtures").join(rel).to_str().unwrap().to_owned()
+}
+
+/// Builds a one-clip graph to plan on in `dir`: `l.mpslib` and `g.mpsgraph` from
+/// `fixtures/walks/walk_normal.bvh`.
+pub fn small_graph(dir: &Path) {
+    let walk = fixture("walks/walk_normal.bvh");
+    assert_eq!(mps(dir, &["extract", &walk, "-o", "l.mpslib", "-q"]).status.code(), Some(0));
+    assert_eq!(mps(dir, &["graph", "l.mpslib", "-o", "g.mpsgraph", "-q"]).status.code(), Some(0));
+}
+
+/// A fresh temporary folder holding [`small_graph`]'s library and graph.
+pub fn small_graph_dir() -> tempfile::TempDir {
+    let tmp = tempfile::tempdir().unwrap();
+    small_graph(tmp.path());
+    tmp
+}
+
+/// Asserts that no temporary file of an atomic write (`.mps-tmp-*`) is left in `dir`.
+pub fn assert_no_temporaries(dir: &Path) {
+    let leftovers: Vec<String> = files_in(dir).into_iter().filter(|f| f.starts_with(".mps-tmp-")).collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
 /// Stderr as text.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
