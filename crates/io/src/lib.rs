@@ -157,3 +157,11 @@ pub fn bvh_files_in(dir: &Path) -> Vec<PathBuf> {
     let all = motion_files_in(dir).unwrap_or_default();
     all.into_iter().filter(|p| Format::of_path(p) == Some(Format::Bvh)).collect()
 }
+
+/// The BVH clips of the shared mocap folder ([`mocap_dir`], `None` as it is), for tests:
+/// panics unless they are the 50 expected.
+pub fn shared_bvh_clips() -> Option<Vec<PathBuf>> {
+    let files = bvh_files_in(&mocap_dir()?);
+    assert_eq!(files.len(), 50, "expected the 50 shared clips");
+    Some(files)
+}

@@ -5,9 +5,7 @@ use std::path::Path;
 
 #[test]
 fn every_real_clip_round_trips_bvh_to_bvh() {
-    let Some(dir) = mps_io::mocap_dir() else { return };
-    let files = mps_io::bvh_files_in(&dir);
-    assert_eq!(files.len(), 50, "expected the 50 shared clips");
+    let Some(files) = mps_io::shared_bvh_clips() else { return };
     for path in files {
         let clip = read_bvh(&path).unwrap_or_else(|e| panic!("{e}"));
         assert!(clip.frames() > 1, "{}", path.display());
