@@ -75,11 +75,9 @@ fn graph(spec: &Spec) -> GraphFile {
 
 fn route_strategy() -> impl Strategy<Value = String> {
     prop_oneof![
-        (2.0f64..15.0).prop_map(|l| format!("line:length={l:.2}")),
-        (1.5f64..5.0, prop::bool::ANY)
-            .prop_map(|(r, cw)| format!("circle:radius={r:.2},direction={}", if cw { "cw" } else { "ccw" })),
-        (0.2f64..1.5, 4.0f64..10.0, 5.0f64..12.0)
-            .prop_map(|(a, w, l)| format!("sine:amplitude={a:.2},wavelength={w:.2},length={l:.2}")),
+        common::line_routes(2.0..15.0),
+        common::circle_routes(1.5..5.0),
+        common::sine_routes(5.0..12.0),
         prop::collection::vec((-5.0f64..5.0, 0.5f64..5.0), 2..5).prop_map(|pts| {
             let mut s = String::from("polyline:0,0");
             let mut at = (0.0, 0.0);

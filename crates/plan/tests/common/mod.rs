@@ -3,6 +3,8 @@
 use mps_model::formats::graph::{GraphFile, PruningFile, VertexFile, VertexSteps};
 use mps_model::formats::library::{ClipFile, GroundFrame};
 use mps_model::formats::skeleton::{BodyFile, JointFile, SkeletonFile};
+use proptest::prelude::*;
+use std::ops::Range;
 
 /// Frames per second of the test clips.
 pub const FPS: f64 = 30.0;
@@ -27,17 +29,16 @@ pub fn graph(clips: Vec<ClipFile>, vertices: Vec<VertexFile>, natural: Vec<u32>,
     };
     let body =
         BodyFile { skeleton: SkeletonFile { joints: vec![root] }, fps: FPS, hips: 0, hip_joints: None, feet: None };
-    let Rows { offsets, targets, costs, weights } = rows;
     let mut g = GraphFile {
         library_fingerprint: [0; 32],
         body,
         params: vec![],
         clips,
         vertices,
-        offsets,
-        targets,
-        weights,
-        costs,
+        offsets: rows.offsets,
+        targets: rows.targets,
+        weights: rows.weights,
+        costs: rows.costs,
         natural,
         pruning: PruningFile::default(),
         steps: VertexSteps::default(),
@@ -71,4 +72,25 @@ pub fn clip(name: &str, frames: u32, speed: f64, turn: f64) -> ClipFile {
         facts: Default::default(),
         labels: mps_model::labels::labels_of(name),
     }
+}
+
+/// Random line routes with a length in `length_m`, as route specs.
+#[allow(dead_code)]
+pub fn line_routes(length_m: Range<f64>) -> impl Strategy<Value = String> {
+    length_m.prop_map(|l| format!("line:length={l:.2}"))
+}
+
+/// Random circle routes, either way round, with a radius in `radius_m`.
+#[allow(dead_code)]
+pub fn circle_routes(radius_m: Range<f64>) -> impl Strategy<Value = String> {
+    (radius_m, prop::bool::ANY)
+        .prop_map(|(r, cw)| format!("circle:radius={r:.2},direction={}", if cw { "cw" } else { "ccw" }))
+}
+
+/// Random sine routes (amplitude 0.2–1.5 m, wavelength 4–10 m) with a length in
+/// `length_m`.
+#[allow(dead_code)]
+pub fn sine_routes(length_m: Range<f64>) -> impl Strategy<Value = String> {
+    (0.2f64..1.5, 4.0f64..10.0, length_m)
+        .prop_map(|(a, w, l)| format!("sine:amplitude={a:.2},wavelength={w:.2},length={l:.2}"))
 }
