@@ -430,6 +430,12 @@ impl ArtifactError {
             e => e,
         }
     }
+
+    /// [`ArtifactError::Invalid`] for the file at `path` of `kind`, given the broken rule
+    /// (for `map_err` on a validation).
+    pub fn invalid(path: &Path, kind: ArtifactKind) -> impl FnOnce(String) -> ArtifactError + '_ {
+        move |reason| ArtifactError::Invalid { path: path.to_path_buf(), kind, reason }
+    }
 }
 
 /// Reads a file whole, mapping failures to [`ArtifactError::Io`].

@@ -222,11 +222,7 @@ impl GraphFile {
             }
         };
         let edges = edges || !g.offsets.is_empty();
-        g.validate_loaded(partial, edges).map_err(|reason| ArtifactError::Invalid {
-            path: path.to_path_buf(),
-            kind: ArtifactKind::Graph,
-            reason,
-        })?;
+        g.validate_loaded(partial, edges).map_err(ArtifactError::invalid(path, ArtifactKind::Graph))?;
         Ok((header, g))
     }
 

@@ -213,11 +213,7 @@ impl LibraryFile {
                 LibraryFile { body, params, clips, primitives }
             }
         };
-        lib.validate().map_err(|reason| ArtifactError::Invalid {
-            path: path.to_path_buf(),
-            kind: ArtifactKind::Library,
-            reason,
-        })?;
+        lib.validate().map_err(ArtifactError::invalid(path, ArtifactKind::Library))?;
         Ok((header, lib))
     }
 

@@ -81,11 +81,7 @@ impl PlanFile {
     /// Reads and checks a plan file.
     pub fn load(path: &Path) -> Result<(Header, PlanFile), ArtifactError> {
         let (h, p): (Header, PlanFile) = artifact::load(path, ArtifactKind::Plan, VERSION)?;
-        p.validate().map_err(|reason| ArtifactError::Invalid {
-            path: path.to_path_buf(),
-            kind: ArtifactKind::Plan,
-            reason,
-        })?;
+        p.validate().map_err(ArtifactError::invalid(path, ArtifactKind::Plan))?;
         Ok((h, p))
     }
 
