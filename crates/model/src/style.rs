@@ -31,21 +31,27 @@ pub fn style_of(name: &str) -> String {
 mod tests {
     use super::style_of;
 
+    /// Asserts that each (clip name, style) pair holds.
+    fn styles(cases: &[(&str, &str)]) {
+        for &(name, style) in cases {
+            assert_eq!(style_of(name), style, "{name:?}");
+        }
+    }
+
     #[test]
     fn the_manner_word_is_the_style() {
-        assert_eq!(style_of("dataset-1_walk_normal_001"), "normal");
-        assert_eq!(style_of("dataset-2_walk-turn-left_feminine_001"), "feminine");
-        assert_eq!(style_of("dataset-1_walk_normal_001_07"), "normal");
-        assert_eq!(style_of("dataset-1_run_happy_001"), "happy");
-        assert_eq!(style_of("walk_Tired"), "tired");
-        assert_eq!(style_of("sneak"), "sneak");
+        styles(&[
+            ("dataset-1_walk_normal_001", "normal"),
+            ("dataset-2_walk-turn-left_feminine_001", "feminine"),
+            ("dataset-1_walk_normal_001_07", "normal"),
+            ("dataset-1_run_happy_001", "happy"),
+            ("walk_Tired", "tired"),
+            ("sneak", "sneak"),
+        ]);
     }
 
     #[test]
     fn subject_numbers_stand_in_for_styles() {
-        assert_eq!(style_of("02_01"), "02");
-        assert_eq!(style_of("131_02_013"), "131");
-        assert_eq!(style_of("dataset-1"), "dataset-1");
-        assert_eq!(style_of(""), "");
+        styles(&[("02_01", "02"), ("131_02_013", "131"), ("dataset-1", "dataset-1"), ("", "")]);
     }
 }

@@ -15,6 +15,14 @@ fn err(spec: &str) -> String {
     }
 }
 
+/// Asserts that each spec is refused with an error that contains its words.
+fn assert_all_refused(cases: &[(&str, &str)]) {
+    for (spec, want) in cases {
+        let got = err(spec);
+        assert!(got.contains(want), "{spec:?}: {got:?} does not contain {want:?}");
+    }
+}
+
 fn close(a: DVec2, b: DVec2, tol: f64) -> bool {
     a.distance(b) <= tol
 }
@@ -182,7 +190,7 @@ fn polyline_drops_repeats_and_keeps_reversals() {
 
 #[test]
 fn degenerate_specs_are_refused_with_a_reason() {
-    let cases = [
+    assert_all_refused(&[
         ("", "empty route"),
         ("   ", "empty route"),
         ("circle:radius=0", "circle route needs radius > 0, got 0"),
@@ -215,11 +223,7 @@ fn degenerate_specs_are_refused_with_a_reason() {
         ("spiral:radius=3", "unknown route shape \"spiral\""),
         ("no/such/route.json", "route file no/such/route.json: cannot read it"),
         ("nosuchroute", "route file nosuchroute: cannot read it"),
-    ];
-    for (spec, want) in cases {
-        let got = err(spec);
-        assert!(got.contains(want), "{spec:?}: {got:?} does not contain {want:?}");
-    }
+    ]);
 }
 
 fn json_route(text: &str) -> (tempfile::TempDir, std::path::PathBuf) {
