@@ -3,17 +3,10 @@
 
 use mps_model::formats::library::{ClipFile, GroundFrame, LibraryFile, PrimitiveFile};
 use mps_model::formats::skeleton::{BodyFile, SkeletonFile};
-use mps_model::rotation::Axis;
-use mps_model::{Channel, DQuat, DVec3, Joint, Skeleton};
+use mps_model::{DQuat, DVec3, Joint, Skeleton};
 
 fn skeleton() -> Skeleton {
-    let j = |name: &str, parent: Option<usize>, offset: DVec3, end: Option<DVec3>| Joint {
-        name: name.into(),
-        parent,
-        offset,
-        channels: vec![Channel::Rotation(Axis::Z), Channel::Rotation(Axis::X), Channel::Rotation(Axis::Y)],
-        end_site: end,
-    };
+    let j = Joint::rotating_zxy;
     let down = |y: f64| DVec3::new(0.0, -y, 0.0);
     Skeleton::new(vec![
         j("Hips", None, DVec3::ZERO, None),

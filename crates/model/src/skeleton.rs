@@ -62,6 +62,13 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// A joint whose channels are the rotations about Z, X and Y, in that order (the
+    /// common BVH layout of a non-root joint).
+    pub fn rotating_zxy(name: &str, parent: Option<usize>, offset: DVec3, end_site: Option<DVec3>) -> Joint {
+        let channels = vec![Channel::Rotation(Axis::Z), Channel::Rotation(Axis::X), Channel::Rotation(Axis::Y)];
+        Joint { name: name.into(), parent, offset, channels, end_site }
+    }
+
     /// The order of this joint's rotation channels.
     pub fn rotation_order(&self) -> EulerOrder {
         let axes: Vec<Axis> = self

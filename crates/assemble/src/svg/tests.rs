@@ -1,6 +1,5 @@
 use super::*;
-use mps_model::rotation::Axis;
-use mps_model::{Channel, DQuat, Joint, Skeleton};
+use mps_model::{DQuat, Joint, Skeleton};
 use std::f64::consts::TAU;
 
 const RADIUS_M: f64 = 3.0;
@@ -9,13 +8,7 @@ const FRAMES: usize = 120;
 /// Hips with two legs (hip → foot, toe end site pointing forward) and a chest with a
 /// head.
 fn skeleton() -> Skeleton {
-    let j = |name: &str, parent: Option<usize>, offset: DVec3, end_site: Option<DVec3>| Joint {
-        name: name.into(),
-        parent,
-        offset,
-        channels: vec![Channel::Rotation(Axis::Z), Channel::Rotation(Axis::X), Channel::Rotation(Axis::Y)],
-        end_site,
-    };
+    let j = Joint::rotating_zxy;
     let toe = Some(DVec3::new(0.0, 0.0, 0.15));
     Skeleton::new(vec![
         j("hips", None, DVec3::new(0.0, 0.9, 0.0), None),
