@@ -74,11 +74,7 @@ impl HeadingTable {
             lo = lo.min(k);
             hi = hi.max(k);
         }
-        if lo > hi {
-            (0.0, 0.0)
-        } else {
-            (lo, hi)
-        }
+        range_or_zero(lo, hi)
     }
 }
 
@@ -264,11 +260,16 @@ impl CurvatureIndex {
             lo = lo.min(l);
             hi = hi.max(h);
         }
-        if lo > hi {
-            (0.0, 0.0)
-        } else {
-            (lo, hi)
-        }
+        range_or_zero(lo, hi)
+    }
+}
+
+/// `(lo, hi)`, or (0, 0) where the range is empty (`lo > hi`: no cell was read).
+fn range_or_zero(lo: f64, hi: f64) -> (f64, f64) {
+    if lo > hi {
+        (0.0, 0.0)
+    } else {
+        (lo, hi)
     }
 }
 
