@@ -243,15 +243,21 @@ fn rocker(flat: FootPose, pitch: f64, pivot: DVec3, toe_bend: f64) -> FootPose {
 mod tests {
     use super::*;
 
+    /// The default walk's parameters, timing and path.
+    fn default_walk() -> (GaitParams, Timing, Path) {
+        let p = GaitParams::default();
+        let timing = Timing::of(&p);
+        let path = Path::new(&p, &timing);
+        (p, timing, path)
+    }
+
     fn toe(pose: &FootPose) -> DVec3 {
         pose.ankle + pose.rotation() * ANKLE_TO_TOE
     }
 
     #[test]
     fn the_ball_of_the_foot_stays_put_from_flat_to_toe_off() {
-        let p = GaitParams::default();
-        let timing = Timing::of(&p);
-        let path = Path::new(&p, &timing);
+        let (p, timing, path) = default_walk();
         let foot = FootPlanner::new(Side::Left, &p, &timing, &path);
         let beta = timing.duty;
         let start = toe(&foot.pose(2.0 + timing.load_end * beta));
@@ -265,9 +271,7 @@ mod tests {
 
     #[test]
     fn swing_joins_the_stances() {
-        let p = GaitParams::default();
-        let timing = Timing::of(&p);
-        let path = Path::new(&p, &timing);
+        let (p, timing, path) = default_walk();
         let foot = FootPlanner::new(Side::Right, &p, &timing, &path);
         let (beta, eps) = (timing.duty, 1e-9);
         let end_of_stance = foot.pose(1.5 + beta - eps);

@@ -130,21 +130,14 @@ impl Style {
 
     /// The fields with their names, for validation and summaries.
     fn fields(&self) -> [(&'static str, f64); 13] {
-        [
-            ("step_width_m", self.step_width_m),
-            ("toe_out_rad", self.toe_out_rad),
-            ("arm_swing_rad", self.arm_swing_rad),
-            ("elbow_flex_rad", self.elbow_flex_rad),
-            ("hip_sway_m", self.hip_sway_m),
-            ("hip_roll_rad", self.hip_roll_rad),
-            ("hip_yaw_rad", self.hip_yaw_rad),
-            ("bounce_m", self.bounce_m),
-            ("torso_lean_rad", self.torso_lean_rad),
-            ("foot_lift_m", self.foot_lift_m),
-            ("heel_strike_rad", self.heel_strike_rad),
-            ("toe_off_rad", self.toe_off_rad),
-            ("speed_wobble", self.speed_wobble),
-        ]
+        // `[("name", s.name), …]`, each field written once.
+        macro_rules! named {
+            ($s:ident: $($f:ident),*) => {
+                [$((stringify!($f), $s.$f)),*]
+            };
+        }
+        named! { self: step_width_m, toe_out_rad, arm_swing_rad, elbow_flex_rad, hip_sway_m, hip_roll_rad,
+        hip_yaw_rad, bounce_m, torso_lean_rad, foot_lift_m, heel_strike_rad, toe_off_rad, speed_wobble }
     }
 }
 
