@@ -172,6 +172,12 @@ fn json_string(text: &str) -> String {
 }
 
 fn escape_html(text: &str) -> String {
+    escape_markup(text, "&#39;", None)
+}
+
+/// `text` with `&`, `<`, `>`, `"` and `'` (as `apostrophe`) escaped for markup text and
+/// attributes, and each control character replaced by `control` if that is given.
+pub(crate) fn escape_markup(text: &str, apostrophe: &str, control: Option<char>) -> String {
     let mut s = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
@@ -179,8 +185,11 @@ fn escape_html(text: &str) -> String {
             '<' => s.push_str("&lt;"),
             '>' => s.push_str("&gt;"),
             '"' => s.push_str("&quot;"),
-            '\'' => s.push_str("&#39;"),
-            c => s.push(c),
+            '\'' => s.push_str(apostrophe),
+            c => match control {
+                Some(r) if c.is_control() => s.push(r),
+                _ => s.push(c),
+            },
         }
     }
     s

@@ -51,21 +51,10 @@ pub(super) fn thin(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> 
     out
 }
 
-/// `s` with `&`, `<`, `>`, `"` and `'` escaped for XML text and attributes.
+/// `s` with `&`, `<`, `>`, `"` and `'` escaped for XML text and attributes, and control
+/// characters as spaces.
 pub(super) fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c if c.is_control() => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
+    crate::html::escape_markup(s, "&apos;", Some(' '))
 }
 
 /// "1 frame", "2 frames".
