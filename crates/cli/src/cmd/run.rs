@@ -46,33 +46,46 @@ pub struct RunArgs {
     pub preset: crate::args::Preset,
 }
 
-/// The artifact cached at `entry` if its fingerprint is `want` (then noted as reused),
-/// else the one `build` makes (with its fingerprint), stored in the cache by `save`; why
-/// it was rebuilt is noted in `rebuilt` and, unless quiet, said.
-fn reuse_or_build<'k, T>(
-    cache: Option<(Cache, PathBuf)>,
-    want: &Fingerprint,
-    (kind, reused, rebuilt, quiet): (&'k str, &mut Vec<&'k str>, &mut Vec<(&'k str, String)>, bool),
-    load: impl FnOnce(&Path) -> std::result::Result<(Fingerprint, T), String>,
-    build: impl FnOnce() -> Result<(T, Fingerprint)>,
-    save: impl FnOnce(&T, &Path, &Fingerprint) -> std::io::Result<()>,
-) -> Result<T> {
-    let Some((cache, entry)) = cache else { return Ok(build()?.0) };
-    let why = match cache.lookup(&entry, want, load) {
-        Ok(v) => {
-            reused.push(kind);
-            return Ok(v);
+/// The cached stages of one run (library, graph, plan) and what each did.
+struct Stages<'a> {
+    cache: Option<Cache<'a>>,
+    quiet: bool,
+    /// The kinds reused from the cache.
+    reused: Vec<&'static str>,
+    /// The kinds rebuilt, each with why.
+    rebuilt: Vec<(&'static str, String)>,
+}
+
+impl Stages<'_> {
+    /// The `kind` of artifact (file extension `ext`) cached under fingerprint `want` if it
+    /// reads back (then noted as reused), else the one `build` makes (with its
+    /// fingerprint), stored in the cache by `save`; why it was rebuilt is noted in
+    /// `rebuilt` and, unless quiet, said. Without a cache, just built.
+    fn reuse_or_build<T>(
+        &mut self,
+        (kind, ext, want): (&'static str, &str, &Fingerprint),
+        load: impl FnOnce(&Path) -> std::result::Result<(Fingerprint, T), String>,
+        build: impl FnOnce() -> Result<(T, Fingerprint)>,
+        save: impl FnOnce(&T, &Path, &Fingerprint) -> std::io::Result<()>,
+    ) -> Result<T> {
+        let Some(cache) = self.cache else { return Ok(build()?.0) };
+        let entry = cache.path(kind, want, ext);
+        let why = match cache.lookup(&entry, want, load) {
+            Ok(v) => {
+                self.reused.push(kind);
+                return Ok(v);
+            }
+            Err(why) => why,
+        };
+        let (v, fp) = build()?;
+        // Said once the stage has succeeded: bad input still gets its one error line.
+        if !self.quiet {
+            eprintln!("mps run: built the {kind}: {why}");
         }
-        Err(why) => why,
-    };
-    let (v, fp) = build()?;
-    // Said once the stage has succeeded: bad input still gets its one error line.
-    if !quiet {
-        eprintln!("mps run: built the {kind}: {why}");
+        self.rebuilt.push((kind, why));
+        cache.store(&entry, |p| save(&v, p, &fp)).map_err(|e| bad(e.to_string()))?;
+        Ok(v)
     }
-    rebuilt.push((kind, why));
-    cache.store(&entry, |p| save(&v, p, &fp)).map_err(|e| bad(e.to_string()))?;
-    Ok(v)
 }
 
 /// The clip name and blake3 of each input's bytes, one file in memory at a time.
@@ -97,17 +110,13 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let plan_cfg = a.preset.apply(crate::cmd::plan::config(&a.plan)?);
     let assemble_cfg = a.preset.apply(a.assemble.config());
     let cache = a.cache.as_deref().map(Cache::new);
-    let entry = |kind: &str, fp: &Fingerprint, ext: &str| cache.map(|c| (c, c.path(kind, fp, ext)));
+    let mut stages = Stages { cache, quiet: out.quiet, reused: Vec::new(), rebuilt: Vec::new() };
     let bar = Bar::new(out.quiet || out.json);
-    let mut reused: Vec<&str> = Vec::new();
-    let mut rebuilt: Vec<(&str, String)> = Vec::new();
 
     // Library.
     let lib_fp = mps_extract::fingerprint_of_hashes(&extract_cfg, &hash_inputs(&files)?);
-    let library = reuse_or_build(
-        entry("library", &lib_fp, "mpslib"),
-        &lib_fp,
-        ("library", &mut reused, &mut rebuilt, out.quiet),
+    let library = stages.reuse_or_build(
+        ("library", "mpslib", &lib_fp),
         |p| LibraryFile::load(p).map(|(h, l)| (h.fingerprint, l)).map_err(|e| e.to_string()),
         || mps_extract::extract(&files, &extract_cfg, &bar).map_err(bad),
         |lib, p, fp| lib.save(p, fp),
@@ -115,10 +124,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
 
     // Graph.
     let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.body.fps));
-    let graph = reuse_or_build(
-        entry("graph", &graph_fp, "mpsgraph"),
-        &graph_fp,
-        ("graph", &mut reused, &mut rebuilt, out.quiet),
+    let graph = stages.reuse_or_build(
+        ("graph", "mpsgraph", &graph_fp),
         |p| GraphFile::load(p).map(|(h, g)| (h.fingerprint, g)).map_err(|e| e.to_string()),
         || {
             let built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
@@ -132,10 +139,8 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
 
     // Plan.
     let plan_fp = mps_plan::fingerprint(&graph_fp, &route, &plan_cfg);
-    let plan = reuse_or_build(
-        entry("plan", &plan_fp, "mpsplan"),
-        &plan_fp,
-        ("plan", &mut reused, &mut rebuilt, out.quiet),
+    let plan = stages.reuse_or_build(
+        ("plan", "mpsplan", &plan_fp),
         |p| PlanFile::load(p).map(|(h, pl)| (h.fingerprint, pl)).map_err(|e| e.to_string()),
         || {
             let planned = mps_plan::plan(&graph, &graph_fp, &route, &plan_cfg)
@@ -150,6 +155,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let title = a.output[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let rendered = render(&assembled, &graph, &kinds, &title);
     write_all(&a.output, &rendered)?;
+    let Stages { reused, rebuilt, .. } = stages;
     let summary = json!({
         "outputs": a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         "frames": assembled.clip.frames(),
