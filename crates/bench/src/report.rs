@@ -208,17 +208,14 @@ impl Report {
             thousands(p.frames_per_s as u64),
             p.mb_per_cpu_s
         );
-        for e in &self.extract {
+        for Extract { case, clips, frames, primitives, wall_s, ms_per_1k_frames, peak_rss_bytes, .. } in &self.extract {
             let _ = writeln!(
                 md,
-                "| extract | {}: {} clips, {} frames → {} primitives | **{:.0} ms per 1,000 frames** ({} in all, {} peak) |",
-                e.case,
-                e.clips,
-                thousands(e.frames),
-                thousands(e.primitives),
-                e.ms_per_1k_frames,
-                secs(e.wall_s),
-                bytes(e.peak_rss_bytes)
+                "| extract | {case}: {clips} clips, {} frames → {} primitives | **{ms_per_1k_frames:.0} ms per 1,000 frames** ({} in all, {} peak) |",
+                thousands(*frames),
+                thousands(*primitives),
+                secs(*wall_s),
+                bytes(*peak_rss_bytes)
             );
         }
         for g in &self.graph {
