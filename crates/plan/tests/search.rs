@@ -99,11 +99,9 @@ fn failures_are_reasons_not_hangs() {
 
 fn route_strategy() -> impl Strategy<Value = String> {
     prop_oneof![
-        (2.0f64..20.0).prop_map(|l| format!("line:length={l:.2}")),
-        (1.5f64..6.0, prop::bool::ANY)
-            .prop_map(|(r, cw)| format!("circle:radius={r:.2},direction={}", if cw { "cw" } else { "ccw" })),
-        (0.2f64..1.5, 4.0f64..10.0, 5.0f64..15.0)
-            .prop_map(|(a, w, l)| format!("sine:amplitude={a:.2},wavelength={w:.2},length={l:.2}")),
+        common::line_routes(2.0..20.0),
+        common::circle_routes(1.5..6.0),
+        common::sine_routes(5.0..15.0),
         prop::collection::vec((-6.0f64..6.0, -6.0f64..6.0), 2..5).prop_map(|pts| {
             let mut s = String::from("polyline:0,0");
             let mut at = (0.0, 0.0);
@@ -147,7 +145,7 @@ fn astar_not_worse_than_paper_on_a_polyline_where_bins_merged_its_plan() {
 /// The exact least cost of finishing the route from vertex `v` ending at `s` (every
 /// sequence, no merging; positions memoised to 1e-7 m), or +∞ if none.
 fn exact_cost_to_go(
-    pg: &mps_plan::motion::PlanGraph,
+    pg: &mps_plan::view::PlanGraph,
     table: &mps_plan::fitness::HeadingTable,
     (length, tol, sigma): (f64, f64, f64),
     v: usize,
@@ -181,7 +179,7 @@ proptest! {
     #[test]
     fn the_heuristic_never_overestimates(spec in route_strategy(), at in 0.0f64..1.0) {
         let g = graph();
-        let pg = mps_plan::motion::PlanGraph::new(&g);
+        let pg = mps_plan::view::PlanGraph::new(&g);
         let route = Route::parse(&spec).unwrap();
         let table = mps_plan::fitness::HeadingTable::new(&route);
         let (length, tol, sigma) = (route.length_m(), 0.25, Config::default().fitness_scale_rad);
@@ -204,7 +202,7 @@ proptest! {
 /// ended, uses an edge of the graph with its cost, and carries the fitness of the place it
 /// starts at (recomputed exactly).
 fn check_path(
-    pg: &mps_plan::motion::PlanGraph,
+    pg: &mps_plan::view::PlanGraph,
     table: &mps_plan::fitness::HeadingTable,
     f: &mps_plan::search::Found,
 ) -> Result<(), String> {
@@ -247,7 +245,7 @@ proptest! {
     fn astar_and_the_sweep_find_real_paths_of_one_cost(spec in route_strategy()) {
         use mps_plan::search::{astar, sweep, Problem};
         let g = graph();
-        let pg = mps_plan::motion::PlanGraph::new(&g);
+        let pg = mps_plan::view::PlanGraph::new(&g);
         let route = Route::parse(&spec).unwrap();
         let table = mps_plan::fitness::HeadingTable::new(&route);
         let cfg = Config { search: Search::Optimal, ..Config::default() };
