@@ -219,8 +219,8 @@ fn sample_sine(path: &mut PathBuilder, amplitude_m: f64, wavelength_m: f64, leng
 /// At a corner turning by φ (|φ| < π), a fillet of radius r touches both segments at
 /// the tangent length t = r·tan(|φ|/2) from the corner. r is [`FILLET_RADIUS_M`] ×
 /// max(1, [`GENTLE_TURN_RAD`]/|φ|) unless t would exceed [`FILLET_SHARE`] of the shorter
-/// adjacent segment, in which case r is reduced to make t exactly that share. Reversals (|φ| ≈ π) and straight-through
-/// vertices get no fillet.
+/// adjacent segment, in which case r is reduced to make t exactly that share. Reversals
+/// (|φ| ≈ π) and straight-through vertices get no fillet.
 fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), RouteError> {
     check_vertices("polyline", points.len() as f64 * (PI / MAX_STEP_RAD + 3.0))?;
     let dir = |i: usize| (points[i + 1] - points[i]).normalize();
@@ -231,12 +231,9 @@ fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), Route
         let turn = wrap_angle(yaw(d_out) - yaw(d_in));
         let shorter = points[i].distance(points[i - 1]).min(points[i].distance(points[i + 1]));
         let tan_half = (turn.abs() / 2.0).tan();
-        if turn.abs() > PI - REVERSAL_RAD || turn.abs() < REVERSAL_RAD {
-            path.line_to(points[i]);
-            continue;
-        }
+        let straight = turn.abs() < REVERSAL_RAD || turn.abs() > PI - REVERSAL_RAD;
         let radius_m = FILLET_RADIUS_M * (GENTLE_TURN_RAD / turn.abs()).max(1.0);
-        let tangent_m = (radius_m * tan_half).min(FILLET_SHARE * shorter);
+        let tangent_m = if straight { 0.0 } else { (radius_m * tan_half).min(FILLET_SHARE * shorter) };
         if tangent_m <= SAME_POINT_M {
             path.line_to(points[i]);
             continue;
