@@ -82,58 +82,86 @@ impl HeadingTable {
 /// query costs two lookups per bound).
 #[derive(Debug, Clone)]
 pub struct CurvatureIndex {
-    /// `lo[j][i]`, `hi[j][i]`: least and greatest curvature of cells `i..i + 2^j`.
-    lo: Vec<Vec<f64>>,
-    hi: Vec<Vec<f64>>,
+    /// Least and greatest curvature of cells `i..i + 2^j`.
+    kappa: Sparse,
     /// Per cell, the first and the last cell of its run of one curvature (within
     /// [`ONE_CURVATURE`] of the run's first cell).
     run_start: Vec<u32>,
     run_end: Vec<u32>,
     /// Arc length the table covers, metres.
     length_m: f64,
-    /// `theta_lo[j][i]`, `theta_hi[j][i]`: least and greatest heading sample of samples
-    /// `i..i + 2^j` (for [`CurvatureIndex::heading_range`]).
-    theta_lo: Vec<Vec<f64>>,
-    theta_hi: Vec<Vec<f64>>,
+    /// Least and greatest heading sample of samples `i..i + 2^j` (for
+    /// [`CurvatureIndex::heading_range`]).
+    theta: Sparse,
 }
 
-/// A sparse table over `values` (levels of spans 1, 2, 4, … up to 2^[`TOP_LEVEL`]) for
-/// range minima and maxima.
-fn sparse_min_max(values: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let mut span = 1;
-    let (mut lo, mut hi) = (vec![values.to_vec()], vec![values.to_vec()]);
-    while let (Some(l), Some(h)) = (lo.last(), hi.last()) {
-        if 2 * span > lo[0].len() || lo.len() > TOP_LEVEL {
-            break;
-        }
-        let count = l.len() - span;
-        let next_lo: Vec<f64> = (0..count).map(|i| l[i].min(l[i + span])).collect();
-        let next_hi: Vec<f64> = (0..count).map(|i| h[i].max(h[i + span])).collect();
-        lo.push(next_lo);
-        hi.push(next_hi);
-        span *= 2;
-    }
-    (lo, hi)
+/// A sparse table over values (levels of spans 1, 2, 4, … up to 2^[`TOP_LEVEL`]) for
+/// range minima and maxima: level j's entry i holds the least and the greatest of
+/// `values[i..i + 2^j]`, side by side (one load per lookup), the levels one after another
+/// in one array.
+#[derive(Debug, Clone)]
+struct Sparse {
+    /// Entries per level (the values' count).
+    len: usize,
+    /// Number of levels (at least 1 when there are values).
+    levels: usize,
+    /// `pairs[j·len + i]`; entries past `len − 2^j` of level j are unused.
+    pairs: Vec<[f64; 2]>,
 }
 
-/// Least and greatest entry of `first..end` (non-empty, within the table) of a
-/// [`sparse_min_max`] table: two overlapping spans of 2^j entries cover it; longer than
-/// twice the top level's span, it is walked in top-level spans.
-fn sparse_query(lo_t: &[Vec<f64>], hi_t: &[Vec<f64>], first: usize, end: usize) -> (f64, f64) {
-    let j = ((usize::BITS - 1 - (end - first).leading_zeros()) as usize).min(lo_t.len() - 1);
-    let span = 1 << j;
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut at = first;
-    loop {
-        let k = at.min(end - span);
-        lo = lo.min(lo_t[j][k]);
-        hi = hi.max(hi_t[j][k]);
-        if k + span >= end {
-            break;
+impl Sparse {
+    fn new(values: &[f64]) -> Sparse {
+        let len = values.len();
+        let mut pairs: Vec<[f64; 2]> = values.iter().map(|&v| [v, v]).collect();
+        let mut levels = 1;
+        let mut span = 1;
+        while 2 * span <= len && levels <= TOP_LEVEL {
+            let prev = (levels - 1) * len;
+            for i in 0..len {
+                let pair = if i + span < len {
+                    let (a, b) = (pairs[prev + i], pairs[prev + i + span]);
+                    [a[0].min(b[0]), a[1].max(b[1])]
+                } else {
+                    pairs[prev + i]
+                };
+                pairs.push(pair);
+            }
+            levels += 1;
+            span *= 2;
         }
-        at += span;
+        Sparse { len, levels, pairs }
     }
-    (lo, hi)
+
+    /// Level 0's entry i: the value itself.
+    fn value(&self, i: usize) -> f64 {
+        self.pairs[i][0]
+    }
+
+    /// Least and greatest value of `first..end` (non-empty, within the values): two
+    /// overlapping spans of 2^j entries cover it; longer than twice the top level's span,
+    /// it is walked in top-level spans.
+    #[inline]
+    fn query(&self, first: usize, end: usize) -> (f64, f64) {
+        let j = ((usize::BITS - 1 - (end - first).leading_zeros()) as usize).min(self.levels - 1);
+        let span = 1 << j;
+        let level = &self.pairs[j * self.len..(j + 1) * self.len];
+        if end - first <= 2 * span {
+            let (a, b) = (level[first], level[end - span]);
+            return (a[0].min(b[0]), a[1].max(b[1]));
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut at = first;
+        loop {
+            let k = at.min(end - span);
+            lo = lo.min(level[k][0]);
+            hi = hi.max(level[k][1]);
+            if k + span >= end {
+                break;
+            }
+            at += span;
+        }
+        (lo, hi)
+    }
 }
 
 /// The sparse table's top level: spans of up to 2^5 cells (32 cm), more than a frame's
@@ -145,29 +173,27 @@ const TOP_LEVEL: usize = 5;
 /// circle's table differ by rounding).
 pub const ONE_CURVATURE: f64 = 1e-9;
 
-/// `⌊x / TABLE_STEP_M⌋` for x ≥ 0 (0 below), without a call to `floor`.
+/// `⌊x / TABLE_STEP_M⌋` for x ≥ 0 (0 below), without a call to `floor` (through `i64`,
+/// whose conversions are single instructions, unlike `usize`'s).
+#[inline]
 fn cell_floor(x_m: f64) -> usize {
-    (x_m.max(0.0) * PER_M) as usize
+    (x_m.max(0.0) * PER_M) as i64 as usize
 }
 
 /// `⌈x / TABLE_STEP_M⌉` for x ≥ 0 (0 below).
+#[inline]
 fn cell_ceil(x_m: f64) -> usize {
     let u = x_m.max(0.0) * PER_M;
-    let t = u as usize;
-    if (t as f64) < u {
-        t + 1
-    } else {
-        t
-    }
+    let t = u as i64;
+    (if (t as f64) < u { t + 1 } else { t }) as usize
 }
 
 impl CurvatureIndex {
     /// The index of a tabulated heading's curvature cells.
     fn new(heading_rad: &[f64]) -> CurvatureIndex {
         let cells: Vec<f64> = heading_rad.windows(2).map(|w| (w[1] - w[0]) / TABLE_STEP_M).collect();
-        let (lo, hi) = sparse_min_max(&cells);
-        let (theta_lo, theta_hi) = sparse_min_max(heading_rad);
-        let cells = &lo[0];
+        let kappa = Sparse::new(&cells);
+        let theta = Sparse::new(heading_rad);
         let (mut run_start, mut run_end) = (vec![0u32; cells.len()], vec![0u32; cells.len()]);
         let mut start = 0;
         while start < cells.len() {
@@ -180,7 +206,7 @@ impl CurvatureIndex {
             start = end + 1;
         }
         let length_m = (heading_rad.len() - 1) as f64 * TABLE_STEP_M;
-        CurvatureIndex { lo, hi, run_start, run_end, length_m, theta_lo, theta_hi }
+        CurvatureIndex { kappa, run_start, run_end, length_m, theta }
     }
 
     /// The least and greatest heading [`HeadingTable::at`] gives at any arc position in
@@ -188,10 +214,10 @@ impl CurvatureIndex {
     /// between samples, so it stays within the samples bracketing the interval; one more
     /// sample either side absorbs rounding of the positions.
     pub fn heading_range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
-        let samples = self.theta_lo[0].len();
+        let samples = self.theta.len;
         let first = cell_floor(from_m).saturating_sub(1).min(samples - 1);
         let end = (cell_ceil(to_m) + 2).clamp(first + 1, samples);
-        sparse_query(&self.theta_lo, &self.theta_hi, first, end)
+        self.theta.query(first, end)
     }
 
     /// The curvature over arc positions `[from_m, to_m]` if it is one value there (within
@@ -226,7 +252,7 @@ impl CurvatureIndex {
         if last + 1 < end {
             return None;
         }
-        let kappa = self.lo[0][first];
+        let kappa = self.kappa.value(first);
         let straight = kappa.abs() <= ONE_CURVATURE;
         if outside && !straight {
             return None;
@@ -240,6 +266,7 @@ impl CurvatureIndex {
 
     /// The least and greatest curvature over arc positions `[from_m, to_m]`, as
     /// [`HeadingTable::curvature_range`].
+    #[inline]
     pub fn range(&self, from_m: f64, to_m: f64) -> (f64, f64) {
         self.range_of(from_m, to_m, true)
     }
@@ -250,13 +277,14 @@ impl CurvatureIndex {
         self.range_of(from_m, to_m, false)
     }
 
+    #[inline]
     fn range_of(&self, from_m: f64, to_m: f64, beyond: bool) -> (f64, f64) {
-        let cells = self.lo.first().map_or(0, Vec::len);
+        let cells = self.kappa.len;
         let outside = (beyond && (from_m < 0.0 || to_m > self.length_m)) || cells == 0;
         let (first, end) = (cell_floor(from_m).min(cells), cell_ceil(to_m).min(cells));
         let (mut lo, mut hi) = if outside { (0.0, 0.0) } else { (f64::INFINITY, f64::NEG_INFINITY) };
         if first < end {
-            let (l, h) = sparse_query(&self.lo, &self.hi, first, end);
+            let (l, h) = self.kappa.query(first, end);
             lo = lo.min(l);
             hi = hi.max(h);
         }

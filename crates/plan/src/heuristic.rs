@@ -164,9 +164,11 @@ fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, wind
     };
     for (d, turn) in g.steps(w) {
         let next = at + d;
-        let (a, b) = if at <= next { (at, next) } else { (next, at) };
+        let (a, b) = (at.min(next), at.max(next));
         let kappa = curvature.range(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
-        let (mut i_lo, mut i_hi) = if d >= 0.0 { (d * kappa.0, d * kappa.1) } else { (d * kappa.1, d * kappa.0) };
+        // d·[κ_lo, κ_hi] as an ordered interval (d may be negative).
+        let (k0, k1) = (d * kappa.0, d * kappa.1);
+        let (mut i_lo, mut i_hi) = (k0.min(k1), k0.max(k1));
         if i_hi - i_lo > WIDE_TURN_RAD {
             let (t_lo, t_hi) = turn_between(curvature, window, at, next);
             if i_lo.max(t_lo) <= i_hi.min(t_hi) {
@@ -189,16 +191,12 @@ fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, wind
     yaw
 }
 
-/// How far `x` lies outside the interval spanned by `a` and `b`.
+/// How far `x` lies outside the interval spanned by `a` and `b` (without branches: at
+/// most one of the two terms is not 0).
+#[inline]
 fn outside(x: f64, a: f64, b: f64) -> f64 {
-    let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
-    if x < lo {
-        lo - x
-    } else if x > hi {
-        x - hi
-    } else {
-        0.0
-    }
+    let (lo, hi) = (a.min(b), a.max(b));
+    (lo - x).max(0.0) + (x - hi).max(0.0)
 }
 
 impl CostToGo {

@@ -14,7 +14,14 @@
 //! Howard's policy iteration for the minimum cycle ratio (Cochet-Terrasson et al., 1998),
 //! which converges in a few passes over the edges; the potentials are then checked edge
 //! by edge, and if the check fails (it should not) the bound is switched off rather than
-//! risk overestimating. Unlike a table over distance levels it does not round
+//! risk overestimating. Each round's improvement is one pass in which every vertex moves
+//! to a successor reaching a cheaper cycle if it has one, and otherwise to a successor on
+//! a cycle of its own ratio with a lower potential. The textbook rule changes potentials
+//! only in rounds where no vertex can lower its ratio; doing both at once reaches the same
+//! fixed point (no improvement of either kind) in fewer rounds, 63 → 41 on the
+//! 100k-primitive tiled graph for a line, with the same λ and plans (docs/BENCHMARKS.md,
+//! "Search at scale"). Its termination is not covered by the textbook proof: a round limit
+//! switches the bound off, and the edge-by-edge check stays the guarantee. Unlike a table over distance levels it does not round
 //! distances, which on long routes loses a little at every step.
 
 use crate::view::PlanGraph;
@@ -24,6 +31,17 @@ use rayon::prelude::*;
 const MAX_ROUNDS: usize = 200;
 /// Vertices per parallel task of a policy-improvement pass.
 const PARALLEL_VERTICES: usize = 4096;
+
+/// What an improvement pass reads of a successor w, side by side.
+struct Facts {
+    alive: bool,
+    eta: f64,
+    x: f64,
+    /// w's fitness bound.
+    fit: f64,
+    /// w's advance, metres.
+    len: f64,
+}
 
 /// The cost-per-metre bound: λ and the potentials x.
 #[derive(Debug, Clone)]
@@ -100,39 +118,47 @@ fn howard(g: &PlanGraph, fit: &[f32]) -> Option<(f64, Vec<f64>)> {
     let mut converged = false;
     for _ in 0..MAX_ROUNDS {
         evaluate(g, fit, &alive, &policy, &mut eta, &mut x);
-        // Improve the reachable cycle ratio first, then the potentials; each vertex's
-        // choice depends only on η and x, so the rows are scanned in parallel.
-        let by_ratio = |v: usize| -> Option<(usize, f64)> {
-            let best = g
-                .successors(v)
-                .filter(|&(w, _)| alive[w])
-                .map(|(w, c)| (eta[w], w, c))
-                .fold((f64::INFINITY, usize::MAX, 0.0), |a, b| if b.0 < a.0 { b } else { a });
-            (best.0 < eta[v] - eps).then_some((best.1, best.2))
-        };
-        let by_potential = |v: usize| -> Option<(usize, f64)> {
-            let mut best = (x[v] - eps * (1.0 + x[v].abs()), usize::MAX, 0.0);
-            for (w, c) in g.successors(v).filter(|&(w, _)| alive[w] && (eta[w] - eta[v]).abs() <= eps) {
-                let (cost, len) = edge(g, fit, w, c);
-                let value = cost - eta[v] * len + x[w];
-                if value < best.0 {
-                    best = (value, w, c);
+        // Improve each vertex's choice in one pass over its edges: to a successor that
+        // reaches a cheaper cycle (η) if there is one, else to one on a cycle of its own
+        // η with lower potential. Each vertex's choice depends only on η and x, so the
+        // rows are scanned in parallel, over the successors' facts packed side by side
+        // (one cache line per edge instead of four).
+        let facts: Vec<Facts> = (0..n)
+            .into_par_iter()
+            .with_min_len(PARALLEL_VERTICES)
+            .map(|w| Facts { alive: alive[w], eta: eta[w], x: x[w], fit: fit[w] as f64, len: g.advance_m[w] })
+            .collect();
+        let choose = |v: usize| -> Option<(usize, f64)> {
+            let (eta_v, x_v) = (eta[v], x[v]);
+            let mut by_ratio = (eta_v - eps, usize::MAX, 0.0);
+            let mut by_potential = (x_v - eps * (1.0 + x_v.abs()), usize::MAX, 0.0);
+            for (w, c) in g.successors(v) {
+                let f = &facts[w];
+                if !f.alive {
+                    continue;
+                }
+                if f.eta < by_ratio.0 {
+                    by_ratio = (f.eta, w, c);
+                }
+                if (f.eta - eta_v).abs() <= eps {
+                    let value = (c + f.fit) - eta_v * f.len + f.x;
+                    if value < by_potential.0 {
+                        by_potential = (value, w, c);
+                    }
                 }
             }
-            (best.1 != usize::MAX).then_some((best.1, best.2))
+            if by_ratio.1 != usize::MAX {
+                Some((by_ratio.1, by_ratio.2))
+            } else {
+                (by_potential.1 != usize::MAX).then_some((by_potential.1, by_potential.2))
+            }
         };
-        let improve = |choose: &(dyn Fn(usize) -> Option<(usize, f64)> + Sync)| -> Vec<(usize, (usize, f64))> {
-            (0..n)
-                .into_par_iter()
-                .with_min_len(PARALLEL_VERTICES)
-                .filter(|&v| alive[v])
-                .filter_map(|v| choose(v).map(|p| (v, p)))
-                .collect()
-        };
-        let mut better = improve(&by_ratio);
-        if better.is_empty() {
-            better = improve(&by_potential);
-        }
+        let better: Vec<(usize, (usize, f64))> = (0..n)
+            .into_par_iter()
+            .with_min_len(PARALLEL_VERTICES)
+            .filter(|&v| alive[v])
+            .filter_map(|v| choose(v).map(|p| (v, p)))
+            .collect();
         let changed = !better.is_empty();
         for (v, p) in better {
             policy[v] = p;
@@ -229,6 +255,108 @@ fn evaluate(g: &PlanGraph, fit: &[f32], alive: &[bool], policy: &[(usize, f64)],
             eta[u] = eta[w];
             x[u] = c - eta[w] * l + x[w];
             state[u] = 2;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A graph of `n` vertices, vertex v advancing `advance[v]` metres in one step, with
+    /// the given edges (v, w, transition cost).
+    fn graph(advance: &[f64], edges: &[(usize, usize, f64)]) -> PlanGraph {
+        let n = advance.len();
+        let mut sorted = edges.to_vec();
+        sorted.sort_by_key(|e| (e.0, e.1));
+        let mut offsets = vec![0u32; n + 1];
+        for &(v, _, _) in &sorted {
+            offsets[v + 1] += 1;
+        }
+        for v in 0..n {
+            offsets[v + 1] += offsets[v];
+        }
+        PlanGraph {
+            allowed: vec![true; n],
+            clip: vec![0; n],
+            speed_m_per_s: vec![1.0; n],
+            step_floor: vec![0.0; n],
+            cost_weight: vec![1.0; n],
+            step_start: (0..=n as u32).collect(),
+            forward_m: advance.to_vec(),
+            turn_rad: vec![0.0; n],
+            offset_m: advance.to_vec(),
+            advance_m: advance.to_vec(),
+            added_frames: vec![1; n],
+            offsets,
+            targets: sorted.iter().map(|e| e.1 as u32).collect(),
+            cost: sorted.iter().map(|e| e.2).collect(),
+        }
+    }
+
+    /// True if some cycle has cost − λ·length < 0 (Bellman-Ford from a virtual source).
+    fn cheaper_cycle(g: &PlanGraph, fit: &[f32], lambda: f64) -> bool {
+        let n = g.len();
+        let mut d = vec![0.0f64; n];
+        for _ in 0..=n {
+            let mut changed = false;
+            for v in 0..n {
+                for (w, c) in g.successors(v) {
+                    let (cost, len) = edge(g, fit, w, c);
+                    if d[v] + cost - lambda * len < d[w] - 1e-12 {
+                        d[w] = d[v] + cost - lambda * len;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// On random graphs Howard's λ is the least cycle ratio (no cycle is cheaper per metre
+    /// than λ, one is within 1e-6 of it) and its potentials hold on every edge.
+    #[test]
+    fn howard_finds_the_least_cycle_ratio_with_feasible_potentials() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..200 {
+            let n = 2 + (uniform(0.0, 14.0) as usize);
+            let advance: Vec<f64> = (0..n).map(|_| uniform(0.1, 1.5)).collect();
+            let fit: Vec<f32> = (0..n).map(|_| uniform(0.0, 2.0) as f32).collect();
+            // A chain through every vertex back to the start (so every vertex walks on
+            // forever), plus random edges; some cost 0 like natural continuations.
+            let mut edges: Vec<(usize, usize, f64)> = (0..n).map(|v| (v, (v + 1) % n, uniform(0.0, 3.0))).collect();
+            for _ in 0..(uniform(0.0, 3.0 * n as f64) as usize) {
+                let (v, w) = (uniform(0.0, n as f64) as usize, uniform(0.0, n as f64) as usize);
+                let c = if uniform(0.0, 1.0) < 0.3 { 0.0 } else { uniform(0.0, 3.0) };
+                if !edges.iter().any(|e| e.0 == v && e.1 == w) {
+                    edges.push((v, w, c));
+                }
+            }
+            let g = graph(&advance, &edges);
+            let bound = RatioBound::new(&g, &fit);
+            let lambda = bound.per_metre();
+            assert!(lambda > 0.0, "case {case}: the bound is off");
+            assert!(!cheaper_cycle(&g, &fit, lambda), "case {case}: a cycle is cheaper than λ = {lambda}");
+            assert!(
+                cheaper_cycle(&g, &fit, lambda * (1.0 + 1e-6) + 1e-9),
+                "case {case}: λ = {lambda} is not the least"
+            );
+            let x = bound.potentials();
+            for v in 0..n {
+                for (w, c) in g.successors(v) {
+                    let (cost, len) = edge(&g, &fit, w, c);
+                    assert!(x[v] <= cost - lambda * len + x[w] + 1e-9, "case {case}: potentials fail on {v} -> {w}");
+                }
+            }
         }
     }
 }
