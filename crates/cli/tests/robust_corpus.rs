@@ -199,7 +199,7 @@ fn links_back_up_an_input_folder_do_not_make_the_search_endless() {
 
 /// Knob values outside their range, per command: each must be a usage error (exit 2),
 /// never a panic, a hang or an output.
-const BAD_FLAGS: [(&str, &str, &str); 27] = [
+const BAD_FLAGS: [(&str, &str, &str); 29] = [
     ("extract", "--fps=0", "--fps must be in"),
     ("extract", "--fps=nan", "--fps must be in"),
     ("extract", "--tmin=0", "--tmin must be at least 3"),
@@ -229,6 +229,8 @@ const BAD_FLAGS: [(&str, &str, &str); 27] = [
         "walk.mpsgraph: --style: no clip is labelled \"sneak\"; the graph's labels are normal, walk",
     ),
     ("plan", "--style-window=-1", "--style-window must be a non-negative number"),
+    ("plan", "--horizon=2", "--horizon must be 0 (off) or at least 5 metres"),
+    ("plan", "--horizon=nan", "--horizon must be 0 (off) or at least 5 metres"),
     ("assemble", "--smooth-sigma=nan", "--smooth-sigma must be positive"),
     ("assemble", "--smooth-sigma=-1", "--smooth-sigma must be positive"),
 ];

@@ -32,9 +32,17 @@ pub struct HeadingTable {
 impl HeadingTable {
     /// Tabulates a route's unwrapped heading.
     pub fn new(route: &Route) -> HeadingTable {
-        let n = (route.length_m() / TABLE_STEP_M).ceil() as usize + 1;
+        HeadingTable::part(route, 0.0, route.length_m())
+    }
+
+    /// The headings of the stretch `[from_m, to_m]` of `route`, as the table of a route of
+    /// length `to_m − from_m` that starts there (a window of [`crate::window`]; beyond its
+    /// end the heading is held, as beyond a route's).
+    pub fn part(route: &Route, from_m: f64, to_m: f64) -> HeadingTable {
+        let length_m = (to_m - from_m).max(0.0);
+        let n = (length_m / TABLE_STEP_M).ceil() as usize + 1;
         let heading_rad: Vec<f64> =
-            (0..n).map(|i| route.heading_unwrapped_at((i as f64 * TABLE_STEP_M).min(route.length_m()))).collect();
+            (0..n).map(|i| route.heading_unwrapped_at(from_m + (i as f64 * TABLE_STEP_M).min(length_m))).collect();
         let curvature = CurvatureIndex::new(&heading_rad);
         HeadingTable { heading_rad, curvature }
     }

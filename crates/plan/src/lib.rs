@@ -26,6 +26,7 @@ pub mod heuristic;
 pub mod ratio;
 pub mod search;
 pub mod view;
+pub mod window;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
 use mps_model::formats::graph::GraphFile;
@@ -102,6 +103,9 @@ pub struct Config {
     pub control: control::Weights,
     /// Costs per metre of route, or the paper's per primitive ([`view::CostBasis`]).
     pub cost_basis: view::CostBasis,
+    /// The bounded search's window on long routes, metres ([`window`]; 0: one search
+    /// over the whole route).
+    pub horizon_m: f64,
 }
 
 impl Default for Config {
@@ -118,6 +122,7 @@ impl Default for Config {
             speed_m_per_s: None,
             control: control::Weights { off_style_per_m: 10.0, style_window_m: 1.0, speed_per_m: 15.0 },
             cost_basis: view::CostBasis::PerMetre,
+            horizon_m: 40.0,
         }
     }
 }
@@ -155,6 +160,10 @@ pub struct Planned {
     pub fingerprint: Fingerprint,
 }
 
+/// Shortest window `--horizon` accepts, metres: a window's plan commits two thirds of it,
+/// and a shorter one would commit less than a few primitives.
+pub const MIN_WINDOW_M: f64 = 5.0;
+
 fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
     let bad = |m: String| Err(PlanError::Config(m));
     if !(cfg.end_tolerance_m.is_finite() && cfg.end_tolerance_m > 0.0) {
@@ -171,6 +180,9 @@ fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {
     }
     if cfg.max_expansions == 0 {
         return bad("--max-expansions must be at least 1".into());
+    }
+    if !(cfg.horizon_m.is_finite() && (cfg.horizon_m == 0.0 || cfg.horizon_m >= MIN_WINDOW_M)) {
+        return bad(format!("--horizon must be 0 (off) or at least {MIN_WINDOW_M} metres, got {}", cfg.horizon_m));
     }
     if let Some(v) = cfg.speed_m_per_s {
         if !(v.is_finite() && v > 0.0) {
@@ -287,6 +299,7 @@ pub fn plan_on_with(
     };
     let paper = || paper_start.map_or(Err(NoPlan::NoUsableVertex), |v| search::paper(&problem, v));
     progress.start("search", 0);
+    let mut windows = None;
     let found = match cfg.search {
         Search::Paper => paper(),
         Search::Bounded | Search::Optimal => {
@@ -294,7 +307,18 @@ pub fn plan_on_with(
                 Start::Auto => (0..pg.len()).collect(),
                 Start::Vertex(v) => vec![v as usize],
             };
-            search::astar_checked(&problem, &starts, cfg.position_step_m, paper_start)
+            let space = search::state_space(&problem, cfg.position_step_m);
+            if cfg.search == Search::Bounded
+                && terms.is_none()
+                && window::is_windowed(route.length_m(), cfg.horizon_m, space)
+            {
+                window::plan(&problem, route, cfg.horizon_m, &starts, cfg.position_step_m).map(|w| {
+                    windows = Some(w.windows);
+                    w.found
+                })
+            } else {
+                search::astar_checked(&problem, &starts, cfg.position_step_m, paper_start)
+            }
         }
     };
     progress.finish();
@@ -320,6 +344,14 @@ pub fn plan_on_with(
     let frames = 1 + found.steps.iter().map(|s| pg.added_frames[s.vertex]).sum::<u32>();
     let mut params = params(cfg);
     params.push(("fps".into(), graph.body.fps.to_string()));
+    if let Some(n) = windows {
+        // A windowed plan has no bound on the whole route's cost (crate::window).
+        if let Some(b) = params.iter_mut().find(|(k, _)| k == "bound") {
+            b.1 = "none".into();
+        }
+        params.push(("horizon_m".into(), cfg.horizon_m.to_string()));
+        params.push(("windows".into(), n.to_string()));
+    }
     if let Some(c) = &control {
         params.push(("control".into(), c.describe()));
     }

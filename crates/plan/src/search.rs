@@ -88,6 +88,10 @@ pub struct Problem<'a> {
     pub progress: &'a dyn Progress,
     /// Style and speed terms added to each step's fitness ([`crate::control`]).
     pub control: Option<&'a Control>,
+    /// The vertex the motion continues from (a window of [`crate::window`] after the
+    /// first): a plan's first primitive then pays its transition from it too, and only
+    /// its successors can start.
+    pub entry: Option<usize>,
 }
 
 /// One primitive of a found sequence.
@@ -168,12 +172,21 @@ impl<'a> Problem<'a> {
             },
             progress: &Silent,
             control: None,
+            entry: None,
         }
     }
 
     /// The problem with the control terms of `control` added to every step.
     pub fn with_control(self, control: Option<&'a Control>) -> Problem<'a> {
         Problem { control, ..self }
+    }
+
+    /// The transition into a plan's first primitive v: from [`Problem::entry`] (the
+    /// cheapest edge; infinite without one), 0 at a route's start.
+    fn entry_cost(&self, v: usize) -> f64 {
+        self.entry.map_or(0.0, |u| {
+            self.graph.successors(u).filter(|&(w, _)| w == v).map(|(_, c)| c).fold(f64::INFINITY, f64::min)
+        })
     }
 
     /// Fitness cost of vertex `v` placed from `s`.
@@ -302,9 +315,11 @@ struct Node {
 const NO_PARENT: u32 = u32::MAX;
 
 impl Node {
-    /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness.
+    /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness
+    /// (and its transition from the problem's entry, if it has one).
     fn first(p: &Problem, fitness: &mut FitnessMemo, v: usize) -> Node {
-        Node { s_end: p.graph.advance_m[v], g: fitness.cost(v, 0.0), vertex: v as u32, parent: NO_PARENT }
+        let g = p.entry_cost(v) + fitness.cost(v, 0.0);
+        Node { s_end: p.graph.advance_m[v], g, vertex: v as u32, parent: NO_PARENT }
     }
 
     /// Vertex `t` after node `parent` (`cur`), over an edge costing `ct`, with fitness `cf`.
@@ -347,7 +362,7 @@ fn trace(p: &Problem, fitness: &mut FitnessMemo, nodes: &[Node], mut at: u32, ex
                 let edges = p.graph.successors(parent.vertex as usize).filter(|&(t, _)| t == v);
                 (parent.s_end, edges.map(|(_, c)| c).fold(f64::INFINITY, f64::min))
             }
-            None => (0.0, 0.0),
+            None => (0.0, p.entry_cost(v)),
         };
         steps.push(Step { vertex: v, s_m, cost_transition, cost_fitness: fitness.cost(v, s_m) });
         at = n.parent;
@@ -400,7 +415,7 @@ pub const SWEEP_AFTER_SMALL: usize = 32;
 /// expand a good part of a small state space (see [`sweep`]), by a sweep (the expansions
 /// of both counted).
 pub fn optimal(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step_m: f64) -> Result<Found, NoPlan> {
-    let space = p.graph.len().saturating_mul(bin_count(p, position_step_m));
+    let space = state_space(p, position_step_m);
     if space > SWEEP_STATES {
         return astar(p, cost_to_go, starts, position_step_m, p.max_expansions);
     }
@@ -423,6 +438,11 @@ pub fn optimal(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_st
 }
 
 /// Position bins of A*'s states: `round(s / step)` for `s` in `[0, L + tol]`.
+/// The problem's (vertex, position bin) states: what [`optimal`] would sweep.
+pub fn state_space(p: &Problem, position_step_m: f64) -> usize {
+    p.graph.len().saturating_mul(bin_count(p, position_step_m))
+}
+
 fn bin_count(p: &Problem, position_step_m: f64) -> usize {
     ((p.length_m + p.tolerance_m) / position_step_m + 0.5).max(0.0) as usize + 1
 }

@@ -116,3 +116,77 @@ proptest! {
         }
     }
 }
+
+/// Long random routes for the windowed planner: lines and sines of 12–30 m.
+fn long_route_strategy() -> impl Strategy<Value = String> {
+    prop_oneof![common::line_routes(12.0..30.0), common::sine_routes(12.0..30.0)]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+    /// A plan made in windows is one walk through the graph: each step starts where the
+    /// last one ended and follows an edge of it, its recorded costs are that edge's and
+    /// its fitness on the whole route, and it ends within the tolerance of the route's end.
+    #[test]
+    fn a_windowed_plan_is_one_walk_that_reaches_the_end(spec in spec_strategy(), route in long_route_strategy(), window in 5.0f64..8.0) {
+        use mps_plan::fitness::{fitness_cost, forced_yaw_at, HeadingTable};
+        use mps_plan::search::Problem;
+        let g = graph(&spec);
+        let pg = mps_plan::view::PlanGraph::new(&g);
+        let route = Route::parse(&route).unwrap();
+        let cfg = Config { max_expansions: 2_000_000, ..Config::default() };
+        let table = HeadingTable::new(&route);
+        let problem = Problem::new(&pg, &table, route.length_m(), &cfg);
+        let starts: Vec<usize> = (0..pg.len()).collect();
+        // (Whether a plan exists is the next test's; here, what one is.)
+        let Ok(w) = mps_plan::window::plan(&problem, &route, window, &starts, cfg.position_step_m) else {
+            return Ok(());
+        };
+        let steps = &w.found.steps;
+        prop_assert!(w.windows >= 2, "{} in {window} m windows: {} window(s)", route.spec(), w.windows);
+        prop_assert!((w.found.end_s_m - route.length_m()).abs() <= cfg.end_tolerance_m + 1e-9, "{}: ends at {}", route.spec(), w.found.end_s_m);
+        prop_assert_eq!(steps[0].s_m, 0.0);
+        prop_assert_eq!(steps[0].cost_transition, 0.0);
+        for pair in steps.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            prop_assert!((b.s_m - (a.s_m + pg.advance_m[a.vertex])).abs() < 1e-9, "{}: a gap at {}", route.spec(), b.s_m);
+            let edge = pg.successors(a.vertex).filter(|&(t, _)| t == b.vertex).map(|(_, c)| c).fold(f64::INFINITY, f64::min);
+            prop_assert!(edge.is_finite(), "{}: {} -> {} is not an edge", route.spec(), a.vertex, b.vertex);
+            prop_assert_eq!(b.cost_transition, edge);
+        }
+        let last = steps[steps.len() - 1];
+        prop_assert!((w.found.end_s_m - (last.s_m + pg.advance_m[last.vertex])).abs() < 1e-9);
+        for s in steps {
+            let (offsets, turns) = pg.offsets(s.vertex);
+            let fitness = fitness_cost(forced_yaw_at(&table, s.s_m, offsets, turns), cfg.fitness_scale_rad);
+            prop_assert_eq!(s.cost_fitness, fitness);
+        }
+    }
+}
+
+/// On a graph of a straight walk and two turning ones, a 25 m line and a sine 25 m long are
+/// planned in 6 m windows, each in several windows, ending within the tolerance.
+#[test]
+fn long_routes_are_planned_in_windows() {
+    let spec = Spec {
+        clips: vec![(1.2, 0.0, vec![8, 10, 12, 9]), (1.4, 0.5, vec![10, 11, 9]), (1.0, -0.5, vec![9, 12, 10])],
+        jumps: vec![vec![(3, 0.4), (7, 0.6)], vec![(1, 0.3), (5, 0.5)], vec![(8, 0.2)], vec![(0, 0.7), (4, 0.4)]],
+    };
+    let g = graph(&spec);
+    let pg = mps_plan::view::PlanGraph::new(&g);
+    for spec in ["line:length=25", "sine:amplitude=1,wavelength=8,length=25"] {
+        let route = Route::parse(spec).unwrap();
+        let cfg = Config::default();
+        let table = mps_plan::fitness::HeadingTable::new(&route);
+        let problem = mps_plan::search::Problem::new(&pg, &table, route.length_m(), &cfg);
+        let starts: Vec<usize> = (0..pg.len()).collect();
+        let w = mps_plan::window::plan(&problem, &route, 6.0, &starts, cfg.position_step_m).unwrap();
+        assert!(w.windows >= 3, "{spec}: {} windows", w.windows);
+        let length = route.length_m();
+        assert!(
+            (w.found.end_s_m - length).abs() <= cfg.end_tolerance_m,
+            "{spec}: ends at {} of {length}",
+            w.found.end_s_m
+        );
+    }
+}

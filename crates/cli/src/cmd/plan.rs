@@ -102,6 +102,12 @@ pub struct PlanKnobs {
     /// Metres either side of a segment boundary where the style may change freely.
     #[arg(long, default_value_t = Config::default().control.style_window_m)]
     pub style_window: f64,
+    /// Receding horizon: on a large graph the bounded search plans a route longer than
+    /// two horizons in overlapping windows of this many metres, keeping the first three
+    /// quarters of each (no whole-route cost bound then); 0 searches the whole route at
+    /// once.
+    #[arg(long, value_name = "METRES", default_value_t = Config::default().horizon_m)]
+    pub horizon: f64,
 }
 
 /// The planner configuration from the flags.
@@ -128,6 +134,7 @@ pub fn config(a: &PlanKnobs) -> Result<Config> {
             speed_per_m: a.speed_cost,
         },
         cost_basis: mps_plan::view::CostBasis::PerMetre,
+        horizon_m: a.horizon,
     })
 }
 
