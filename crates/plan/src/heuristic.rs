@@ -270,34 +270,34 @@ impl CostToGo {
                     rows.push((*kappa, bounds_for((kappa - spread, kappa + spread))));
                 }
             }
-            (0..levels + 1)
-                .into_par_iter()
-                .with_min_len((PARALLEL_VERTICES / n.max(1)).max(1))
-                .flat_map_iter(|k| {
-                    let (lo, hi) = window(k);
-                    let curvature = &curvature;
-                    let reaches = &reaches;
-                    let row = level_kappa[k]
-                        .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
-                        .map(|r| &r.1);
-                    (0..n).map(move |w| {
-                        if let Some(row) = row {
-                            return row[w];
-                        }
-                        if !g.moves_forward(w) {
-                            return 0.0;
-                        }
-                        // One curvature over all that this vertex can reach (not every
-                        // vertex's reach): its bound is that curvature's, as in `rows`.
-                        let (back, on) = reaches[w];
-                        let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
-                            Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
-                            None => least_forced_yaw_in(g, curvature, w, (lo, hi)),
-                        };
-                        (yaw * scale + g.step_floor[w]) as f32
-                    })
-                })
-                .collect()
+            // Level by level into the table's own rows (an indexed parallel fill: each
+            // thread writes its levels in place, no per-task buffers to concatenate).
+            let mut per_level = vec![0.0f32; (levels + 1) * n];
+            per_level.par_chunks_mut(n.max(1)).enumerate().for_each(|(k, out)| {
+                let (lo, hi) = window(k);
+                let row = level_kappa[k]
+                    .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
+                    .map(|r| &r.1);
+                if let Some(row) = row {
+                    out.copy_from_slice(row);
+                    return;
+                }
+                for (w, cell) in out.iter_mut().enumerate() {
+                    if !g.moves_forward(w) {
+                        *cell = 0.0;
+                        continue;
+                    }
+                    // One curvature over all that this vertex can reach (not every
+                    // vertex's reach): its bound is that curvature's, as in `rows`.
+                    let (back, on) = reaches[w];
+                    let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
+                        Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
+                        None => least_forced_yaw_in(g, &curvature, w, (lo, hi)),
+                    };
+                    *cell = (yaw * scale + g.step_floor[w]) as f32;
+                }
+            });
+            per_level
         };
         let fit_at = |k: usize| -> &[f32] {
             if constant {
