@@ -292,7 +292,7 @@ impl CostToGo {
                     let (back, on) = reaches[w];
                     let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
                         Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
-                        None => least_forced_yaw_in(g, &curvature, w, (lo, hi)),
+                        None => least_forced_yaw_in(g, curvature, w, (lo, hi)),
                     };
                     *cell = (yaw * scale + g.step_floor[w]) as f32;
                 }
