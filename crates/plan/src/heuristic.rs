@@ -463,50 +463,14 @@ mod tests {
     /// A graph of `vertices` (each its steps (forward m, turn rad)) and no edges: enough
     /// for the fitness bounds, which read only the steps.
     fn steps_graph(vertices: &[Vec<(f64, f64)>]) -> PlanGraph {
-        let mut step_start = vec![0u32];
-        let (mut forward_m, mut turn_rad, mut offset_m, mut advance_m) = (vec![], vec![], vec![], vec![]);
-        for steps in vertices {
-            let mut at = 0.0;
-            for &(d, t) in steps {
-                at += d;
-                forward_m.push(d);
-                turn_rad.push(t);
-                offset_m.push(at);
-            }
-            advance_m.push(at);
-            step_start.push(forward_m.len() as u32);
-        }
-        let n = vertices.len();
-        PlanGraph {
-            allowed: vec![true; n],
-            clip: vec![0; n],
-            speed_m_per_s: vec![1.0; n],
-            step_floor: vec![0.0; n],
-            cost_weight: vec![1.0; n],
-            step_start,
-            forward_m,
-            turn_rad,
-            offset_m,
-            advance_m,
-            added_frames: vec![1; n],
-            offsets: vec![0; n + 1],
-            targets: vec![],
-            cost: vec![],
-        }
+        crate::testing::plan_graph(vertices, &[])
     }
 
     /// The corner-aware bound never exceeds the forced yaw of any placement in its window,
     /// on routes with fillets, corners that turn back, smooth curvature and none.
     #[test]
     fn the_windowed_forced_yaw_bound_holds_for_every_start_in_the_window() {
-        // A small deterministic generator (no extra dependency).
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = |lo: f64, hi: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::testing::uniform(0x2545_f491_4f6c_dd1du64);
         let vertices: Vec<Vec<(f64, f64)>> = (0..40)
             .map(|i| {
                 let frames = 2 + i % 14;

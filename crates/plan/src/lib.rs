@@ -28,6 +28,9 @@ pub mod search;
 pub mod view;
 pub mod window;
 
+#[cfg(test)]
+mod testing;
+
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::plan::{self, PlanFile, PlanStep};

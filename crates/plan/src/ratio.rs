@@ -266,32 +266,8 @@ mod tests {
     /// A graph of `n` vertices, vertex v advancing `advance[v]` metres in one step, with
     /// the given edges (v, w, transition cost).
     fn graph(advance: &[f64], edges: &[(usize, usize, f64)]) -> PlanGraph {
-        let n = advance.len();
-        let mut sorted = edges.to_vec();
-        sorted.sort_by_key(|e| (e.0, e.1));
-        let mut offsets = vec![0u32; n + 1];
-        for &(v, _, _) in &sorted {
-            offsets[v + 1] += 1;
-        }
-        for v in 0..n {
-            offsets[v + 1] += offsets[v];
-        }
-        PlanGraph {
-            allowed: vec![true; n],
-            clip: vec![0; n],
-            speed_m_per_s: vec![1.0; n],
-            step_floor: vec![0.0; n],
-            cost_weight: vec![1.0; n],
-            step_start: (0..=n as u32).collect(),
-            forward_m: advance.to_vec(),
-            turn_rad: vec![0.0; n],
-            offset_m: advance.to_vec(),
-            advance_m: advance.to_vec(),
-            added_frames: vec![1; n],
-            offsets,
-            targets: sorted.iter().map(|e| e.1 as u32).collect(),
-            cost: sorted.iter().map(|e| e.2).collect(),
-        }
+        let steps: Vec<Vec<(f64, f64)>> = advance.iter().map(|&a| vec![(a, 0.0)]).collect();
+        crate::testing::plan_graph(&steps, edges)
     }
 
     /// True if some cycle has cost − λ·length < 0 (Bellman-Ford from a virtual source).
@@ -320,13 +296,7 @@ mod tests {
     /// than λ, one is within 1e-6 of it) and its potentials hold on every edge.
     #[test]
     fn howard_finds_the_least_cycle_ratio_with_feasible_potentials() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = |lo: f64, hi: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::testing::uniform(0x9e37_79b9_7f4a_7c15u64);
         for case in 0..200 {
             let n = 2 + (uniform(0.0, 14.0) as usize);
             let advance: Vec<f64> = (0..n).map(|_| uniform(0.1, 1.5)).collect();
