@@ -19,7 +19,8 @@
 //! (`bound = none`, with `horizon_m` and `windows`). The paper search's check is not run
 //! per window (it searches a whole route from one start). Windowed plans are only made
 //! by the bounded search, without style or speed terms, on routes longer than
-//! [`WINDOWED_FROM`] windows; `--horizon 0` turns them off.
+//! [`WINDOWED_FROM`] windows whose whole search is too large to sweep ([`is_windowed`]);
+//! `--horizon 0` turns them off.
 
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable};
 use crate::heuristic::CostToGo;
