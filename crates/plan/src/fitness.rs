@@ -155,7 +155,7 @@ impl Sparse {
         let level = &self.pairs[j * self.len..(j + 1) * self.len];
         if end - first <= 2 * span {
             let (a, b) = (level[first], level[end - span]);
-            return (a[0].min(b[0]), a[1].max(b[1]));
+            return (least(a[0], b[0]), most(a[1], b[1]));
         }
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         let mut at = first;
@@ -181,17 +181,38 @@ const TOP_LEVEL: usize = 5;
 /// circle's table differ by rounding).
 pub const ONE_CURVATURE: f64 = 1e-9;
 
+/// The smaller of two numbers that are not NaN, as one instruction (`f64::min` also
+/// handles NaN, which costs a few more in the planner's innermost loops).
+#[inline(always)]
+pub fn least(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The greater of two numbers that are not NaN (see [`least`]).
+#[inline(always)]
+pub fn most(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
 /// `⌊x / TABLE_STEP_M⌋` for x ≥ 0 (0 below), without a call to `floor` (through `i64`,
 /// whose conversions are single instructions, unlike `usize`'s).
 #[inline]
 fn cell_floor(x_m: f64) -> usize {
-    (x_m.max(0.0) * PER_M) as i64 as usize
+    (most(x_m, 0.0) * PER_M) as i64 as usize
 }
 
 /// `⌈x / TABLE_STEP_M⌉` for x ≥ 0 (0 below).
 #[inline]
 fn cell_ceil(x_m: f64) -> usize {
-    let u = x_m.max(0.0) * PER_M;
+    let u = most(x_m, 0.0) * PER_M;
     let t = u as i64;
     (if (t as f64) < u { t + 1 } else { t }) as usize
 }
@@ -293,8 +314,8 @@ impl CurvatureIndex {
         let (mut lo, mut hi) = if outside { (0.0, 0.0) } else { (f64::INFINITY, f64::NEG_INFINITY) };
         if first < end {
             let (l, h) = self.kappa.query(first, end);
-            lo = lo.min(l);
-            hi = hi.max(h);
+            lo = least(lo, l);
+            hi = most(hi, h);
         }
         range_or_zero(lo, hi)
     }

@@ -46,7 +46,7 @@
 //! costs `edges × K` steps (levels in parallel over vertices) plus, on routes whose
 //! curvature varies, one fitness bound per vertex and level.
 
-use crate::fitness::{CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
+use crate::fitness::{least, most, CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
 use crate::view::PlanGraph;
 use rayon::prelude::*;
@@ -164,11 +164,11 @@ fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, wind
     };
     for (d, turn) in g.steps(w) {
         let next = at + d;
-        let (a, b) = (at.min(next), at.max(next));
+        let (a, b) = (least(at, next), most(at, next));
         let kappa = curvature.range(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
         // d·[κ_lo, κ_hi] as an ordered interval (d may be negative).
         let (k0, k1) = (d * kappa.0, d * kappa.1);
-        let (mut i_lo, mut i_hi) = (k0.min(k1), k0.max(k1));
+        let (mut i_lo, mut i_hi) = (least(k0, k1), most(k0, k1));
         if i_hi - i_lo > WIDE_TURN_RAD {
             let (t_lo, t_hi) = turn_between(curvature, window, at, next);
             if i_lo.max(t_lo) <= i_hi.min(t_hi) {
@@ -195,8 +195,8 @@ fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, wind
 /// most one of the two terms is not 0).
 #[inline]
 fn outside(x: f64, a: f64, b: f64) -> f64 {
-    let (lo, hi) = (a.min(b), a.max(b));
-    (lo - x).max(0.0) + (x - hi).max(0.0)
+    let (lo, hi) = (least(a, b), most(a, b));
+    most(lo - x, 0.0) + most(x - hi, 0.0)
 }
 
 impl CostToGo {
