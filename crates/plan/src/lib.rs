@@ -163,7 +163,7 @@ pub struct Planned {
     pub fingerprint: Fingerprint,
 }
 
-/// Shortest window `--horizon` accepts, metres: a window's plan commits two thirds of it,
+/// Shortest window `--horizon` accepts, metres: a window's plan commits three quarters of it,
 /// and a shorter one would commit less than a few primitives.
 pub const MIN_WINDOW_M: f64 = 5.0;
 
