@@ -153,6 +153,17 @@ impl NoPlan {
             NoPlan::NoUsableVertex => 0,
         }
     }
+
+    /// The same failure after `before` more states expanded (by earlier searches).
+    pub fn after(self, before: u64) -> NoPlan {
+        match self {
+            NoPlan::Budget(n) => NoPlan::Budget(n + before),
+            NoPlan::Unreachable { tolerance_m, expanded } => {
+                NoPlan::Unreachable { tolerance_m, expanded: expanded + before }
+            }
+            NoPlan::NoUsableVertex => NoPlan::NoUsableVertex,
+        }
+    }
 }
 
 impl<'a> Problem<'a> {
@@ -426,11 +437,7 @@ pub fn optimal(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_st
             let rest = Problem { max_expansions: p.max_expansions - spent, ..*p };
             match sweep(&rest, cost_to_go, starts, position_step_m) {
                 Ok(f) => Ok(Found { expanded: f.expanded + spent, ..f }),
-                Err(NoPlan::Budget(n)) => Err(NoPlan::Budget(n + spent)),
-                Err(NoPlan::Unreachable { tolerance_m, expanded }) => {
-                    Err(NoPlan::Unreachable { tolerance_m, expanded: expanded + spent })
-                }
-                Err(e) => Err(e),
+                Err(e) => Err(e.after(spent)),
             }
         }
         other => other,

@@ -57,9 +57,9 @@ pub struct Windowed {
 }
 
 /// Plans `route` in windows of `window_m`; `base` is the whole route's problem (its
-/// graph, tolerance, fitness scale, weight, budget and progress), `starts` the first
-/// window's start vertices. Positions and fitness costs of the result are those on the
-/// whole route.
+/// graph, the route's heading table, tolerance, fitness scale, weight, budget and
+/// progress), `starts` the first window's start vertices. Positions and fitness costs of
+/// the result are those on the whole route.
 pub fn plan(
     base: &Problem,
     route: &Route,
@@ -86,7 +86,7 @@ pub fn plan(
             Some(u) => g.successors(u).map(|(w, _)| w).filter(|&w| g.moves_forward(w)).collect(),
         };
         let cost_to_go = CostToGo::new(g, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad);
-        let found = optimal(&p, &cost_to_go, &here, position_step_m).map_err(|e| add_expanded(e, expanded))?;
+        let found = optimal(&p, &cost_to_go, &here, position_step_m).map_err(|e| e.after(expanded))?;
         expanded += found.expanded;
         windows += 1;
         // The steps to keep: all in the last window; else those starting within the
@@ -106,23 +106,11 @@ pub fn plan(
             break from_m;
         }
     };
-    // Each step's fitness where it lies on the whole route (a window's table is sampled
-    // from its own start, and holds its last heading beyond its end).
-    let whole = HeadingTable::new(route);
+    // Each step's fitness where it lies on the whole route (`base`'s table; a window's is
+    // sampled from its own start, and holds its last heading beyond its end).
     for s in &mut steps {
         let (offsets, turns) = g.offsets(s.vertex);
-        s.cost_fitness = fitness_cost(forced_yaw_at(&whole, s.s_m, offsets, turns), base.fitness_scale_rad);
+        s.cost_fitness = fitness_cost(forced_yaw_at(base.table, s.s_m, offsets, turns), base.fitness_scale_rad);
     }
     Ok(Windowed { found: Found { steps, end_s_m, expanded }, windows })
-}
-
-/// `e` with `before` more states expanded.
-fn add_expanded(e: NoPlan, before: u64) -> NoPlan {
-    match e {
-        NoPlan::Budget(n) => NoPlan::Budget(n + before),
-        NoPlan::Unreachable { tolerance_m, expanded } => {
-            NoPlan::Unreachable { tolerance_m, expanded: expanded + before }
-        }
-        other => other,
-    }
 }
