@@ -381,3 +381,51 @@ fn the_previous_versions_still_read_with_the_same_results() {
     let again = plan::PlanFile::load(&d.join("again.mpsplan")).unwrap().1;
     assert_eq!((again.steps, again.cost.to_bits()), (before.steps, before.cost.to_bits()));
 }
+
+#[test]
+fn a_graph_carries_its_straight_route_table_and_damage_to_it_is_caught() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let l = compat(ArtifactKind::Library);
+    let o = mps(d, &["graph", l.to_str().unwrap(), "-o", "g.mpsgraph", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let path = d.join("g.mpsgraph");
+    let (_, g) = graph::GraphFile::load(&path).unwrap();
+    let t = g.straight.as_ref().expect("mps graph stores the straight-route table");
+    assert_eq!(t.meta.code, mps_model::build::code_id());
+    assert_eq!(t.table.len(), (t.meta.levels as usize + 1) * g.vertices.len());
+    // `mps inspect` says so; a graph written before it has none.
+    let inspect = |p: &Path| -> serde_json::Value {
+        let o = mps(d, &["inspect", p.to_str().unwrap(), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["straight_table"].clone()
+    };
+    let shown = inspect(&path);
+    assert_eq!((shown["levels"].as_u64(), shown["this_build"].as_bool()), (Some(t.meta.levels as u64), Some(true)));
+    assert!(inspect(&compat(ArtifactKind::Graph)).is_null());
+    // A straight plan reads its meta, potentials and the chunks of rows its length needs
+    // (a 2 m line: levels 0–18 of 0.1 m, the first two chunks of 10), each verified before
+    // use; a longer line reads more chunks, a curved route none.
+    let bytes = std::fs::read(&path).unwrap();
+    let entries = sections_of(ArtifactKind::Graph, &path);
+    let chunks: Vec<_> = entries.iter().filter(|e| &e.tag.name == b"strt").collect();
+    assert_eq!(chunks.len(), t.rows().div_ceil(graph::STRAIGHT_CHUNK));
+    let plan = |route: &str| mps(d, &["plan", "f.mpsgraph", "--route", route, "-o", "out.mpsplan"]);
+    for (i, e) in entries.iter().enumerate().filter(|(_, e)| [b"strm", b"strx", b"strt"].contains(&&e.tag.name)) {
+        let chunk = chunks.iter().position(|c| c.offset == e.offset);
+        for at in [e.offset as usize, (e.offset + e.len) as usize - 1] {
+            std::fs::write(d.join("f.mpsgraph"), flip(&bytes, at)).unwrap();
+            let damaged = format!("f.mpsgraph: the {} section is damaged", e.tag);
+            if chunk.is_none_or(|c| c < 2) {
+                assert_bad_input(&plan("line:length=2"), &damaged);
+            } else {
+                let o = plan("line:length=2");
+                assert_eq!(o.status.code(), Some(0), "section {i}: {}", stderr(&o));
+            }
+            assert_bad_input(&plan("line:length=12"), &damaged);
+            let o = plan("circle:radius=2");
+            assert_eq!(o.status.code(), Some(0), "section {i}: {}", stderr(&o));
+            std::fs::remove_file(d.join("out.mpsplan")).unwrap();
+        }
+    }
+}

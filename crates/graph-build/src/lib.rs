@@ -306,6 +306,8 @@ fn graph_file(
         costs,
         natural,
         pruning,
+        // The planner adds its straight-route heuristic (`mps graph` does).
+        straight: None,
     }
 }
 

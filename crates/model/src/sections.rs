@@ -352,6 +352,12 @@ impl SectionedFile {
         &self.path
     }
 
+    /// Whether the file has a section `tag` (an optional section's presence; nothing is
+    /// verified).
+    pub fn has(&self, tag: Tag) -> bool {
+        self.entries.iter().any(|e| e.tag == tag)
+    }
+
     /// The bytes of section `tag`, its checksum verified (on the first call only).
     pub fn section(&self, tag: Tag) -> Result<&[u8], ArtifactError> {
         let i = self.entries.iter().position(|e| e.tag == tag).ok_or_else(|| ArtifactError::Invalid {
@@ -372,7 +378,7 @@ impl SectionedFile {
         // The padding up to the next section (open checked that the sections tile the file).
         let next = self.entries.get(i + 1).map_or(end, |n| n.offset as usize);
         let padding = self.bytes.get(end..next).unwrap_or_default();
-        let check = || blake3::hash(bytes).as_bytes() == &e.checksum && padding.iter().all(|&b| b == 0);
+        let check = || hash(bytes).as_bytes() == &e.checksum && padding.iter().all(|&b| b == 0);
         if *ok.get_or_init(check) {
             Ok(bytes)
         } else {
@@ -408,6 +414,19 @@ impl SectionedFile {
             return Err(self.invalid(format!("section {tag} holds {} bytes, not {n} values of {N} bytes", bytes.len())));
         }
         Ok(le_values(bytes, from_le))
+    }
+}
+
+/// Sections from this size on are hashed on all cores (blake3's tree hash gives the same
+/// checksum either way): a plan's load verifies some 100 MB of a 100k-primitive graph.
+const PARALLEL_HASH_BYTES: usize = 1 << 20;
+
+/// blake3 of `bytes`.
+fn hash(bytes: &[u8]) -> blake3::Hash {
+    if bytes.len() >= PARALLEL_HASH_BYTES {
+        blake3::Hasher::new().update_rayon(bytes).finalize()
+    } else {
+        blake3::hash(bytes)
     }
 }
 

@@ -49,6 +49,7 @@
 use crate::fitness::{least, most, CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
 use crate::view::PlanGraph;
+use mps_model::formats::graph::{StraightMeta, StraightTable};
 use rayon::prelude::*;
 
 /// Finest distance step of the table, metres.
@@ -199,6 +200,219 @@ fn outside(x: f64, a: f64, b: f64) -> f64 {
     most(lo - x, 0.0) + most(x - hi, 0.0)
 }
 
+/// The highest table level stored with a graph for straight routes ([`straight_table`]):
+/// 10 m at [`MIN_STEP_M`]. A line up to that long reads its whole table; a longer one
+/// computes only the levels beyond it.
+pub const STRAIGHT_LEVELS: usize = 100;
+
+/// The heuristic of every straight route at [`MIN_STEP_M`] on `g` (costs per metre, no
+/// style or speed terms), for fitness scale `sigma_rad`: λ, the potentials and the table's
+/// rows up to [`STRAIGHT_LEVELS`], which `mps graph` stores with the graph.
+///
+/// On a straight line the fitness bounds are every vertex's exact fitness on a line,
+/// wherever it is placed, and the table's rows count distance back from the goal, so
+/// λ, the potentials and each row are the same for every straight route: what
+/// [`CostToGo::new`] computes for one is what it would read here. (For a line the bounds
+/// of the route's own stretch and those valid past its end are the same, so the strict
+/// build either succeeds with rows equal to the non-strict build's, or fails and the
+/// non-strict build is used: the stored rows are the non-strict build's.) It is `None`
+/// when no vertex moves forward.
+pub fn straight_table(g: &PlanGraph, sigma_rad: f64) -> Option<StraightTable> {
+    if !(0..g.len()).any(|v| g.moves_forward(v)) {
+        return None;
+    }
+    let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
+    let bounds = vertex_bounds(g, (0.0, 0.0), scale);
+    let ratio = RatioBound::new(g, &bounds);
+    let (lambda, x) = (ratio.per_metre(), ratio.potentials().to_vec());
+    let levels = Levels { step_m: MIN_STEP_M, levels: STRAIGHT_LEVELS };
+    let table = fill(g, &|_| &bounds, levels, lambda, &x, None, false)?;
+    let meta = StraightMeta {
+        code: mps_model::build::code_id(),
+        fitness_scale_rad: sigma_rad,
+        per_metre: g.basis == crate::view::CostBasis::PerMetre,
+        step_m: MIN_STEP_M,
+        levels: STRAIGHT_LEVELS as u32,
+        lambda,
+    };
+    Some(StraightTable { meta, potential: x, table })
+}
+
+/// The graph's stored straight-route table if it holds for this view and these knobs:
+/// made by this code, for this σ and step, on a view without style filters or control
+/// floors (which change the bounds).
+fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&StraightTable> {
+    let t = g.straight.as_deref()?;
+    let m = &t.meta;
+    let plain = g.allowed.iter().all(|&a| a) && g.step_floor.iter().all(|&f| f == 0.0);
+    let same = m.fitness_scale_rad == sigma_rad && m.step_m == step_m && m.code == mps_model::build::code_id();
+    (plain && same && t.potential.len() == g.len() && t.rows() > 0).then_some(t)
+}
+
+/// The highest table level a straight route needs if `table` is straight (and its
+/// straight continuation beyond the ends), with its goal `goal_m` along it: what a
+/// reader loads of the stored table ([`StraightRows`]); `None` on any other route.
+///
+/// [`StraightRows`]: mps_model::formats::graph::StraightRows
+pub fn straight_levels(table: &HeadingTable, goal_m: f64) -> Option<usize> {
+    let kappa = table.curvature_index().range(f64::NEG_INFINITY, f64::INFINITY);
+    (kappa.0.abs() <= ONE_CURVATURE && kappa.1.abs() <= ONE_CURVATURE)
+        .then(|| (goal_m.max(0.0) / MIN_STEP_M).ceil() as usize)
+}
+
+/// The table's step and highest level.
+#[derive(Clone, Copy)]
+struct Levels {
+    step_m: f64,
+    levels: usize,
+}
+
+/// Per-vertex fitness bounds for one curvature range, plus each vertex's control floor (0
+/// for vertices that do not move forward).
+fn vertex_bounds(g: &PlanGraph, kappa: (f64, f64), scale: f64) -> Vec<f32> {
+    (0..g.len())
+        .map(
+            |v| if g.moves_forward(v) { (least_forced_yaw(g, v, kappa) * scale + g.step_floor[v]) as f32 } else { 0.0 },
+        )
+        .collect()
+}
+
+/// The table J (level-major, `(levels + 1) × n`) for λ and potentials x, with level k's
+/// fitness bounds `fit_at(k)`; levels up to `prefix.1` copied from `prefix.0` (rows this
+/// same computation made). `None` if `strict` and a level's relaxation does not settle.
+fn fill<'f>(
+    g: &PlanGraph,
+    fit_at: &dyn Fn(usize) -> &'f [f32],
+    Levels { step_m, levels }: Levels,
+    lambda: f64,
+    x: &[f64],
+    prefix: Option<(&[f32], usize)>,
+    strict: bool,
+) -> Option<Vec<f32>> {
+    let n = g.len();
+    let width = levels + 1;
+    // All rows stored: nothing to relax.
+    if let Some((rows, stored)) = prefix.filter(|&(_, stored)| stored >= levels) {
+        debug_assert!(stored >= levels);
+        return Some(rows[..width * n].to_vec());
+    }
+    // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
+    // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
+    let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
+    // Each vertex's edges to moving successors, flattened for the inner loop (as two
+    // arrays, which the first pass of every level streams): target and reduced cost
+    // without the level's fitness (c − λ·a_w + x(w) − x(v)).
+    let mut edge_start = Vec::with_capacity(n + 1);
+    let mut edge_to: Vec<u32> = Vec::with_capacity(g.targets.len());
+    let mut edge_reduced: Vec<f32> = Vec::with_capacity(g.targets.len());
+    for v in 0..n {
+        edge_start.push(edge_to.len());
+        for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
+            edge_to.push(w as u32);
+            edge_reduced.push((c - lambda * g.advance_m[w] + x[w] - x[v]) as f32);
+        }
+    }
+    edge_start.push(edge_to.len());
+    // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
+    let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
+    let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
+    // Vertices with a successor that may leave the remaining length on the same level.
+    let in_level: Vec<usize> =
+        (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
+    // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
+    // cache.
+    let mut h = vec![0.0f32; n * width];
+    let first = match prefix {
+        Some((rows, stored)) => {
+            let copied = stored.min(levels) + 1;
+            h[..copied * n].copy_from_slice(&rows[..copied * n]);
+            copied
+        }
+        None => 0,
+    };
+    for k in first..=levels {
+        let fit = fit_at(k);
+        let (done, row) = h.split_at_mut(k * n);
+        let row = &mut row[..n];
+        let below = |j: i64, w: usize| -> f32 {
+            if j >= 0 {
+                done[j as usize * n + w]
+            } else {
+                floor[w]
+            }
+        };
+        // Levels below k are final; level-k terms start at +∞.
+        let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
+            let mut best = f32::INFINITY;
+            let (a, b) = (edge_start[v], edge_start[v + 1]);
+            for (&w, &reduced) in edge_to[a..b].iter().zip(&edge_reduced[a..b]) {
+                let w = w as usize;
+                let j = k as i64 - covers[w];
+                let first = below(j, w);
+                let second = if j + 1 < k as i64 {
+                    below(j + 1, w)
+                } else if give_up {
+                    least
+                } else {
+                    row[w]
+                };
+                let total = reduced + fit[w] + first.min(second);
+                if total < best {
+                    best = total;
+                }
+            }
+            best
+        };
+        // First pass, with level k's own terms at +∞: an edge v → w adds to its
+        // reduced cost a term that depends on w alone (w's fitness bound and the
+        // smaller of its two levels below), so that term is computed once per
+        // vertex and each edge reads one value of it.
+        let ahead = |w: usize| -> f32 {
+            if !g.moves_forward(w) {
+                return f32::INFINITY; // no edge leads to it
+            }
+            let j = k as i64 - covers[w];
+            let second = if j + 1 < k as i64 { below(j + 1, w) } else { f32::INFINITY };
+            fit[w] + below(j, w).min(second)
+        };
+        let cheapest = |ahead: &[f32], v: usize| -> f32 {
+            let (a, b) = (edge_start[v], edge_start[v + 1]);
+            let to = edge_to[a..b].iter();
+            to.zip(&edge_reduced[a..b]).map(|(&w, &r)| r + ahead[w as usize]).fold(f32::INFINITY, f32::min)
+        };
+        if n >= PARALLEL_VERTICES {
+            let ahead: Vec<f32> = (0..n).into_par_iter().map(ahead).collect();
+            row.par_iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
+        } else {
+            let ahead: Vec<f32> = (0..n).map(ahead).collect();
+            row.iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
+        }
+        // A vertex advancing at most Δ can leave the remaining length on level k
+        // itself: those rows are relaxed until they stop changing (Bellman-Ford from
+        // +∞). If that takes too long, a strict build gives up; otherwise (reduced
+        // costs ≥ 0) the level-k term is bounded by the least J can be instead, which
+        // is weaker but still admissible.
+        for pass in 1..=LEVEL_PASSES {
+            let give_up = pass == LEVEL_PASSES;
+            if give_up && strict {
+                return None;
+            }
+            let mut changed = false;
+            for &v in &in_level {
+                let best = relax(v, row, give_up);
+                if best < row[v] || give_up {
+                    changed |= best != row[v];
+                    row[v] = best;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+    Some(h)
+}
+
 impl CostToGo {
     /// The table for a route of these headings whose goal lies `goal_m` metres along it;
     /// fitness costs use the scale `sigma_rad` (see [`crate::fitness`]).
@@ -234,19 +448,7 @@ impl CostToGo {
         let least_step = if fine { FINE_STEP_M } else { MIN_STEP_M };
         let step_m = (reach / budget as f64).max(least_step);
         let levels = (reach / step_m).ceil() as usize;
-        let width = levels + 1;
-        // Per-vertex fitness bounds for one curvature range over the whole stretch.
-        let bounds_for = |kappa: (f64, f64)| -> Vec<f32> {
-            (0..n)
-                .map(|v| {
-                    if g.moves_forward(v) {
-                        (least_forced_yaw(g, v, kappa) * scale + g.step_floor[v]) as f32
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        };
+        let bounds_for = |kappa: (f64, f64)| vertex_bounds(g, kappa, scale);
         let whole = bounds_for(whole_kappa);
         let per_level: Vec<f32> = if constant {
             Vec::new()
@@ -306,6 +508,16 @@ impl CostToGo {
                 &per_level[k * n..(k + 1) * n]
             }
         };
+        // A straight route's table is the graph's stored one as far as that goes
+        // ([`straight_table`]): its λ, potentials and rows are what this build would compute.
+        let straight = whole_kappa.0.abs() <= ONE_CURVATURE && whole_kappa.1.abs() <= ONE_CURVATURE;
+        if let Some(t) = stored(g, sigma_rad, step_m).filter(|_| constant && straight) {
+            let (lambda, x) = (t.meta.lambda, t.potential.clone());
+            let prefix = Some((&t.table[..], t.rows() - 1));
+            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, prefix, false)
+                .expect("a non-strict build always finishes");
+            return CostToGo { step_m, levels, n, table: h, lambda, potential: x, fitness: whole };
+        }
         // The rounding-free part: the least cost per metre λ and potentials x
         // (crate::ratio). First with the fitness bounds of the route's own stretch (on a
         // circle, its exact curvature), which leaves the reduced costs of the last levels
@@ -316,114 +528,9 @@ impl CostToGo {
         let inside = bounds_for(inside_kappa);
         let build = |fit_for_ratio: &[f32], strict: bool| -> Option<(Vec<f32>, f64, Vec<f64>)> {
             let ratio = RatioBound::new(g, fit_for_ratio);
-            let (lambda, x) = (ratio.per_metre(), ratio.potentials());
-            // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
-            // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
-            let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
-            // Each vertex's edges to moving successors, flattened for the inner loop (as two
-            // arrays, which the first pass of every level streams): target and reduced cost
-            // without the level's fitness (c − λ·a_w + x(w) − x(v)).
-            let mut edge_start = Vec::with_capacity(n + 1);
-            let mut edge_to: Vec<u32> = Vec::with_capacity(g.targets.len());
-            let mut edge_reduced: Vec<f32> = Vec::with_capacity(g.targets.len());
-            for v in 0..n {
-                edge_start.push(edge_to.len());
-                for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
-                    edge_to.push(w as u32);
-                    edge_reduced.push((c - lambda * g.advance_m[w] + x[w] - x[v]) as f32);
-                }
-            }
-            edge_start.push(edge_to.len());
-            // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
-            let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
-            let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
-            // Vertices with a successor that may leave the remaining length on the same level.
-            let in_level: Vec<usize> =
-                (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
-            // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
-            // cache.
-            let mut h = vec![0.0f32; n * width];
-            for k in 0..=levels {
-                let fit = fit_at(k);
-                let (done, row) = h.split_at_mut(k * n);
-                let row = &mut row[..n];
-                let below = |j: i64, w: usize| -> f32 {
-                    if j >= 0 {
-                        done[j as usize * n + w]
-                    } else {
-                        floor[w]
-                    }
-                };
-                // Levels below k are final; level-k terms start at +∞.
-                let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
-                    let mut best = f32::INFINITY;
-                    let (a, b) = (edge_start[v], edge_start[v + 1]);
-                    for (&w, &reduced) in edge_to[a..b].iter().zip(&edge_reduced[a..b]) {
-                        let w = w as usize;
-                        let j = k as i64 - covers[w];
-                        let first = below(j, w);
-                        let second = if j + 1 < k as i64 {
-                            below(j + 1, w)
-                        } else if give_up {
-                            least
-                        } else {
-                            row[w]
-                        };
-                        let total = reduced + fit[w] + first.min(second);
-                        if total < best {
-                            best = total;
-                        }
-                    }
-                    best
-                };
-                // First pass, with level k's own terms at +∞: an edge v → w adds to its
-                // reduced cost a term that depends on w alone (w's fitness bound and the
-                // smaller of its two levels below), so that term is computed once per
-                // vertex and each edge reads one value of it.
-                let ahead = |w: usize| -> f32 {
-                    if !g.moves_forward(w) {
-                        return f32::INFINITY; // no edge leads to it
-                    }
-                    let j = k as i64 - covers[w];
-                    let second = if j + 1 < k as i64 { below(j + 1, w) } else { f32::INFINITY };
-                    fit[w] + below(j, w).min(second)
-                };
-                let cheapest = |ahead: &[f32], v: usize| -> f32 {
-                    let (a, b) = (edge_start[v], edge_start[v + 1]);
-                    let to = edge_to[a..b].iter();
-                    to.zip(&edge_reduced[a..b]).map(|(&w, &r)| r + ahead[w as usize]).fold(f32::INFINITY, f32::min)
-                };
-                if n >= PARALLEL_VERTICES {
-                    let ahead: Vec<f32> = (0..n).into_par_iter().map(ahead).collect();
-                    row.par_iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
-                } else {
-                    let ahead: Vec<f32> = (0..n).map(ahead).collect();
-                    row.iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
-                }
-                // A vertex advancing at most Δ can leave the remaining length on level k
-                // itself: those rows are relaxed until they stop changing (Bellman-Ford from
-                // +∞). If that takes too long, a strict build gives up; otherwise (reduced
-                // costs ≥ 0) the level-k term is bounded by the least J can be instead, which
-                // is weaker but still admissible.
-                for pass in 1..=LEVEL_PASSES {
-                    let give_up = pass == LEVEL_PASSES;
-                    if give_up && strict {
-                        return None;
-                    }
-                    let mut changed = false;
-                    for &v in &in_level {
-                        let best = relax(v, row, give_up);
-                        if best < row[v] || give_up {
-                            changed |= best != row[v];
-                            row[v] = best;
-                        }
-                    }
-                    if !changed {
-                        break;
-                    }
-                }
-            }
-            Some((h, lambda, x.to_vec()))
+            let (lambda, x) = (ratio.per_metre(), ratio.potentials().to_vec());
+            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, strict)?;
+            Some((h, lambda, x))
         };
         let (h, lambda, x) =
             build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
@@ -513,5 +620,85 @@ mod tests {
         }
         // Not vacuous.
         assert!(tight > 100, "{tight}");
+    }
+
+    /// A random graph: vertices of 4–15 frames walking forward with some turning, five
+    /// random successors each.
+    fn random_graph(seed: u64, n: usize) -> PlanGraph {
+        let mut uniform = crate::testing::uniform(seed);
+        let vertices: Vec<Vec<(f64, f64)>> = (0..n)
+            .map(|i| {
+                let rate = uniform(-0.8, 0.8);
+                (0..4 + i % 12).map(|_| (uniform(0.01, 0.06), uniform(-0.01, 0.01) + 0.03 * rate)).collect()
+            })
+            .collect();
+        let mut edges = Vec::new();
+        for v in 0..n {
+            for _ in 0..5 {
+                let w = (uniform(0.0, n as f64) as usize).min(n - 1);
+                edges.push((v, w, uniform(0.0, 2.0)));
+            }
+            edges.push((v, (v + 1) % n, 0.0));
+        }
+        edges.sort_by_key(|e| (e.0, e.1));
+        edges.dedup_by_key(|e| (e.0, e.1));
+        crate::testing::plan_graph(&vertices, &edges)
+    }
+
+    fn line_costs(g: &PlanGraph, length_m: f64, sigma: f64) -> CostToGo {
+        let route = Route::parse(&format!("line:length={length_m}")).unwrap();
+        CostToGo::new(g, &HeadingTable::new(&route), length_m - 0.25, sigma)
+    }
+
+    fn same(a: &CostToGo, b: &CostToGo) -> bool {
+        let bits = |t: &[f32]| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        a.lambda.to_bits() == b.lambda.to_bits()
+            && a.potential == b.potential
+            && bits(&a.table) == bits(&b.table)
+            && (a.step_m, a.levels) == (b.step_m, b.levels)
+    }
+
+    /// The stored straight-route table is exactly what a line's build computes, for lines
+    /// within its levels and beyond them; it is used (a changed table changes the result)
+    /// only for this code, this σ and a graph without filters or control floors.
+    #[test]
+    fn a_stored_straight_table_is_what_a_line_would_build_and_is_used_only_where_it_holds() {
+        let sigma = 0.35;
+        for seed in [3u64, 77, 1234] {
+            let g = random_graph(0x9e37_79b9_7f4a_7c15 ^ seed, 60);
+            let mut with = g.clone();
+            with.straight = straight_table(&g, sigma).map(std::sync::Arc::new);
+            assert_eq!(with.straight.as_ref().unwrap().meta.levels as usize, STRAIGHT_LEVELS);
+            for length in [0.3, 2.0, 7.5, 10.25, 10.3, 14.0, 31.0] {
+                assert!(
+                    same(&line_costs(&g, length, sigma), &line_costs(&with, length, sigma)),
+                    "seed {seed}, {length} m"
+                );
+            }
+            // A tampered table shows whether it is read.
+            let mut tampered = (**with.straight.as_ref().unwrap()).clone();
+            tampered.table.iter_mut().for_each(|x| *x += 1.0);
+            let mut t = g.clone();
+            t.straight = Some(std::sync::Arc::new(tampered.clone()));
+            assert!(!same(&line_costs(&g, 5.0, sigma), &line_costs(&t, 5.0, sigma)), "the stored table is read");
+            assert!(same(&line_costs(&g, 5.0, 0.5), &line_costs(&t, 5.0, 0.5)), "another σ");
+            let circle = Route::parse("circle:radius=2").unwrap();
+            let on_circle = |g: &PlanGraph| CostToGo::new(g, &HeadingTable::new(&circle), 12.0, sigma);
+            assert!(same(&on_circle(&g), &on_circle(&t)), "a curved route");
+            let mut filtered = t.clone();
+            filtered.allowed[7] = false;
+            let mut plain = g.clone();
+            plain.allowed[7] = false;
+            assert!(same(&line_costs(&plain, 5.0, sigma), &line_costs(&filtered, 5.0, sigma)), "a style filter");
+            let mut floored = t.clone();
+            floored.step_floor[3] = 0.5;
+            let mut plain = g.clone();
+            plain.step_floor[3] = 0.5;
+            assert!(same(&line_costs(&plain, 5.0, sigma), &line_costs(&floored, 5.0, sigma)), "control floors");
+            let mut other = tampered;
+            other.meta.code.push_str(" other");
+            t.straight = Some(std::sync::Arc::new(other));
+            assert!(same(&line_costs(&g, 5.0, sigma), &line_costs(&t, 5.0, sigma)), "other code");
+        }
     }
 }

@@ -11,7 +11,7 @@
 //!
 //! ```no_run
 //! use mps_plan::{plan, Config};
-//! use mps_model::formats::graph::GraphFile;
+//! use mps_model::formats::graph::{GraphFile, StraightRows};
 //! let (header, graph) = GraphFile::load("walks.mpsgraph".as_ref()).unwrap();
 //! let route = mps_model::route::Route::parse("circle:radius=3").unwrap();
 //! let planned = plan(&graph, &header.fingerprint, &route, &Config::default()).unwrap();
@@ -32,7 +32,7 @@ pub mod window;
 mod testing;
 
 use mps_model::fingerprint::{Fingerprint, FingerprintBuilder};
-use mps_model::formats::graph::GraphFile;
+use mps_model::formats::graph::{GraphFile, StraightRows};
 use mps_model::formats::plan::{self, PlanFile, PlanStep};
 use mps_model::progress::{Progress, Silent};
 use mps_model::route::Route;
@@ -228,6 +228,27 @@ pub fn fingerprint(graph_fingerprint: &Fingerprint, route: &Route, cfg: &Config)
     fp.finish()
 }
 
+/// The straight-route heuristic of `graph` for the default planner knobs (costs per
+/// metre, the default fitness scale), which `mps graph` stores with the graph so that a
+/// plan of a straight route reads it instead of computing it
+/// ([`heuristic::straight_table`]); `None` when no vertex moves forward.
+pub fn straight_table(graph: &GraphFile) -> Option<std::sync::Arc<mps_model::formats::graph::StraightTable>> {
+    let pg = view::PlanGraph::with_basis(graph, view::CostBasis::PerMetre);
+    heuristic::straight_table(&pg, Config::default().fitness_scale_rad).map(std::sync::Arc::new)
+}
+
+/// What of the graph's stored straight-route table a plan of `route` with `cfg` reads:
+/// the rows up to the route's length if the route is straight and the search uses the
+/// heuristic without control terms, else none.
+pub fn straight_rows(route: &Route, cfg: &Config) -> StraightRows {
+    let plain = cfg.search != Search::Paper && cfg.style.is_none() && cfg.speed_m_per_s.is_none();
+    let table = fitness::HeadingTable::new(route);
+    match heuristic::straight_levels(&table, route.length_m() - cfg.end_tolerance_m) {
+        Some(levels) if plain && route.segments().is_empty() => StraightRows::UpTo(levels),
+        _ => StraightRows::None,
+    }
+}
+
 /// Plans `route` on `graph` (whose artifact fingerprint is `graph_fingerprint`).
 pub fn plan(
     graph: &GraphFile,
@@ -283,6 +304,7 @@ pub fn plan_on_with(
     if let Some(c) = control.as_ref().filter(|c| c.has_speed()) {
         let g = own.get_or_insert_with(|| pg.clone());
         g.step_floor = (0..g.len()).map(|v| c.floor(v, g.advance_m[v])).collect();
+        g.straight = None;
     }
     let pg = own.as_ref().unwrap_or(pg);
     // One style over the whole route is the filter alone: no cost term to add.

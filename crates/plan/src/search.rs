@@ -57,6 +57,7 @@ use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, T
 use crate::heuristic::CostToGo;
 use crate::view::PlanGraph;
 use mps_model::progress::{Progress, Silent};
+use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -274,20 +275,54 @@ impl<'a> FitnessMemo<'a> {
 
     /// The fitness cost of vertex `v` placed from `s_m`.
     fn shape_cost(&mut self, v: usize, s_m: f64) -> f64 {
+        let (cost, memo) = self.shape(v, s_m);
+        if let Some(m) = memo {
+            self.last[v] = m;
+        }
+        cost
+    }
+
+    /// [`FitnessMemo::cost`] of each vertex of `vs` (distinct) placed at the route's start,
+    /// on all cores (a large graph's A* starts from every vertex), memos as
+    /// [`FitnessMemo::cost`] leaves them one by one.
+    fn start_costs(&mut self, vs: &[usize]) -> Vec<f64> {
+        let this = &*self;
+        let costs: Vec<(f64, Option<Memo>)> = vs
+            .par_iter()
+            .with_min_len(1024)
+            .map(|&v| {
+                let (fit, memo) = this.shape(v, 0.0);
+                let control = this.p.control.map_or(0.0, |c| c.cost(v, 0.0, this.p.graph.advance_m[v]));
+                (fit + control, memo)
+            })
+            .collect();
+        vs.iter()
+            .zip(costs)
+            .map(|(&v, (cost, memo))| {
+                if let Some(m) = memo {
+                    self.last[v] = m;
+                }
+                cost
+            })
+            .collect()
+    }
+
+    /// The fitness cost of vertex `v` placed from `s_m`, and the memo to store for it.
+    fn shape(&self, v: usize, s_m: f64) -> (f64, Option<Memo>) {
         let memo = self.last[v];
         if s_m >= memo.from && s_m <= memo.to {
-            return memo.cost;
+            return (memo.cost, None);
         }
         let (behind, ahead) = self.reach[v];
         // No stretch of one curvature is as long as the vertex reaches (a sine), and none
         // beyond the ends either: the shortcut cannot apply.
         if self.shortest_reach > self.longest_run_m && s_m + behind >= 0.0 && s_m + ahead <= self.p.length_m {
-            return self.p.fitness(v, s_m);
+            return (self.p.fitness(v, s_m), None);
         }
         let curvature = self.p.table.curvature_index();
         let (from, to) = (s_m + behind - TABLE_STEP_M, s_m + ahead + TABLE_STEP_M);
         let Some((kappa, (lo, hi))) = curvature.one_curvature_span(from, to) else {
-            return self.p.fitness(v, s_m);
+            return (self.p.fitness(v, s_m), None);
         };
         let cost = if (memo.kappa - kappa).abs() <= ONE_CURVATURE {
             memo.cost
@@ -295,8 +330,7 @@ impl<'a> FitnessMemo<'a> {
             let yaw: f64 = self.p.graph.steps(v).map(|(d, turn)| (kappa * d - turn).abs()).sum();
             fitness_cost(yaw, self.p.fitness_scale_rad)
         };
-        self.last[v] = Memo { kappa, cost, from: lo - behind + TABLE_STEP_M, to: hi - ahead - TABLE_STEP_M };
-        cost
+        (cost, Some(Memo { kappa, cost, from: lo - behind + TABLE_STEP_M, to: hi - ahead - TABLE_STEP_M }))
     }
 }
 
@@ -328,8 +362,8 @@ const NO_PARENT: u32 = u32::MAX;
 impl Node {
     /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness
     /// (and its transition from the problem's entry, if it has one).
-    fn first(p: &Problem, fitness: &mut FitnessMemo, v: usize) -> Node {
-        let g = p.entry_cost(v) + fitness.cost(v, 0.0);
+    fn first(p: &Problem, v: usize, fitness: f64) -> Node {
+        let g = p.entry_cost(v) + fitness;
         Node { s_end: p.graph.advance_m[v], g, vertex: v as u32, parent: NO_PARENT }
     }
 
@@ -553,10 +587,10 @@ pub fn astar(
         states.set(n.vertex, b, i, n.g);
         heap.push(Entry { key: n.g + p.weight * h(n.vertex as usize, n.s_end), node: i });
     };
-    for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
-        if !p.overshoots(g.advance_m[v]) {
-            add(&mut nodes, &mut states, &mut heap, Node::first(p, &mut fitness, v));
-        }
+    let first: Vec<usize> =
+        starts.iter().copied().filter(|&v| g.moves_forward(v) && !p.overshoots(g.advance_m[v])).collect();
+    for (&v, cost) in first.iter().zip(fitness.start_costs(&first)) {
+        add(&mut nodes, &mut states, &mut heap, Node::first(p, v, cost));
     }
     if nodes.is_empty() {
         return Err(NoPlan::NoUsableVertex);
@@ -621,7 +655,7 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     let mut nodes: Vec<Node> = Vec::with_capacity(n * bins + n * bins / 4);
     let mut best: Option<u32> = None;
     for &v in starts.iter().filter(|&&v| g.moves_forward(v)) {
-        let first = Node::first(p, &mut fitness, v);
+        let first = Node::first(p, v, fitness.cost(v, 0.0));
         let i = bin(first.s_end.min(limit)) * n + v;
         if p.overshoots(first.s_end) || covered(&best_g, i, first.g) {
             continue;
@@ -745,7 +779,7 @@ pub fn paper_below(
     }
     // Q and S: the node of each (level, primitive), its level, and whether it is in S.
     let mut index: StateMap<(u32, u32)> = StateMap::default();
-    let first = Node::first(p, &mut fitness, start);
+    let first = Node::first(p, start, fitness.cost(start, 0.0));
     let (mut nodes, mut levels, mut closed) = (vec![first], vec![0u32], vec![false]);
     index.insert((0, start as u32), 0);
     let mut heap = BinaryHeap::new();

@@ -46,13 +46,15 @@ pub fn plan_graph(vertices: &[Vec<(f64, f64)>], edges: &[(usize, usize, f64)]) -
         step_floor: vec![0.0; n],
         cost_weight: vec![1.0; n],
         step_start,
-        forward_m,
-        turn_rad,
+        forward_m: std::sync::Arc::new(forward_m),
+        turn_rad: std::sync::Arc::new(turn_rad),
         offset_m,
         advance_m,
         added_frames: vec![1; n],
         offsets,
         targets: sorted.iter().map(|e| e.1 as u32).collect(),
         cost: sorted.iter().map(|e| e.2).collect(),
+        straight: None,
+        basis: crate::view::CostBasis::PerPrimitive,
     }
 }

@@ -23,7 +23,8 @@
 //!
 //! [`VertexFile::play_range`]: mps_model::formats::graph::VertexFile::play_range
 
-use mps_model::formats::graph::{GraphFile, VertexSteps, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, StraightTable, VertexSteps, NO_VERTEX};
+use std::sync::Arc;
 
 /// How a vertex's costs are weighted (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,9 +55,9 @@ pub struct PlanGraph {
     /// Steps of each vertex: `step_start[v]..step_start[v + 1]` index `forward_m`/`turn_rad`.
     pub step_start: Vec<u32>,
     /// Forward progress of each step, metres.
-    pub forward_m: Vec<f64>,
+    pub forward_m: Arc<Vec<f64>>,
     /// The clip's own turning in each step, radians.
-    pub turn_rad: Vec<f64>,
+    pub turn_rad: Arc<Vec<f64>>,
     /// Forward progress from the vertex's first frame to the end of each step, metres.
     pub offset_m: Vec<f64>,
     /// Total forward progress of each vertex, metres.
@@ -70,6 +71,13 @@ pub struct PlanGraph {
     pub targets: Vec<u32>,
     /// The transition cost of each edge, as the graph prices it (its `costs` parameter).
     pub cost: Vec<f64>,
+    /// The graph's stored heuristic for straight routes ([`crate::heuristic`]), kept only
+    /// on the cost basis it was computed for. Whatever changes the costs, the bounds or
+    /// the vertices allowed ([`PlanGraph::restrict`], control floors) drops it; the
+    /// heuristic also checks that itself before using it.
+    pub straight: Option<Arc<StraightTable>>,
+    /// The basis of the transition costs.
+    pub basis: CostBasis,
 }
 
 /// Seconds of the window over which a vertex's pace is measured: about one gait cycle,
@@ -134,18 +142,19 @@ impl PlanGraph {
             cost_weight: Vec::with_capacity(nv),
             step_floor: vec![0.0; nv],
             step_start: Vec::with_capacity(nv + 1),
-            forward_m: Vec::new(),
-            turn_rad: Vec::new(),
+            // Shared with the graph, not copied.
+            forward_m: g.steps.forward_m.clone(),
+            turn_rad: g.steps.turn_rad.clone(),
             offset_m: Vec::new(),
             advance_m: Vec::with_capacity(nv),
             added_frames: Vec::with_capacity(nv),
             offsets: Vec::with_capacity(nv + 1),
             targets: Vec::with_capacity(g.targets.len()),
             cost: Vec::with_capacity(g.targets.len()),
+            straight: g.straight.clone().filter(|t| t.meta.per_metre == (basis == CostBasis::PerMetre)),
+            basis,
         };
         let st = &g.steps;
-        pg.forward_m = st.forward_m.clone();
-        pg.turn_rad = st.turn_rad.clone();
         pg.offset_m.reserve(st.forward_m.len());
         for v in 0..nv {
             let (a, b) = (st.start[v] as usize, st.start[v + 1] as usize);
@@ -232,6 +241,7 @@ impl PlanGraph {
     /// every search and bound leaves them out) and without the edges into them.
     pub fn restrict(&self, allowed: &[bool]) -> PlanGraph {
         let mut pg = self.clone();
+        pg.straight = None;
         for (a, &b) in pg.allowed.iter_mut().zip(allowed) {
             *a &= b;
         }

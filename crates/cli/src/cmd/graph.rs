@@ -134,10 +134,11 @@ pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
     cfg.validate().map_err(bad)?;
     let (header, library) = LibraryFile::load(&a.library).map_err(bad)?;
     let bar = Bar::new(out.quiet || out.json);
-    let built = mps_graph_build::build(library, &header.fingerprint, &cfg, &bar).map_err(|e| match e {
+    let mut built = mps_graph_build::build(library, &header.fingerprint, &cfg, &bar).map_err(|e| match e {
         GraphError::Config(m) => bad(m),
         other => bad(format!("{}: {other}", a.library.display())),
     })?;
+    built.graph.straight = mps_plan::straight_table(&built.graph);
     built
         .graph
         .save(&a.output, &built.fingerprint)
@@ -199,6 +200,14 @@ pub fn summary(path: &Path) -> Result<Value> {
         o.insert("labels".into(), super::inspect::label_counts(&g.clips));
         let clips = g.clips.iter().map(|c| json!({"name": c.name, "labels": c.labels}));
         o.insert("clip_labels".into(), Value::Array(clips.collect()));
+        // The stored straight-route heuristic, if any (graphs written before it have none).
+        let straight = g.straight.as_ref().map(|t| {
+            let m = &t.meta;
+            json!({"levels": m.levels, "step_m": m.step_m, "length_m": m.levels as f64 * m.step_m,
+                   "fitness_scale_rad": m.fitness_scale_rad, "lambda_per_m": m.lambda,
+                   "this_build": m.code == mps_model::build::code_id()})
+        });
+        o.insert("straight_table".into(), straight.unwrap_or(Value::Null));
     }
     Ok(v)
 }

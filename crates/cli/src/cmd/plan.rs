@@ -3,7 +3,7 @@
 use crate::cmd::Output;
 use crate::failure::{bad, Failure, Result};
 use clap::{ArgGroup, Args, ValueEnum};
-use mps_model::formats::graph::{Frames, GraphFile};
+use mps_model::formats::graph::GraphFile;
 use mps_model::formats::plan::PlanFile;
 use mps_model::route::Route;
 use mps_plan::batch::Shard;
@@ -168,7 +168,7 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
     }
     let spec = a.route.as_deref().ok_or_else(|| bad("give --route ROUTE or --routes FILE"))?;
     let route = Route::parse(spec).map_err(|e| bad(format!("--route: {e}")))?;
-    let (header, graph) = GraphFile::load_with(&a.graph, Frames::None).map_err(bad)?;
+    let (header, graph) = GraphFile::load_for_plan(&a.graph, mps_plan::straight_rows(&route, &cfg)).map_err(bad)?;
     let t0 = Instant::now();
     let bar = crate::progress::Bar::new(out.quiet || out.json);
     let planned = mps_plan::plan_with(&graph, &header.fingerprint, &route, &cfg, &bar)

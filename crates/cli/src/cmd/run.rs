@@ -128,10 +128,11 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         ("graph", "mpsgraph", &graph_fp),
         |p| GraphFile::load(p).map(|(h, g)| (h.fingerprint, g)).map_err(|e| e.to_string()),
         || {
-            let built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
+            let mut built = mps_graph_build::build(library, &lib_fp, &graph_cfg, &bar).map_err(bad)?;
             if built.fingerprint != graph_fp {
                 return Err(bad("internal error: the graph's fingerprint changed while building it"));
             }
+            built.graph.straight = mps_plan::straight_table(&built.graph);
             Ok((built.graph, built.fingerprint))
         },
         |graph, p, fp| graph.save(p, fp),

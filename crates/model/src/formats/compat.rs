@@ -135,6 +135,7 @@ impl GraphFileV2 {
             natural: self.natural,
             pruning: self.pruning,
             steps,
+            straight: None,
         }
     }
 }

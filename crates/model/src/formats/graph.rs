@@ -24,6 +24,7 @@
 //! | `wght`, `cost` | per-edge P(MP_j | MP_i) and transition cost (f32) | plan (cost), inspect |
 //! | `natu` | natural successor per vertex (u32) | inspect |
 //! | `stpi`, `stfw`, `sttu` | [`VertexSteps`]: step starts (u32), forward progress and own turning per step (f64) | plan |
+//! | `strm`, `strx`, `strt` #i | optional [`StraightTable`]: bincode [`StraightMeta`], potentials (f64 per vertex), the table's rows in chunks of [`STRAIGHT_CHUNK`] levels (f32, level-major) | plan (straight routes: the chunks their length needs) |
 //!
 //! Version 2 (one bincode payload, [`super::compat::GraphFileV2`]) still reads.
 
@@ -35,6 +36,7 @@ use crate::fingerprint::Fingerprint;
 use crate::sections::{write_le, SectionedFile, Tag};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use std::sync::Arc;
 
 /// The graph format version this build writes.
 pub const VERSION: u32 = 3;
@@ -51,6 +53,15 @@ const NATURAL: Tag = Tag::one(*b"natu");
 const STEP_START: Tag = Tag::one(*b"stpi");
 const STEP_FORWARD: Tag = Tag::one(*b"stfw");
 const STEP_TURN: Tag = Tag::one(*b"sttu");
+const STRAIGHT_META: Tag = Tag::one(*b"strm");
+const STRAIGHT_POTENTIAL: Tag = Tag::one(*b"strx");
+/// Chunk i of the straight-route table: levels `i·STRAIGHT_CHUNK..(i + 1)·STRAIGHT_CHUNK`.
+const fn straight_chunk(i: usize) -> Tag {
+    Tag::nth(*b"strt", i as u32)
+}
+/// Levels per section of the straight-route table: a plan reads the chunks up to its
+/// route's length only.
+pub const STRAIGHT_CHUNK: usize = 10;
 
 /// "No natural successor" in [`GraphFile::natural`].
 pub const NO_VERTEX: u32 = u32::MAX;
@@ -83,6 +94,72 @@ pub struct GraphFile {
     pub pruning: PruningFile,
     /// Per vertex, the planner's steps ([`VertexSteps::derive`]).
     pub steps: VertexSteps,
+    /// The planner's heuristic for straight routes, computed once when the graph was
+    /// built (optional; absent in files written before it and in v2 files).
+    pub straight: Option<Arc<StraightTable>>,
+}
+
+/// The planner's A* heuristic for a straight route, precomputed with the graph because on
+/// a straight line it does not depend on the route (the planner crate's `heuristic`
+/// module computes and uses it): the least cost per metre λ, the potentials, and the
+/// first `levels + 1` rows of the table over distance levels (a reader may load fewer:
+/// [`StraightTable::rows`]). Valid only for the code that made it (`code`) and the
+/// parameters it records; a planner with other code or parameters ignores it and
+/// computes its own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StraightTable {
+    /// The small fields.
+    pub meta: StraightMeta,
+    /// Potential per vertex.
+    pub potential: Vec<f64>,
+    /// The rows loaded, level-major: `rows × vertices` values, at most `levels + 1` rows.
+    pub table: Vec<f32>,
+}
+
+impl StraightTable {
+    /// Number of rows loaded (levels 0 to `rows − 1`).
+    pub fn rows(&self) -> usize {
+        self.table.len().checked_div(self.potential.len()).unwrap_or(0)
+    }
+}
+
+/// Which parts of the edges a graph reader loads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Edges {
+    /// None (nor the planner's steps).
+    None,
+    /// Rows, targets, costs, natural successors and the planner's steps: not the weights.
+    Costs,
+    /// All.
+    All,
+}
+
+/// Which rows of the straight-route table a graph reader loads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StraightRows {
+    /// None (the table is left out).
+    None,
+    /// Levels 0 to this one (whole chunks; fewer if fewer are stored).
+    UpTo(usize),
+    /// All.
+    All,
+}
+
+/// [`StraightTable`]'s small fields: its `strm` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StraightMeta {
+    /// The producing code ([`crate::build::code_id`]).
+    pub code: String,
+    /// The fitness scale σ it was computed for, radians.
+    pub fitness_scale_rad: f64,
+    /// Whether its transition costs are per metre (the planner's default basis).
+    pub per_metre: bool,
+    /// The table's distance step, metres.
+    pub step_m: f64,
+    /// The highest level stored.
+    pub levels: u32,
+    /// Least cost per metre λ.
+    pub lambda: f64,
 }
 
 /// The graph's small fields: its `meta` section.
@@ -114,27 +191,28 @@ pub struct VertexSteps {
     /// Where each vertex's steps start (vertices + 1 entries).
     pub start: Vec<u32>,
     /// Forward progress of each step, metres.
-    pub forward_m: Vec<f64>,
+    pub forward_m: Arc<Vec<f64>>,
     /// The clip's own turning in each step, radians.
-    pub turn_rad: Vec<f64>,
+    pub turn_rad: Arc<Vec<f64>>,
 }
 
 impl VertexSteps {
     /// The steps of these vertices of these clips (whose ground tracks are loaded).
     pub fn derive(clips: &[ClipFile], vertices: &[VertexFile], fps: f64) -> VertexSteps {
         let locos: Vec<_> = clips.iter().map(|c| crate::locomotion::locomotion(&c.ground, fps)).collect();
-        let mut steps = VertexSteps { start: Vec::with_capacity(vertices.len() + 1), ..Default::default() };
+        let mut start = Vec::with_capacity(vertices.len() + 1);
+        let (mut forward_m, mut turn_rad) = (Vec::new(), Vec::new());
         for v in vertices {
-            steps.start.push(steps.forward_m.len() as u32);
+            start.push(forward_m.len() as u32);
             let (Some(loco), Some(clip)) = (locos.get(v.clip as usize), clips.get(v.clip as usize)) else { continue };
             let frames = v.play_range(clip.frames);
             for f in frames.start + 1..frames.end {
-                steps.forward_m.push(loco.forward_m.get(f).copied().unwrap_or(0.0));
-                steps.turn_rad.push(loco.turn_rad.get(f).copied().unwrap_or(0.0));
+                forward_m.push(loco.forward_m.get(f).copied().unwrap_or(0.0));
+                turn_rad.push(loco.turn_rad.get(f).copied().unwrap_or(0.0));
             }
         }
-        steps.start.push(steps.forward_m.len() as u32);
-        steps
+        start.push(forward_m.len() as u32);
+        VertexSteps { start, forward_m: Arc::new(forward_m), turn_rad: Arc::new(turn_rad) }
     }
 }
 
@@ -197,17 +275,30 @@ impl GraphFile {
 
     /// Reads and checks a graph file, loading the frames of the clips `frames` says.
     pub fn load_with(path: &Path, frames: Frames) -> Result<(Header, GraphFile), ArtifactError> {
-        Self::load_parts(path, frames, true)
+        Self::load_parts(path, frames, Edges::All, StraightRows::All)
+    }
+
+    /// What `mps plan` needs for one route: no frames, the edges without their
+    /// probabilities (`weights` is left empty: the planner prices edges by `costs`), and
+    /// of the straight-route table the rows `straight` says (a straight route's length
+    /// needs the levels up to it).
+    pub fn load_for_plan(path: &Path, straight: StraightRows) -> Result<(Header, GraphFile), ArtifactError> {
+        Self::load_parts(path, Frames::None, Edges::Costs, straight)
     }
 
     /// What `mps assemble` needs: the vertices, the clip records and the frames of the
     /// clips of `vertices`, without the edges and the planner's steps (a v3 file's edge
     /// and step sections are not read; those arrays are left empty).
     pub fn load_for_assembly(path: &Path, vertices: &[u32]) -> Result<(Header, GraphFile), ArtifactError> {
-        Self::load_parts(path, Frames::OfVertices(vertices), false)
+        Self::load_parts(path, Frames::OfVertices(vertices), Edges::None, StraightRows::None)
     }
 
-    fn load_parts(path: &Path, frames: Frames, edges: bool) -> Result<(Header, GraphFile), ArtifactError> {
+    fn load_parts(
+        path: &Path,
+        frames: Frames,
+        edges: Edges,
+        straight: StraightRows,
+    ) -> Result<(Header, GraphFile), ArtifactError> {
         let head = artifact::read_head(path)?;
         let header = artifact::decode_header(path, &head)?;
         let (g, partial) = match header.format_version {
@@ -218,15 +309,27 @@ impl GraphFile {
             _ => {
                 let file =
                     SectionedFile::open(path, ArtifactKind::Graph, VERSION).map_err(|e| e.readable(OLDEST_VERSION))?;
-                (Self::read_sections(&file, frames, edges)?, !matches!(frames, Frames::All))
+                (Self::read_sections(&file, frames, edges, straight)?, !matches!(frames, Frames::All))
             }
         };
-        let edges = edges || !g.offsets.is_empty();
+        // (A v2 file always has every part.)
+        let edges = if g.offsets.is_empty() {
+            edges
+        } else if g.weights.is_empty() {
+            Edges::Costs
+        } else {
+            Edges::All
+        };
         g.validate_loaded(partial, edges).map_err(ArtifactError::invalid(path, ArtifactKind::Graph))?;
         Ok((header, g))
     }
 
-    fn read_sections(file: &SectionedFile, frames: Frames, edges: bool) -> Result<GraphFile, ArtifactError> {
+    fn read_sections(
+        file: &SectionedFile,
+        frames: Frames,
+        edges: Edges,
+        straight: StraightRows,
+    ) -> Result<GraphFile, ArtifactError> {
         let meta: GraphMeta = file.decode(META)?;
         let too_big = |what: &str| file.invalid(format!("{what} count does not fit in memory"));
         let nv = usize::try_from(meta.vertices).map_err(|_| too_big("vertex"))?;
@@ -258,7 +361,7 @@ impl GraphFile {
         };
         let clips = clips::read(file, meta.body.skeleton.joints.len(), &load)?;
         let GraphMeta { library_fingerprint, body, params, pruning, .. } = meta;
-        if !edges {
+        if edges == Edges::None {
             return Ok(GraphFile {
                 library_fingerprint,
                 body,
@@ -272,12 +375,33 @@ impl GraphFile {
                 natural: Vec::new(),
                 pruning,
                 steps: VertexSteps::default(),
+                straight: None,
             });
         }
+        let straight = match straight {
+            _ if !file.has(STRAIGHT_META) => None,
+            StraightRows::None => None,
+            StraightRows::UpTo(_) | StraightRows::All => {
+                let meta: StraightMeta = file.decode(STRAIGHT_META)?;
+                let stored = (meta.levels as usize).saturating_add(1);
+                let want = match straight {
+                    StraightRows::UpTo(level) => level.saturating_add(1).min(stored),
+                    _ => stored,
+                };
+                let potential = file.array(STRAIGHT_POTENTIAL, nv, f64::from_le_bytes)?;
+                let mut table = Vec::new();
+                for i in 0..want.div_ceil(STRAIGHT_CHUNK) {
+                    let rows = STRAIGHT_CHUNK.min(stored - i * STRAIGHT_CHUNK);
+                    let cells = rows.checked_mul(nv).ok_or_else(|| too_big("straight table"))?;
+                    table.extend(file.array(straight_chunk(i), cells, f32::from_le_bytes)?);
+                }
+                Some(Arc::new(StraightTable { meta, potential, table }))
+            }
+        };
         let steps = VertexSteps {
             start: file.array(STEP_START, nv + 1, u32::from_le_bytes)?,
-            forward_m: file.array(STEP_FORWARD, ns, f64::from_le_bytes)?,
-            turn_rad: file.array(STEP_TURN, ns, f64::from_le_bytes)?,
+            forward_m: Arc::new(file.array(STEP_FORWARD, ns, f64::from_le_bytes)?),
+            turn_rad: Arc::new(file.array(STEP_TURN, ns, f64::from_le_bytes)?),
         };
         Ok(GraphFile {
             library_fingerprint,
@@ -287,11 +411,12 @@ impl GraphFile {
             vertices,
             offsets: file.array(OFFSETS, nv + 1, u32::from_le_bytes)?,
             targets: file.array(TARGETS, ne, u32::from_le_bytes)?,
-            weights: file.array(WEIGHTS, ne, f32::from_le_bytes)?,
+            weights: if edges == Edges::All { file.array(WEIGHTS, ne, f32::from_le_bytes)? } else { Vec::new() },
             costs: file.array(COSTS, ne, f32::from_le_bytes)?,
             natural: file.array(NATURAL, nv, u32::from_le_bytes)?,
             pruning,
             steps,
+            straight,
         })
     }
 
@@ -306,7 +431,8 @@ impl GraphFile {
             edges: self.targets.len() as u64,
             steps: self.steps.forward_m.len() as u64,
         };
-        let n = 10 + clips::section_count(&self.clips);
+        let chunks = |t: &StraightTable| t.rows().div_ceil(STRAIGHT_CHUNK);
+        let n = 10 + clips::section_count(&self.clips) + self.straight.as_deref().map_or(0, |t| 2 + chunks(t));
         crate::sections::save(path, ArtifactKind::Graph, VERSION, fingerprint, n, &mut |s| {
             s.bincode(META, &meta)?;
             clips::write(s, &self.clips)?;
@@ -319,7 +445,16 @@ impl GraphFile {
             s.section(NATURAL, |w| write_le(w, self.natural.iter().copied(), u32::to_le_bytes))?;
             s.section(STEP_START, |w| write_le(w, self.steps.start.iter().copied(), u32::to_le_bytes))?;
             s.section(STEP_FORWARD, |w| write_le(w, self.steps.forward_m.iter().copied(), f64::to_le_bytes))?;
-            s.section(STEP_TURN, |w| write_le(w, self.steps.turn_rad.iter().copied(), f64::to_le_bytes))
+            s.section(STEP_TURN, |w| write_le(w, self.steps.turn_rad.iter().copied(), f64::to_le_bytes))?;
+            if let Some(st) = &self.straight {
+                s.bincode(STRAIGHT_META, &st.meta)?;
+                s.section(STRAIGHT_POTENTIAL, |w| write_le(w, st.potential.iter().copied(), f64::to_le_bytes))?;
+                let n = st.potential.len();
+                for (i, rows) in st.table.chunks(STRAIGHT_CHUNK * n.max(1)).enumerate() {
+                    s.section(straight_chunk(i), |w| write_le(w, rows.iter().copied(), f32::to_le_bytes))?;
+                }
+            }
+            Ok(())
         })
     }
 
@@ -331,12 +466,13 @@ impl GraphFile {
 
     /// Checks every index and length, so consumers may index without checks.
     pub fn validate(&self) -> Result<(), String> {
-        self.validate_loaded(false, true)
+        self.validate_loaded(false, Edges::All)
     }
 
-    /// [`GraphFile::validate`]; with `partial`, clips may lack their frames; without
-    /// `edges`, only the vertices and clips are checked (see [`GraphFile::load_for_assembly`]).
-    fn validate_loaded(&self, partial: bool, edges: bool) -> Result<(), String> {
+    /// [`GraphFile::validate`]; with `partial`, clips may lack their frames; with `edges`
+    /// [`Edges::None`] only the vertices and clips are checked (see
+    /// [`GraphFile::load_for_assembly`]), with [`Edges::Costs`] the weights must be empty.
+    fn validate_loaded(&self, partial: bool, edges: Edges) -> Result<(), String> {
         super::library::validate_body(&self.body, &self.clips, partial)?;
         let nv = self.vertices.len();
         for (i, v) in self.vertices.iter().enumerate() {
@@ -347,7 +483,7 @@ impl GraphFile {
                 return Err(format!("vertex {i} has frames {}..{} outside its clip", v.start, v.end));
             }
         }
-        if !edges {
+        if edges == Edges::None {
             return Ok(());
         }
         if self.offsets.len() != nv + 1 || self.offsets.first() != Some(&0) {
@@ -356,10 +492,8 @@ impl GraphFile {
         if self.offsets.windows(2).any(|w| w[0] > w[1]) || self.offsets[nv] as usize != self.targets.len() {
             return Err("edge offsets are not increasing or do not end at the edge count".into());
         }
-        if self.weights.len() != self.targets.len()
-            || self.costs.len() != self.targets.len()
-            || self.natural.len() != nv
-        {
+        let weights = if edges == Edges::All { self.targets.len() } else { 0 };
+        if self.weights.len() != weights || self.costs.len() != self.targets.len() || self.natural.len() != nv {
             return Err("edge arrays have different lengths".into());
         }
         if self.targets.iter().any(|&t| t as usize >= nv) {
@@ -392,8 +526,23 @@ impl GraphFile {
                 ));
             }
         }
-        if st.forward_m.iter().chain(&st.turn_rad).any(|x| !x.is_finite()) {
+        if st.forward_m.iter().chain(st.turn_rad.iter()).any(|x| !x.is_finite()) {
             return Err("a planner step is not a finite number".into());
+        }
+        if let Some(t) = &self.straight {
+            let m = &t.meta;
+            let positive = |x: f64| x.is_finite() && x > 0.0;
+            if !(m.lambda.is_finite() && m.lambda >= 0.0 && positive(m.step_m) && positive(m.fitness_scale_rad)) {
+                return Err("the straight-route table's parameters are not valid numbers".into());
+            }
+            if t.potential.len() != nv || t.table.len() % nv.max(1) != 0 || t.rows() > m.levels as usize + 1 {
+                return Err("the straight-route table does not match the vertices".into());
+            }
+            // (The table's values need no check: the planner's bound takes max(0, ·) and
+            // the least of candidates, which a NaN cannot enter.)
+            if t.potential.iter().any(|x| !x.is_finite()) {
+                return Err("the straight-route table's potentials are not finite numbers".into());
+            }
         }
         Ok(())
     }

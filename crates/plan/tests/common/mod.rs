@@ -42,8 +42,11 @@ pub fn graph(clips: Vec<ClipFile>, vertices: Vec<VertexFile>, natural: Vec<u32>,
         natural,
         pruning: PruningFile::default(),
         steps: VertexSteps::default(),
+        straight: None,
     };
     g.steps = VertexSteps::derive(&g.clips, &g.vertices, FPS);
+    // As `mps graph` writes it.
+    g.straight = mps_plan::straight_table(&g);
     g
 }
 
