@@ -407,7 +407,7 @@ impl SectionedFile {
         &self,
         tag: Tag,
         n: usize,
-        from_le: fn([u8; N]) -> T,
+        from_le: impl Fn([u8; N]) -> T,
     ) -> Result<Vec<T>, ArtifactError> {
         let bytes = self.section(tag)?;
         if Some(bytes.len()) != n.checked_mul(N) {
@@ -431,7 +431,9 @@ fn hash(bytes: &[u8]) -> blake3::Hash {
 }
 
 /// Little-endian values of `N` bytes each (a trailing partial value is ignored).
-pub fn le_values<T, const N: usize>(bytes: &[u8], from_le: fn([u8; N]) -> T) -> Vec<T> {
+/// (`from_le` is a generic, not a function pointer, so that it is inlined into the loop:
+/// loading a 100k-primitive graph's steps and edges converts some 17M values.)
+pub fn le_values<T, const N: usize>(bytes: &[u8], from_le: impl Fn([u8; N]) -> T) -> Vec<T> {
     bytes.chunks_exact(N).map(|c| from_le(c.try_into().unwrap_or([0; N]))).collect()
 }
 

@@ -84,13 +84,30 @@ const PARALLEL_VERTICES: usize = 2048;
 /// possible value.
 const LEVEL_PASSES: usize = 12;
 
+/// J's rows, level-major: built for the route, or the graph's stored straight-route rows
+/// when they cover every level (shared, not copied; rows past the route's levels unread).
+#[derive(Debug, Clone)]
+enum Table {
+    Built(Vec<f32>),
+    Stored(std::sync::Arc<StraightTable>),
+}
+
+impl Table {
+    fn cells(&self) -> &[f32] {
+        match self {
+            Table::Built(cells) => cells,
+            Table::Stored(t) => &t.table,
+        }
+    }
+}
+
 /// The heuristic: λ, the potentials and the table J.
 #[derive(Debug, Clone)]
 pub struct CostToGo {
     step_m: f64,
     levels: usize,
     n: usize,
-    table: Vec<f32>,
+    table: Table,
     /// Least cost per metre λ.
     lambda: f64,
     /// Potentials x per vertex.
@@ -241,8 +258,8 @@ pub fn straight_table(g: &PlanGraph, sigma_rad: f64) -> Option<StraightTable> {
 /// The graph's stored straight-route table if it holds for this view and these knobs:
 /// made by this code, for this σ and step, on a view without style filters or control
 /// floors (which change the bounds).
-fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&StraightTable> {
-    let t = g.straight.as_deref()?;
+fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&std::sync::Arc<StraightTable>> {
+    let t = g.straight.as_ref()?;
     let m = &t.meta;
     let plain = g.allowed.iter().all(|&a| a) && g.step_floor.iter().all(|&f| f == 0.0);
     let same = m.fitness_scale_rad == sigma_rad && m.step_m == step_m && m.code == mps_model::build::code_id();
@@ -513,10 +530,15 @@ impl CostToGo {
         let straight = whole_kappa.0.abs() <= ONE_CURVATURE && whole_kappa.1.abs() <= ONE_CURVATURE;
         if let Some(t) = stored(g, sigma_rad, step_m).filter(|_| constant && straight) {
             let (lambda, x) = (t.meta.lambda, t.potential.clone());
-            let prefix = Some((&t.table[..], t.rows() - 1));
-            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, prefix, false)
-                .expect("a non-strict build always finishes");
-            return CostToGo { step_m, levels, n, table: h, lambda, potential: x, fitness: whole };
+            let table = if t.rows() > levels {
+                Table::Stored(t.clone())
+            } else {
+                let prefix = Some((&t.table[..], t.rows() - 1));
+                let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, prefix, false)
+                    .expect("a non-strict build always finishes");
+                Table::Built(h)
+            };
+            return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: whole };
         }
         // The rounding-free part: the least cost per metre λ and potentials x
         // (crate::ratio). First with the fitness bounds of the route's own stretch (on a
@@ -535,7 +557,7 @@ impl CostToGo {
         let (h, lambda, x) =
             build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
         let fitness = if constant { whole } else { per_level };
-        CostToGo { step_m, levels, n, table: h, lambda, potential: x, fitness }
+        CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness }
     }
 
     /// Lower bounds on every vertex's fitness cost when its first frame lies `remaining_m`
@@ -557,7 +579,7 @@ impl CostToGo {
         }
         // Positive, so truncation is the floor.
         let k = ((remaining_m / self.step_m) as usize).min(self.levels);
-        (self.lambda * remaining_m + self.potential[v] + self.table[k * self.n + v] as f64).max(0.0)
+        (self.lambda * remaining_m + self.potential[v] + self.table.cells()[k * self.n + v] as f64).max(0.0)
     }
 }
 
@@ -654,7 +676,7 @@ mod tests {
         let bits = |t: &[f32]| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         a.lambda.to_bits() == b.lambda.to_bits()
             && a.potential == b.potential
-            && bits(&a.table) == bits(&b.table)
+            && bits(&a.table.cells()[..(a.levels + 1) * a.n]) == bits(&b.table.cells()[..(b.levels + 1) * b.n])
             && (a.step_m, a.levels) == (b.step_m, b.levels)
     }
 

@@ -36,6 +36,7 @@ use mps_model::formats::graph::{GraphFile, StraightRows};
 use mps_model::formats::plan::{self, PlanFile, PlanStep};
 use mps_model::progress::{Progress, Silent};
 use mps_model::route::Route;
+use rayon::prelude::*;
 pub use search::NoPlan;
 
 /// Which search to run.
@@ -316,7 +317,9 @@ pub fn plan_on_with(
     // beginning.
     let paper_start = match cfg.start {
         Start::Vertex(v) => Some(v as usize),
+        // (On all cores: a large graph has 100k candidates; the order of the least is total.)
         Start::Auto => (0..pg.len())
+            .into_par_iter()
             .filter(|&v| pg.moves_forward(v))
             .map(|v| (fitness::fitness_cost(fitness::forced_yaw(&table, 0.0, pg.steps(v)), cfg.fitness_scale_rad), v))
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))

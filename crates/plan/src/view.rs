@@ -24,6 +24,7 @@
 //! [`VertexFile::play_range`]: mps_model::formats::graph::VertexFile::play_range
 
 use mps_model::formats::graph::{GraphFile, StraightTable, VertexSteps, NO_VERTEX};
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// How a vertex's costs are weighted (see the module docs).
@@ -166,8 +167,9 @@ impl PlanGraph {
             }
             pg.advance_m.push(adv);
             pg.added_frames.push((b - a) as u32);
-            pg.speed_m_per_s.push(chain_speed(st, &g.natural, &before, v, g.body.fps));
         }
+        pg.speed_m_per_s =
+            (0..nv).into_par_iter().map(|v| chain_speed(st, &g.natural, &before, v, g.body.fps)).collect();
         pg.step_start.push(pg.forward_m.len() as u32);
         let reference = pg.median_speed();
         pg.cost_weight = match basis {

@@ -197,7 +197,11 @@ pub fn run(a: &PlanArgs, out: &Output) -> Result<()> {
         p.expanded,
         secs
     );
-    out.emit(&summary, &human)
+    let done = out.emit(&summary, &human);
+    // The process ends here: the kernel takes the graph's memory back at exit faster than
+    // freeing its arrays one by one (about 10 ms of a 100k-primitive graph's 0.3 s plan).
+    std::mem::forget(graph);
+    done
 }
 
 pub(crate) fn plan_json(p: &PlanFile) -> Value {
