@@ -81,6 +81,20 @@ pub struct PlanGraph {
     pub basis: CostBasis,
 }
 
+/// Vertices per parallel block when deriving the view.
+const BLOCK: usize = 4096;
+
+/// `out` cut at the increasing offsets `ends` (the last its length): the pieces.
+fn split_at<'a, T>(mut out: &'a mut [T], ends: &[usize]) -> Vec<&'a mut [T]> {
+    let (mut pieces, mut at) = (Vec::with_capacity(ends.len()), 0);
+    for &end in ends {
+        let (piece, rest) = std::mem::take(&mut out).split_at_mut(end - at);
+        pieces.push(piece);
+        (out, at) = (rest, end);
+    }
+    pieces
+}
+
 /// Seconds of the window over which a vertex's pace is measured: about one gait cycle,
 /// so that a quarter step's acceleration or braking within the cycle does not count.
 pub const PACE_WINDOW_S: f64 = 1.0;
@@ -156,21 +170,34 @@ impl PlanGraph {
             basis,
         };
         let st = &g.steps;
-        pg.offset_m.reserve(st.forward_m.len());
-        for v in 0..nv {
-            let (a, b) = (st.start[v] as usize, st.start[v + 1] as usize);
-            pg.step_start.push(a as u32);
-            let mut adv = 0.0;
-            for &f in &st.forward_m[a..b] {
-                adv += f;
-                pg.offset_m.push(adv);
-            }
-            pg.advance_m.push(adv);
-            pg.added_frames.push((b - a) as u32);
-        }
+        // Per vertex, in blocks on all cores (a 100k-vertex graph's view is part of every
+        // plan's time), each block writing its own stretch of the arrays.
+        let blocks: Vec<usize> = (0..nv).step_by(BLOCK).chain([nv]).collect();
+        let block_ends =
+            |ends: &dyn Fn(usize) -> usize| -> Vec<usize> { blocks[1..].iter().map(|&b| ends(b)).collect() };
+        pg.step_start = st.start.clone();
+        pg.offset_m = vec![0.0; st.forward_m.len()];
+        pg.advance_m = vec![0.0; nv];
+        pg.added_frames = vec![0; nv];
+        let offsets = split_at(&mut pg.offset_m, &block_ends(&|b| st.start[b] as usize));
+        let advances = pg.advance_m.chunks_mut(BLOCK).zip(pg.added_frames.chunks_mut(BLOCK));
+        offsets.into_par_iter().zip(advances.collect::<Vec<_>>()).enumerate().for_each(
+            |(k, (offset, (adv, added)))| {
+                let first = st.start[blocks[k]] as usize;
+                for (i, v) in (blocks[k]..blocks[k + 1]).enumerate() {
+                    let (a, b) = (st.start[v] as usize, st.start[v + 1] as usize);
+                    let mut sum = 0.0;
+                    for (o, &f) in offset[a - first..b - first].iter_mut().zip(&st.forward_m[a..b]) {
+                        sum += f;
+                        *o = sum;
+                    }
+                    adv[i] = sum;
+                    added[i] = (b - a) as u32;
+                }
+            },
+        );
         pg.speed_m_per_s =
             (0..nv).into_par_iter().map(|v| chain_speed(st, &g.natural, &before, v, g.body.fps)).collect();
-        pg.step_start.push(pg.forward_m.len() as u32);
         let reference = pg.median_speed();
         pg.cost_weight = match basis {
             CostBasis::PerMetre if reference > 0.0 => {
@@ -179,17 +206,28 @@ impl PlanGraph {
             _ => vec![1.0; nv],
         };
         // Edges into vertices that do not move forward are dropped: no search uses them.
-        for v in 0..nv {
-            pg.offsets.push(pg.targets.len() as u32);
-            let (a, b) = (g.offsets[v] as usize, g.offsets[v + 1] as usize);
-            for (&t, &c) in g.targets[a..b].iter().zip(&g.costs[a..b]) {
-                if pg.moves_forward(t as usize) {
-                    pg.targets.push(t);
-                    pg.cost.push(c as f64 * pg.cost_weight[t as usize]);
-                }
-            }
+        // Counted per vertex, then each block fills its stretch.
+        let kept = |v: usize| {
+            (g.offsets[v] as usize..g.offsets[v + 1] as usize).filter(|&e| pg.moves_forward(g.targets[e] as usize))
+        };
+        let counts: Vec<u32> = (0..nv).into_par_iter().map(|v| kept(v).count() as u32).collect();
+        let mut offsets = Vec::with_capacity(nv + 1);
+        offsets.push(0u32);
+        for c in &counts {
+            offsets.push(offsets[offsets.len() - 1] + c);
         }
-        pg.offsets.push(pg.targets.len() as u32);
+        let edges = offsets[nv] as usize;
+        let (mut targets, mut cost) = (vec![0u32; edges], vec![0.0f64; edges]);
+        let cuts = block_ends(&|b| offsets[b] as usize);
+        let pieces = split_at(&mut targets, &cuts).into_iter().zip(split_at(&mut cost, &cuts));
+        pieces.collect::<Vec<_>>().into_par_iter().enumerate().for_each(|(k, (to, price))| {
+            for (i, e) in (blocks[k]..blocks[k + 1]).flat_map(kept).enumerate() {
+                let t = g.targets[e];
+                to[i] = t;
+                price[i] = g.costs[e] as f64 * pg.cost_weight[t as usize];
+            }
+        });
+        (pg.offsets, pg.targets, pg.cost) = (offsets, targets, cost);
         pg
     }
 
