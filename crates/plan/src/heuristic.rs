@@ -266,13 +266,13 @@ fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&std::sync::Arc<
     (plain && same && t.potential.len() == g.len() && t.rows() > 0).then_some(t)
 }
 
-/// The highest table level a straight route needs if `table` is straight (and its
-/// straight continuation beyond the ends), with its goal `goal_m` along it: what a
-/// reader loads of the stored table ([`StraightRows`]); `None` on any other route.
+/// The highest table level a straight route needs if `table` (of a route `length_m`
+/// long) is straight, with its goal `goal_m` along it: what a reader loads of the stored
+/// table ([`StraightRows`]); `None` on any other route.
 ///
 /// [`StraightRows`]: mps_model::formats::graph::StraightRows
-pub fn straight_levels(table: &HeadingTable, goal_m: f64) -> Option<usize> {
-    let kappa = table.curvature_index().range(f64::NEG_INFINITY, f64::INFINITY);
+pub fn straight_levels(table: &HeadingTable, length_m: f64, goal_m: f64) -> Option<usize> {
+    let kappa = table.curvature_index().range(-TABLE_STEP_M, length_m + TABLE_STEP_M);
     (kappa.0.abs() <= ONE_CURVATURE && kappa.1.abs() <= ONE_CURVATURE)
         .then(|| (goal_m.max(0.0) / MIN_STEP_M).ceil() as usize)
 }

@@ -244,7 +244,7 @@ pub fn straight_table(graph: &GraphFile) -> Option<std::sync::Arc<mps_model::for
 pub fn straight_rows(route: &Route, cfg: &Config) -> StraightRows {
     let plain = cfg.search != Search::Paper && cfg.style.is_none() && cfg.speed_m_per_s.is_none();
     let table = fitness::HeadingTable::new(route);
-    match heuristic::straight_levels(&table, route.length_m() - cfg.end_tolerance_m) {
+    match heuristic::straight_levels(&table, route.length_m(), route.length_m() - cfg.end_tolerance_m) {
         Some(levels) if plain && route.segments().is_empty() => StraightRows::UpTo(levels),
         _ => StraightRows::None,
     }
