@@ -39,6 +39,12 @@
 //! Every bound also adds w's [`PlanGraph::step_floor`], the least its control terms
 //! ([`crate::control`]) can cost wherever it is placed.
 //!
+//! **Straight routes.** On a line every bound is the vertex's exact fitness on a line and
+//! the rows count distance back from the goal, so λ, the potentials and the first rows
+//! are the same for every straight route: [`straight_table`] computes them once, `mps
+//! graph` stores them with the graph, and [`CostToGo::new`] reads them (and computes only
+//! the levels beyond them) when the view and knobs are those they were made for.
+//!
 //! Vertices that do not move forward are left out, as in the searches. The table has
 //! `vertices × (K + 1)` entries with `Δ = max(MIN_STEP_M, reach / MAX_LEVELS)` (the
 //! finer [`FINE_STEP_M`] on routes that are largely stretches of one curvature but not
@@ -309,8 +315,7 @@ fn fill<'f>(
     let n = g.len();
     let width = levels + 1;
     // All rows stored: nothing to relax.
-    if let Some((rows, stored)) = prefix.filter(|&(_, stored)| stored >= levels) {
-        debug_assert!(stored >= levels);
+    if let Some((rows, _)) = prefix.filter(|&(_, stored)| stored >= levels) {
         return Some(rows[..width * n].to_vec());
     }
     // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
