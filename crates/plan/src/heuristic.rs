@@ -262,12 +262,14 @@ pub fn straight_table(g: &PlanGraph, sigma_rad: f64) -> Option<StraightTable> {
 }
 
 /// The graph's stored straight-route table if it holds for this view and these knobs:
-/// made by this code, for this σ and step, on a view without style filters or control
-/// floors (which change the bounds).
+/// made by this code, for this σ and step, on a view of its cost basis without style
+/// filters or control floors (which change the bounds).
 fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&std::sync::Arc<StraightTable>> {
     let t = g.straight.as_ref()?;
     let m = &t.meta;
-    let plain = g.allowed.iter().all(|&a| a) && g.step_floor.iter().all(|&f| f == 0.0);
+    let plain = m.per_metre == (g.basis == crate::view::CostBasis::PerMetre)
+        && g.allowed.iter().all(|&a| a)
+        && g.step_floor.iter().all(|&f| f == 0.0);
     let same = m.fitness_scale_rad == sigma_rad && m.step_m == step_m && m.code == mps_model::build::code_id();
     (plain && same && t.potential.len() == g.len() && t.rows() > 0).then_some(t)
 }
@@ -314,10 +316,6 @@ fn fill<'f>(
 ) -> Option<Vec<f32>> {
     let n = g.len();
     let width = levels + 1;
-    // All rows stored: nothing to relax.
-    if let Some((rows, _)) = prefix.filter(|&(_, stored)| stored >= levels) {
-        return Some(rows[..width * n].to_vec());
-    }
     // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
     // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
     let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();

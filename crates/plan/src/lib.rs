@@ -242,11 +242,17 @@ pub fn straight_table(graph: &GraphFile) -> Option<std::sync::Arc<mps_model::for
 /// the rows up to the route's length if the route is straight and the search uses the
 /// heuristic without control terms, else none.
 pub fn straight_rows(route: &Route, cfg: &Config) -> StraightRows {
-    let plain = cfg.search != Search::Paper && cfg.style.is_none() && cfg.speed_m_per_s.is_none();
+    let plain = cfg.search != Search::Paper
+        && cfg.style.is_none()
+        && cfg.speed_m_per_s.is_none()
+        && route.segments().is_empty();
+    if !plain {
+        return StraightRows::None;
+    }
     let table = fitness::HeadingTable::new(route);
     match heuristic::straight_levels(&table, route.length_m(), route.length_m() - cfg.end_tolerance_m) {
-        Some(levels) if plain && route.segments().is_empty() => StraightRows::UpTo(levels),
-        _ => StraightRows::None,
+        Some(levels) => StraightRows::UpTo(levels),
+        None => StraightRows::None,
     }
 }
 
@@ -305,7 +311,6 @@ pub fn plan_on_with(
     if let Some(c) = control.as_ref().filter(|c| c.has_speed()) {
         let g = own.get_or_insert_with(|| pg.clone());
         g.step_floor = (0..g.len()).map(|v| c.floor(v, g.advance_m[v])).collect();
-        g.straight = None;
     }
     let pg = own.as_ref().unwrap_or(pg);
     // One style over the whole route is the filter alone: no cost term to add.

@@ -266,11 +266,12 @@ impl<'a> FitnessMemo<'a> {
     /// The cost of vertex `v` placed from `s_m` besides its transition: its fitness plus
     /// the control terms (≥ 0, so the heuristic's fitness bounds still hold).
     fn cost(&mut self, v: usize, s_m: f64) -> f64 {
-        let fit = self.shape_cost(v, s_m);
-        match self.p.control {
-            Some(c) => fit + c.cost(v, s_m, self.p.graph.advance_m[v]),
-            None => fit,
-        }
+        self.shape_cost(v, s_m) + self.control_cost(v, s_m)
+    }
+
+    /// The control terms of vertex `v` placed from `s_m` (0 without control).
+    fn control_cost(&self, v: usize, s_m: f64) -> f64 {
+        self.p.control.map_or(0.0, |c| c.cost(v, s_m, self.p.graph.advance_m[v]))
     }
 
     /// The fitness cost of vertex `v` placed from `s_m`.
@@ -292,8 +293,7 @@ impl<'a> FitnessMemo<'a> {
             .with_min_len(1024)
             .map(|&v| {
                 let (fit, memo) = this.shape(v, 0.0);
-                let control = this.p.control.map_or(0.0, |c| c.cost(v, 0.0, this.p.graph.advance_m[v]));
-                (fit + control, memo)
+                (fit + this.control_cost(v, 0.0), memo)
             })
             .collect();
         vs.iter()

@@ -72,10 +72,9 @@ pub struct PlanGraph {
     pub targets: Vec<u32>,
     /// The transition cost of each edge, as the graph prices it (its `costs` parameter).
     pub cost: Vec<f64>,
-    /// The graph's stored heuristic for straight routes ([`crate::heuristic`]), kept only
-    /// on the cost basis it was computed for. Whatever changes the costs, the bounds or
-    /// the vertices allowed ([`PlanGraph::restrict`], control floors) drops it; the
-    /// heuristic also checks that itself before using it.
+    /// The graph's stored heuristic for straight routes ([`crate::heuristic`]). It holds
+    /// only for the view it was computed on (cost basis, no vertex filtered out, no
+    /// control floors): the heuristic checks that before using it.
     pub straight: Option<Arc<StraightTable>>,
     /// The basis of the transition costs.
     pub basis: CostBasis,
@@ -153,20 +152,21 @@ impl PlanGraph {
         let mut pg = PlanGraph {
             allowed: vec![true; nv],
             clip: g.vertices.iter().map(|v| v.clip).collect(),
-            speed_m_per_s: Vec::with_capacity(nv),
-            cost_weight: Vec::with_capacity(nv),
+            // Filled below.
+            speed_m_per_s: Vec::new(),
+            cost_weight: Vec::new(),
             step_floor: vec![0.0; nv],
-            step_start: Vec::with_capacity(nv + 1),
+            step_start: g.steps.start.clone(),
             // Shared with the graph, not copied.
             forward_m: g.steps.forward_m.clone(),
             turn_rad: g.steps.turn_rad.clone(),
-            offset_m: Vec::new(),
-            advance_m: Vec::with_capacity(nv),
-            added_frames: Vec::with_capacity(nv),
-            offsets: Vec::with_capacity(nv + 1),
-            targets: Vec::with_capacity(g.targets.len()),
-            cost: Vec::with_capacity(g.targets.len()),
-            straight: g.straight.clone().filter(|t| t.meta.per_metre == (basis == CostBasis::PerMetre)),
+            offset_m: vec![0.0; g.steps.forward_m.len()],
+            advance_m: vec![0.0; nv],
+            added_frames: vec![0; nv],
+            offsets: Vec::new(),
+            targets: Vec::new(),
+            cost: Vec::new(),
+            straight: g.straight.clone(),
             basis,
         };
         let st = &g.steps;
@@ -175,10 +175,6 @@ impl PlanGraph {
         let blocks: Vec<usize> = (0..nv).step_by(BLOCK).chain([nv]).collect();
         let block_ends =
             |ends: &dyn Fn(usize) -> usize| -> Vec<usize> { blocks[1..].iter().map(|&b| ends(b)).collect() };
-        pg.step_start = st.start.clone();
-        pg.offset_m = vec![0.0; st.forward_m.len()];
-        pg.advance_m = vec![0.0; nv];
-        pg.added_frames = vec![0; nv];
         let offsets = split_at(&mut pg.offset_m, &block_ends(&|b| st.start[b] as usize));
         let advances = pg.advance_m.chunks_mut(BLOCK).zip(pg.added_frames.chunks_mut(BLOCK));
         offsets.into_par_iter().zip(advances.collect::<Vec<_>>()).enumerate().for_each(
@@ -281,7 +277,6 @@ impl PlanGraph {
     /// every search and bound leaves them out) and without the edges into them.
     pub fn restrict(&self, allowed: &[bool]) -> PlanGraph {
         let mut pg = self.clone();
-        pg.straight = None;
         for (a, &b) in pg.allowed.iter_mut().zip(allowed) {
             *a &= b;
         }
