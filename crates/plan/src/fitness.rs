@@ -256,6 +256,11 @@ impl CurvatureIndex {
         self.one_curvature_span(from_m, to_m).map(|(kappa, _)| kappa)
     }
 
+    /// Arc length the table covers, metres.
+    pub fn length_m(&self) -> f64 {
+        self.length_m
+    }
+
     /// The longest stretch of one curvature, metres (on a sine, one cell).
     pub fn longest_run_m(&self) -> f64 {
         let mut longest = 0;
@@ -318,6 +323,85 @@ impl CurvatureIndex {
             hi = most(hi, h);
         }
         range_or_zero(lo, hi)
+    }
+}
+
+/// Least and greatest curvature over every run of `len` consecutive cells, for each `len`
+/// of a range, with the straight continuation (κ = 0) beyond the route's ends: a
+/// [`CurvatureIndex::range`] over a stretch of one of those lengths is then one load
+/// ([`CellRuns::range`]). The per-level fitness bounds ask one range per frame, vertex and
+/// level, each over the frame's stretch widened by the level's window, so the lengths are
+/// few.
+#[derive(Debug, Clone)]
+pub struct CellRuns {
+    /// Least run length.
+    first_len: usize,
+    /// How many run lengths (from `first_len` on).
+    lens: usize,
+    /// Cells per row (the runs' start cells).
+    width: usize,
+    /// Row index of arc position 0's cell (every start the caller asked for is then ≥ 0).
+    origin: i64,
+    /// `rows[(len − first_len)·width + c]`: least and greatest curvature of padded cells
+    /// `c..c + len`.
+    rows: Vec<[f64; 2]>,
+}
+
+impl CellRuns {
+    /// The least and greatest curvature over arc positions `[from_m, to_m]`, the same
+    /// cells and so the same values as [`CurvatureIndex::range`], as one load; `None`
+    /// where the stretch spans a number of cells it was not built for, or starts outside
+    /// the stretch it was built for (the caller then asks the index).
+    #[inline]
+    pub fn range(&self, from_m: f64, to_m: f64) -> Option<(f64, f64)> {
+        // ⌊from/step⌋ and ⌈to/step⌉ in integers, without calls to `floor` and `ceil`
+        // (and before adding the origin, which would round 57.99… up to the next cell).
+        let (u, v) = (from_m * PER_M, to_m * PER_M);
+        let (t, s) = (u as i64, v as i64);
+        let first = t - i64::from(u < t as f64);
+        let end = s + i64::from(v > s as f64);
+        let len = (end - first) as usize;
+        let c = (first + self.origin) as usize;
+        if len.wrapping_sub(self.first_len) >= self.lens || c >= self.width {
+            return None;
+        }
+        let p = self.rows[(len - self.first_len) * self.width + c];
+        Some((p[0], p[1]))
+    }
+}
+
+impl CurvatureIndex {
+    /// The runs of `lens` cells starting anywhere in `[from_m, to_m]` (arc positions, may
+    /// lie beyond the ends), for [`CellRuns::range`].
+    pub fn runs(&self, lens: std::ops::RangeInclusive<usize>, from_m: f64, to_m: f64) -> CellRuns {
+        let (first_len, last_len) = (*lens.start(), (*lens.end()).max(*lens.start()));
+        let cells = self.kappa.len as i64;
+        // Start cells from one before `from_m`'s to one after `to_m`'s.
+        let lo = (from_m * PER_M).floor() as i64 - 1;
+        let hi = (to_m * PER_M).floor() as i64 + 1;
+        let width = (hi - lo + 1).max(1) as usize;
+        let cell = |i: i64| if (0..cells).contains(&i) { self.kappa.value(i as usize) } else { 0.0 };
+        let mut rows = Vec::with_capacity((last_len - first_len + 1) * width);
+        // Runs of first_len cells, then each row from the one before and one more cell.
+        for c in 0..width as i64 {
+            let start = lo + c;
+            let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+            for i in start..start + first_len as i64 {
+                let k = cell(i);
+                a = least(a, k);
+                b = most(b, k);
+            }
+            rows.push([a, b]);
+        }
+        for len in first_len + 1..=last_len {
+            let prev = (len - 1 - first_len) * width;
+            for c in 0..width {
+                let k = cell(lo + c as i64 + len as i64 - 1);
+                let p = rows[prev + c];
+                rows.push([least(p[0], k), most(p[1], k)]);
+            }
+        }
+        CellRuns { first_len, lens: last_len - first_len + 1, width, origin: -lo, rows }
     }
 }
 

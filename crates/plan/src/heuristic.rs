@@ -23,19 +23,20 @@
 //!
 //! `h(v, r) = max(0, λ·r + x(v) + J[v][⌊r/Δ⌋])` never overestimates, so A* stays optimal.
 //!
-//! **Fitness bounds.** A frame of w with forward step `d_f` and own turning `Δh_f` is
-//! forced through `|Δθ_route − Δh_f|`, and the route turns on that step by `d_f·κ` for a
-//! curvature κ in the range of the route's curvature over the stretch the frame can
-//! cover (the heading table is piecewise linear, so this holds exactly for it). So
-//! `F ≥ Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi]) / (σ ln 10)`. For the table the stretch of each
-//! frame is known to within Δ (range queries on [`crate::fitness::CurvatureIndex`]); for
-//! λ it is the whole route. On a line or a circle the range is a point and the bound is
-//! w's exact fitness. Near a polyline's (filleted) corner the range is wide; there the
-//! table's bounds also use the route's headings ([`least_forced_yaw_in`]): a frame's
-//! turning lies between the heading differences of where it can start and end, and a
-//! run of frames near the corner cannot all be spared it,
-//! `Σ_f |Δθ_f − Δh_f| ≥ |Σ_f Δθ_f − Σ_f Δh_f|`, with the run's turning bounded the same
-//! way.
+//! **Fitness bounds** (module `bounds`). A frame of w with forward step `d_f` and own
+//! turning `Δh_f` is forced through `|Δθ_route − Δh_f|`, and the route turns on that step
+//! by `d_f·κ` for a curvature κ in the range of the route's curvature over the stretch the
+//! frame can cover (the heading table is piecewise linear, so this holds exactly for it).
+//! So `F ≥ Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi]) / (σ ln 10)`. For the table the stretch of
+//! each frame is known to within Δ (one load per frame from
+//! [`crate::fitness::CellRuns`], runs of curvature cells covering it); for λ it is the
+//! whole route. On a line or a circle the range is a point and the bound is w's exact
+//! fitness. Near a polyline's (filleted) corner the range is wide; there the table's
+//! bounds also use the route's headings (exact range queries on
+//! [`crate::fitness::CurvatureIndex`]): a frame's turning lies between the heading
+//! differences of where it can start and end, and a run of frames near the corner cannot
+//! all be spared it, `Σ_f |Δθ_f − Δh_f| ≥ |Σ_f Δθ_f − Σ_f Δh_f|`, with the run's turning
+//! bounded the same way.
 //! Every bound also adds w's [`PlanGraph::step_floor`], the least its control terms
 //! ([`crate::control`]) can cost wherever it is placed.
 //!
@@ -52,7 +53,11 @@
 //! costs `edges × K` steps (levels in parallel over vertices) plus, on routes whose
 //! curvature varies, one fitness bound per vertex and level.
 
-use crate::fitness::{least, most, CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
+use crate::bounds::{
+    least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_runs, reach_extent, vertex_bounds, vertex_reach,
+    FrameRuns,
+};
+use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
 use crate::view::PlanGraph;
 use mps_model::formats::graph::{StraightMeta, StraightTable};
@@ -86,6 +91,11 @@ pub const TABLE_CELLS: usize = 1 << 27;
 /// Fewest vertices for which a level's relaxation is split over threads (below it,
 /// handing the work to the thread pool costs more than the work).
 const PARALLEL_VERTICES: usize = 2048;
+/// Levels per task of the per-level fitness bounds.
+const BOUND_LEVELS: usize = 16;
+/// Vertices per block of the per-level fitness bounds (a block's frames, 10–40 a vertex at
+/// 26 bytes each, stay in a core's cache across a task's levels).
+const BOUND_VERTICES: usize = 256;
 /// Most relaxation passes over one level before its in-level term is bounded by J's least
 /// possible value.
 const LEVEL_PASSES: usize = 12;
@@ -107,6 +117,33 @@ impl Table {
     }
 }
 
+/// λ and potentials for every stretch of one route (the windows of [`crate::window`]):
+/// from fitness bounds over the route's whole curvature range and the straight
+/// continuation beyond its ends, widened by `PER_METRE_MARGIN` (a window's table samples
+/// the headings from its own start, which can round a cell's curvature a little past the
+/// whole table's), so that every window's per-level bounds are at least these and its
+/// reduced costs stay ≥ 0. Each window then skips policy iteration.
+#[derive(Debug, Clone)]
+pub struct RoutePerMetre {
+    lambda: f64,
+    potential: Vec<f64>,
+}
+
+/// How far [`RoutePerMetre`] widens the route's curvature range, per metre.
+const PER_METRE_MARGIN: f64 = 1e-3;
+
+impl RoutePerMetre {
+    /// λ and the potentials on `g` for the route of `table`, fitness scale `sigma_rad`.
+    pub fn new(g: &PlanGraph, table: &HeadingTable, sigma_rad: f64) -> RoutePerMetre {
+        let curvature = table.curvature_index();
+        let (lo, hi) = curvature.range(-TABLE_STEP_M, curvature.length_m() + TABLE_STEP_M);
+        let kappa = (lo.min(0.0) - PER_METRE_MARGIN, hi.max(0.0) + PER_METRE_MARGIN);
+        let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
+        let ratio = RatioBound::new(g, &vertex_bounds(g, kappa, scale));
+        RoutePerMetre { lambda: ratio.per_metre(), potential: ratio.potentials().to_vec() }
+    }
+}
+
 /// The heuristic: λ, the potentials and the table J.
 #[derive(Debug, Clone)]
 pub struct CostToGo {
@@ -121,106 +158,6 @@ pub struct CostToGo {
     /// Fitness lower bounds: per vertex (`fitness.len() == n`, the route's curvature is
     /// constant) or per level and vertex (`k·n + v`) for a start in the level's window.
     fitness: Vec<f32>,
-}
-
-/// The least and greatest prefix sums of a vertex's forward steps (how far behind and
-/// ahead of its start position its frames can be).
-fn vertex_reach(g: &PlanGraph, v: usize) -> (f64, f64) {
-    let (mut lo, mut hi, mut s) = (0.0f64, 0.0f64, 0.0);
-    for (d, _) in g.steps(v) {
-        s += d;
-        lo = lo.min(s);
-        hi = hi.max(s);
-    }
-    (lo, hi)
-}
-
-/// [`vertex_reach`]'s extremes over all vertices.
-fn reach_extent(g: &PlanGraph) -> (f64, f64) {
-    (0..g.len()).map(|v| vertex_reach(g, v)).fold((0.0, 0.0), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)))
-}
-
-/// `Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi])`: the least forced yaw of vertex v on any route whose
-/// curvature stays in `[κ_lo, κ_hi]`.
-fn least_forced_yaw(g: &PlanGraph, v: usize, kappa: (f64, f64)) -> f64 {
-    g.steps(v).map(|(d, turn)| outside(turn, d * kappa.0, d * kappa.1)).sum()
-}
-
-/// Widest interval of a frame's route turning (radians) that the curvature bound alone
-/// gives before [`least_forced_yaw_in`] consults the headings (a corner in its stretch).
-const WIDE_TURN_RAD: f64 = 0.01;
-
-/// The route's turning between positions `s + from` and `s + to` for any start `s` in
-/// `window`: between the least and greatest difference of the headings there.
-fn turn_between(curvature: &CurvatureIndex, window: (f64, f64), from: f64, to: f64) -> (f64, f64) {
-    let (a_lo, a_hi) = curvature.heading_range(window.0 + from, window.1 + from);
-    let (b_lo, b_hi) = curvature.heading_range(window.0 + to, window.1 + to);
-    (b_lo - a_hi, b_hi - a_lo)
-}
-
-/// The least forced yaw of vertex w whose first frame starts anywhere in `window`.
-///
-/// Frame f's route turning `Δθ_f` lies in `d_f·[κ_lo, κ_hi]` over the stretch it can
-/// cover, and also within the heading differences between where it can start and end
-/// ([`turn_between`]); its forced yaw is at least the distance of its own turning from
-/// that interval. Near a corner the curvature range is useless (a polyline's corner is a
-/// cell of huge curvature) and, the corner's cell being uncertain within the window,
-/// each of the frames that may hold it can be spared it, but not all of them: for a run
-/// of such frames `Σ_f |Δθ_f − Δh_f| ≥ |Σ_f Δθ_f − Σ_f Δh_f|`, and the run's total
-/// route turning is bounded by the heading differences between its ends. A run's bound
-/// is the greater of the two.
-fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, window: (f64, f64)) -> f64 {
-    let (lo, hi) = window;
-    let mut at = 0.0;
-    let mut yaw = 0.0;
-    // The open run of wide frames: where it starts, Σ own turning, Σ of the frames'
-    // intervals (lo, hi), Σ of the frames' own bounds.
-    let mut run: Option<(f64, f64, f64, f64, f64)> = None;
-    let close = |run: (f64, f64, f64, f64, f64), end: f64| -> f64 {
-        let (start, turn, sum_lo, sum_hi, each) = run;
-        let (t_lo, t_hi) = turn_between(curvature, window, start, end);
-        let (r_lo, r_hi) = (sum_lo.max(t_lo), sum_hi.min(t_hi));
-        if r_lo <= r_hi {
-            outside(turn, r_lo, r_hi).max(each)
-        } else {
-            each
-        }
-    };
-    for (d, turn) in g.steps(w) {
-        let next = at + d;
-        let (a, b) = (least(at, next), most(at, next));
-        let kappa = curvature.range(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
-        // d·[κ_lo, κ_hi] as an ordered interval (d may be negative).
-        let (k0, k1) = (d * kappa.0, d * kappa.1);
-        let (mut i_lo, mut i_hi) = (least(k0, k1), most(k0, k1));
-        if i_hi - i_lo > WIDE_TURN_RAD {
-            let (t_lo, t_hi) = turn_between(curvature, window, at, next);
-            if i_lo.max(t_lo) <= i_hi.min(t_hi) {
-                (i_lo, i_hi) = (i_lo.max(t_lo), i_hi.min(t_hi));
-            }
-            let own = outside(turn, i_lo, i_hi);
-            let r = run.get_or_insert((at, 0.0, 0.0, 0.0, 0.0));
-            (r.1, r.2, r.3, r.4) = (r.1 + turn, r.2 + i_lo, r.3 + i_hi, r.4 + own);
-        } else {
-            if let Some(r) = run.take() {
-                yaw += close(r, at);
-            }
-            yaw += outside(turn, i_lo, i_hi);
-        }
-        at = next;
-    }
-    if let Some(r) = run.take() {
-        yaw += close(r, at);
-    }
-    yaw
-}
-
-/// How far `x` lies outside the interval spanned by `a` and `b` (without branches: at
-/// most one of the two terms is not 0).
-#[inline]
-fn outside(x: f64, a: f64, b: f64) -> f64 {
-    let (lo, hi) = (least(a, b), most(a, b));
-    most(lo - x, 0.0) + most(x - hi, 0.0)
 }
 
 /// The highest table level stored with a graph for straight routes ([`straight_table`]):
@@ -290,16 +227,6 @@ pub fn straight_levels(table: &HeadingTable, length_m: f64, goal_m: f64) -> Opti
 struct Levels {
     step_m: f64,
     levels: usize,
-}
-
-/// Per-vertex fitness bounds for one curvature range, plus each vertex's control floor (0
-/// for vertices that do not move forward).
-fn vertex_bounds(g: &PlanGraph, kappa: (f64, f64), scale: f64) -> Vec<f32> {
-    (0..g.len())
-        .map(
-            |v| if g.moves_forward(v) { (least_forced_yaw(g, v, kappa) * scale + g.step_floor[v]) as f32 } else { 0.0 },
-        )
-        .collect()
 }
 
 /// The table J (level-major, `(levels + 1) × n`) for λ and potentials x, with level k's
@@ -437,6 +364,18 @@ impl CostToGo {
     /// The table for a route of these headings whose goal lies `goal_m` metres along it;
     /// fitness costs use the scale `sigma_rad` (see [`crate::fitness`]).
     pub fn new(g: &PlanGraph, table: &HeadingTable, goal_m: f64, sigma_rad: f64) -> CostToGo {
+        CostToGo::with_per_metre(g, table, goal_m, sigma_rad, None)
+    }
+
+    /// [`CostToGo::new`], with λ and the potentials given (`per_metre`, made for a route this
+    /// table is a stretch of) instead of computed.
+    pub fn with_per_metre(
+        g: &PlanGraph,
+        table: &HeadingTable,
+        goal_m: f64,
+        sigma_rad: f64,
+        per_metre: Option<&RoutePerMetre>,
+    ) -> CostToGo {
         let n = g.len();
         let reach = goal_m.max(0.0);
         let (behind, ahead) = reach_extent(g);
@@ -492,31 +431,50 @@ impl CostToGo {
                     rows.push((*kappa, bounds_for((kappa - spread, kappa + spread))));
                 }
             }
-            // Level by level into the table's own rows (an indexed parallel fill: each
-            // thread writes its levels in place, no per-task buffers to concatenate).
-            let mut per_level = vec![0.0f32; (levels + 1) * n];
-            per_level.par_chunks_mut(n.max(1)).enumerate().for_each(|(k, out)| {
-                let (lo, hi) = window(k);
-                let row = level_kappa[k]
-                    .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
-                    .map(|r| &r.1);
-                if let Some(row) = row {
-                    out.copy_from_slice(row);
-                    return;
+            // Into the table's own rows, each task a group of levels written in place,
+            // walking the vertices in blocks across its levels so that a block's frames
+            // (the bounds read every frame) stay in cache from level to level: level by
+            // level over all vertices, the 100k-primitive graph's frames streamed from
+            // memory once per level and that was most of the bounds' time.
+            let frames = FrameRuns::new(g, step_m);
+            let runs = curvature.runs(
+                frames.lens.0..=frames.lens.1,
+                goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M,
+                goal_m + ahead,
+            );
+            let bound = |k: usize, w: usize| -> f32 {
+                if !g.moves_forward(w) {
+                    return 0.0;
                 }
-                for (w, cell) in out.iter_mut().enumerate() {
-                    if !g.moves_forward(w) {
-                        *cell = 0.0;
-                        continue;
+                // One curvature over all that this vertex can reach (not every vertex's
+                // reach): its bound is that curvature's, as in `rows`.
+                let (lo, hi) = window(k);
+                let (back, on) = reaches[w];
+                let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
+                    Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
+                    None => least_forced_yaw_runs(g, &frames, &runs, w, (lo, hi))
+                        .unwrap_or_else(|| least_forced_yaw_quick(g, curvature, Some(&runs), w, (lo, hi))),
+                };
+                (yaw * scale + g.step_floor[w]) as f32
+            };
+            let shared_row = |k: usize| {
+                level_kappa[k]
+                    .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
+                    .map(|r| &r.1)
+            };
+            let width = n.max(1);
+            let mut per_level = vec![0.0f32; (levels + 1) * n];
+            per_level.par_chunks_mut(width * BOUND_LEVELS).enumerate().for_each(|(group, out)| {
+                let first = group * BOUND_LEVELS;
+                for w0 in (0..n).step_by(BOUND_VERTICES) {
+                    let w1 = (w0 + BOUND_VERTICES).min(n);
+                    for (i, row) in out.chunks_mut(width).enumerate() {
+                        let k = first + i;
+                        match shared_row(k) {
+                            Some(shared) => row[w0..w1].copy_from_slice(&shared[w0..w1]),
+                            None => row[w0..w1].iter_mut().zip(w0..w1).for_each(|(cell, w)| *cell = bound(k, w)),
+                        }
                     }
-                    // One curvature over all that this vertex can reach (not every
-                    // vertex's reach): its bound is that curvature's, as in `rows`.
-                    let (back, on) = reaches[w];
-                    let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
-                        Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
-                        None => least_forced_yaw_in(g, curvature, w, (lo, hi)),
-                    };
-                    *cell = (yaw * scale + g.step_floor[w]) as f32;
                 }
             });
             per_level
@@ -550,6 +508,13 @@ impl CostToGo {
         // 0: the table is still exact then, unless a level's relaxation does not settle,
         // and then it is rebuilt with bounds that hold past the end too (reduced costs
         // ≥ 0 everywhere).
+        if let Some(r) = per_metre {
+            let (lambda, x) = (r.lambda, r.potential.clone());
+            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
+                .expect("a non-strict build always finishes");
+            let fitness = if constant { whole } else { per_level };
+            return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness };
+        }
         let inside = bounds_for(inside_kappa);
         let build = |fit_for_ratio: &[f32], strict: bool| -> Option<(Vec<f32>, f64, Vec<f64>)> {
             let ratio = RatioBound::new(g, fit_for_ratio);
@@ -589,63 +554,7 @@ impl CostToGo {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fitness::forced_yaw;
     use mps_model::route::Route;
-
-    /// A graph of `vertices` (each its steps (forward m, turn rad)) and no edges: enough
-    /// for the fitness bounds, which read only the steps.
-    fn steps_graph(vertices: &[Vec<(f64, f64)>]) -> PlanGraph {
-        crate::testing::plan_graph(vertices, &[])
-    }
-
-    /// The corner-aware bound never exceeds the forced yaw of any placement in its window,
-    /// on routes with fillets, corners that turn back, smooth curvature and none.
-    #[test]
-    fn the_windowed_forced_yaw_bound_holds_for_every_start_in_the_window() {
-        let mut uniform = crate::testing::uniform(0x2545_f491_4f6c_dd1du64);
-        let vertices: Vec<Vec<(f64, f64)>> = (0..40)
-            .map(|i| {
-                let frames = 2 + i % 14;
-                let rate = uniform(-1.5, 1.5);
-                (0..frames)
-                    .map(|_| {
-                        let d = uniform(-0.01, 0.07);
-                        (d, d * rate + uniform(-0.03, 0.03))
-                    })
-                    .collect()
-            })
-            .collect();
-        let g = steps_graph(&vertices);
-        let routes = [
-            "polyline:0,0;2,3;0,6;2,9;0,12",
-            "polyline:0,0;0,1;0.2,1.1;0.1,1.3;0.3,1.4;0.2,1.6;0,0",
-            "sine:amplitude=1,wavelength=3,length=6",
-            "circle:radius=1.5",
-            "line:length=3",
-        ];
-        let mut tight = 0usize;
-        for spec in routes {
-            let route = Route::parse(spec).unwrap();
-            let table = HeadingTable::new(&route);
-            let index = table.curvature_index();
-            let length = route.length_m();
-            let mut lo = -0.15;
-            while lo < length + 0.1 {
-                let window = (lo, lo + 0.1);
-                for w in 0..g.len() {
-                    let bound = least_forced_yaw_in(&g, index, w, window);
-                    let least = (0..=20)
-                        .map(|i| forced_yaw(&table, lo + 0.1 * i as f64 / 20.0, g.steps(w)))
-                        .fold(f64::INFINITY, f64::min);
-                    assert!(bound <= least + 1e-9, "{spec}: vertex {w} from {lo:.3}: bound {bound} > {least}");
-                    tight += usize::from(bound > 0.5 * least && least > 0.05);
-                }
-                lo += 0.037;
-            }
-        }
-        // Not vacuous.
-        assert!(tight > 100, "{tight}");
-    }
 
     /// A random graph: vertices of 4–15 frames walking forward with some turning, five
     /// random successors each.

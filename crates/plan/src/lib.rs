@@ -20,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod batch;
+mod bounds;
 pub mod control;
 pub mod fitness;
 pub mod heuristic;

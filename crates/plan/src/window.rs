@@ -23,7 +23,7 @@
 //! `--horizon 0` turns them off.
 
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable};
-use crate::heuristic::CostToGo;
+use crate::heuristic::{CostToGo, RoutePerMetre};
 use crate::search::{optimal, Found, NoPlan, Problem, Step};
 use mps_model::route::Route;
 
@@ -73,6 +73,7 @@ pub fn plan(
     let (mut from_m, mut entry) = (0.0f64, None::<usize>);
     let mut steps: Vec<Step> = Vec::new();
     let (mut expanded, mut windows) = (0u64, 0usize);
+    let per_metre = RoutePerMetre::new(g, base.table, base.fitness_scale_rad);
     let end_s_m = loop {
         // The last window takes the rest when that is at most LAST_WINDOWS windows, so
         // that it is never a short stretch the entry's successors cannot end in.
@@ -85,7 +86,8 @@ pub fn plan(
             None => starts.to_vec(),
             Some(u) => g.successors(u).map(|(w, _)| w).filter(|&w| g.moves_forward(w)).collect(),
         };
-        let cost_to_go = CostToGo::new(g, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad);
+        let cost_to_go =
+            CostToGo::with_per_metre(g, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad, Some(&per_metre));
         let found = optimal(&p, &cost_to_go, &here, position_step_m).map_err(|e| e.after(expanded))?;
         expanded += found.expanded;
         windows += 1;

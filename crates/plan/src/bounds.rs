@@ -1,0 +1,279 @@
+//! Lower bounds on a primitive's fitness cost wherever on a stretch of the route it may
+//! be placed: the bounds the heuristic ([`crate::heuristic`]) adds to every edge, per
+//! vertex for one curvature range (a line, a circle, the whole route) or per vertex and
+//! table level for a start within the level's window.
+//!
+//! A frame of w with forward step `d_f` and own turning `Δh_f` is forced through
+//! `|Δθ_route − Δh_f|`, and the route turns on that step by `d_f·κ` for a curvature κ in
+//! the range of the route's curvature over the stretch the frame can cover (the heading
+//! table is piecewise linear, so this holds exactly for it); near a corner the route's
+//! headings bound a run of frames together ([`least_forced_yaw_quick`]).
+
+use crate::fitness::TABLE_STEP_M;
+use crate::fitness::{least, most, CellRuns, CurvatureIndex};
+use crate::view::PlanGraph;
+
+/// The least and greatest prefix sums of a vertex's forward steps (how far behind and
+/// ahead of its start position its frames can be).
+pub(crate) fn vertex_reach(g: &PlanGraph, v: usize) -> (f64, f64) {
+    let (mut lo, mut hi, mut s) = (0.0f64, 0.0f64, 0.0);
+    for (d, _) in g.steps(v) {
+        s += d;
+        lo = lo.min(s);
+        hi = hi.max(s);
+    }
+    (lo, hi)
+}
+
+/// [`vertex_reach`]'s extremes over all vertices.
+pub(crate) fn reach_extent(g: &PlanGraph) -> (f64, f64) {
+    (0..g.len()).map(|v| vertex_reach(g, v)).fold((0.0, 0.0), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)))
+}
+
+/// `Σ_f dist(Δh_f, d_f·[κ_lo, κ_hi])`: the least forced yaw of vertex v on any route whose
+/// curvature stays in `[κ_lo, κ_hi]`.
+pub(crate) fn least_forced_yaw(g: &PlanGraph, v: usize, kappa: (f64, f64)) -> f64 {
+    g.steps(v).map(|(d, turn)| outside(turn, d * kappa.0, d * kappa.1)).sum()
+}
+
+/// Widest interval of a frame's route turning (radians) that the curvature bound alone
+/// gives before [`least_forced_yaw_quick`] consults the headings (a corner in its stretch).
+const WIDE_TURN_RAD: f64 = 0.01;
+
+/// The route's turning between positions `s + from` and `s + to` for any start `s` in
+/// `window`: between the least and greatest difference of the headings there.
+fn turn_between(curvature: &CurvatureIndex, window: (f64, f64), from: f64, to: f64) -> (f64, f64) {
+    let (a_lo, a_hi) = curvature.heading_range(window.0 + from, window.1 + from);
+    let (b_lo, b_hi) = curvature.heading_range(window.0 + to, window.1 + to);
+    (b_lo - a_hi, b_hi - a_lo)
+}
+
+/// [`least_forced_yaw_quick`] with every range from the index (the reference the quick
+/// ranges are tested against).
+#[cfg(test)]
+fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, window: (f64, f64)) -> f64 {
+    least_forced_yaw_quick(g, curvature, None, w, window)
+}
+
+/// The least forced yaw of vertex w whose first frame starts anywhere in `window`.
+///
+/// Frame f's route turning `Δθ_f` lies in `d_f·[κ_lo, κ_hi]` over the stretch it can
+/// cover, and also within the heading differences between where it can start and end
+/// ([`turn_between`]); its forced yaw is at least the distance of its own turning from
+/// that interval. Near a corner the curvature range is useless (a polyline's corner is a
+/// cell of huge curvature) and, the corner's cell being uncertain within the window,
+/// each of the frames that may hold it can be spared it, but not all of them: for a run
+/// of such frames `Σ_f |Δθ_f − Δh_f| ≥ |Σ_f Δθ_f − Σ_f Δh_f|`, and the run's total
+/// route turning is bounded by the heading differences between its ends. A run's bound
+/// is the greater of the two.
+///
+/// With `quick` each frame's curvature range is read from [`CellRuns`] (the same cells,
+/// so the same values, as the index's range query, as one load) where it holds the
+/// stretch's length; [`least_forced_yaw_runs`] is the loop for the vertices without a wide
+/// frame.
+pub(crate) fn least_forced_yaw_quick(
+    g: &PlanGraph,
+    curvature: &CurvatureIndex,
+    quick: Option<&CellRuns>,
+    w: usize,
+    window: (f64, f64),
+) -> f64 {
+    let (lo, hi) = window;
+    let mut at = 0.0;
+    let mut yaw = 0.0;
+    // The open run of wide frames: where it starts, Σ own turning, Σ of the frames'
+    // intervals (lo, hi), Σ of the frames' own bounds.
+    let mut run: Option<(f64, f64, f64, f64, f64)> = None;
+    let close = |run: (f64, f64, f64, f64, f64), end: f64| -> f64 {
+        let (start, turn, sum_lo, sum_hi, each) = run;
+        let (t_lo, t_hi) = turn_between(curvature, window, start, end);
+        let (r_lo, r_hi) = (sum_lo.max(t_lo), sum_hi.min(t_hi));
+        if r_lo <= r_hi {
+            outside(turn, r_lo, r_hi).max(each)
+        } else {
+            each
+        }
+    };
+    for (d, turn) in g.steps(w) {
+        let next = at + d;
+        // d·[κ_lo, κ_hi] as an ordered interval (d may be negative).
+        let (a, b) = (least(at, next), most(at, next));
+        let (from, to) = (lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
+        let kappa = quick.and_then(|runs| runs.range(from, to)).unwrap_or_else(|| curvature.range(from, to));
+        let (k0, k1) = (d * kappa.0, d * kappa.1);
+        let (mut i_lo, mut i_hi) = (least(k0, k1), most(k0, k1));
+        if i_hi - i_lo > WIDE_TURN_RAD {
+            let (t_lo, t_hi) = turn_between(curvature, window, at, next);
+            if i_lo.max(t_lo) <= i_hi.min(t_hi) {
+                (i_lo, i_hi) = (i_lo.max(t_lo), i_hi.min(t_hi));
+            }
+            let own = outside(turn, i_lo, i_hi);
+            let r = run.get_or_insert((at, 0.0, 0.0, 0.0, 0.0));
+            (r.1, r.2, r.3, r.4) = (r.1 + turn, r.2 + i_lo, r.3 + i_hi, r.4 + own);
+        } else {
+            if let Some(r) = run.take() {
+                yaw += close(r, at);
+            }
+            yaw += outside(turn, i_lo, i_hi);
+        }
+        at = next;
+    }
+    if let Some(r) = run.take() {
+        yaw += close(r, at);
+    }
+    yaw
+}
+
+/// Longest run of cells the quick ranges cover (a frame stepping further than about
+/// this many centimetres, less the window, asks the index).
+const MAX_RUN_CELLS: usize = 64;
+
+/// Every frame's stretch relative to its vertex's start, summed as
+/// [`least_forced_yaw_quick`] sums it: `a = min(at, next)`, `b = max(at, next)`; and the
+/// run lengths a level's window of `window_m` can give them ([`CellRuns`]).
+pub(crate) struct FrameRuns {
+    a: Vec<f64>,
+    b: Vec<f64>,
+    /// Least and greatest number of cells a frame's widened stretch can span.
+    pub(crate) lens: (usize, usize),
+}
+
+impl FrameRuns {
+    pub(crate) fn new(g: &PlanGraph, window_m: f64) -> FrameRuns {
+        let frames = g.forward_m.len();
+        let (mut a, mut b) = (vec![0.0; frames], vec![0.0; frames]);
+        let (mut least_len, mut most_len) = (usize::MAX, 0);
+        for v in 0..g.len() {
+            let first = g.step_start[v] as usize;
+            let mut at = 0.0;
+            for (i, (d, _)) in g.steps(v).enumerate() {
+                let next = at + d;
+                (a[first + i], b[first + i]) = (least(at, next), most(at, next));
+                // [lo + a − step, lo + window + b + step] spans ⌈l⌉ or ⌈l⌉ + 1 cells,
+                // l its length in cells (one more either way for rounding).
+                let cells = ((window_m + (next - at).abs() + 2.0 * TABLE_STEP_M) / TABLE_STEP_M).ceil() as usize;
+                least_len = least_len.min(cells.saturating_sub(1).max(1));
+                most_len = most_len.max(cells + 2);
+                at = next;
+            }
+        }
+        let most_len = most_len.min(MAX_RUN_CELLS);
+        FrameRuns { a, b, lens: (least_len.min(most_len), most_len) }
+    }
+}
+
+/// [`least_forced_yaw_quick`] where no frame is wide (most vertices away from corners) and
+/// every frame's range is one load, as a tight loop: `None` where either fails.
+pub(crate) fn least_forced_yaw_runs(
+    g: &PlanGraph,
+    frames: &FrameRuns,
+    runs: &CellRuns,
+    w: usize,
+    window: (f64, f64),
+) -> Option<f64> {
+    let (lo, hi) = window;
+    let (first, end) = (g.step_start[w] as usize, g.step_start[w + 1] as usize);
+    let mut yaw = 0.0;
+    for i in first..end {
+        let (k_lo, k_hi) = runs.range(lo + frames.a[i] - TABLE_STEP_M, hi + frames.b[i] + TABLE_STEP_M)?;
+        let d = g.forward_m[i];
+        let (k0, k1) = (d * k_lo, d * k_hi);
+        let (i_lo, i_hi) = (least(k0, k1), most(k0, k1));
+        if i_hi - i_lo > WIDE_TURN_RAD {
+            return None;
+        }
+        yaw += outside(g.turn_rad[i], i_lo, i_hi);
+    }
+    Some(yaw)
+}
+
+/// How far `x` lies outside the interval spanned by `a` and `b` (without branches: at
+/// most one of the two terms is not 0).
+#[inline]
+fn outside(x: f64, a: f64, b: f64) -> f64 {
+    let (lo, hi) = (least(a, b), most(a, b));
+    most(lo - x, 0.0) + most(x - hi, 0.0)
+}
+
+/// Per-vertex fitness bounds for one curvature range, plus each vertex's control floor (0
+/// for vertices that do not move forward).
+pub(crate) fn vertex_bounds(g: &PlanGraph, kappa: (f64, f64), scale: f64) -> Vec<f32> {
+    (0..g.len())
+        .map(
+            |v| if g.moves_forward(v) { (least_forced_yaw(g, v, kappa) * scale + g.step_floor[v]) as f32 } else { 0.0 },
+        )
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fitness::{forced_yaw, HeadingTable};
+    use mps_model::route::Route;
+
+    /// A graph of `vertices` (each its steps (forward m, turn rad)) and no edges: enough
+    /// for the fitness bounds, which read only the steps.
+    fn steps_graph(vertices: &[Vec<(f64, f64)>]) -> PlanGraph {
+        crate::testing::plan_graph(vertices, &[])
+    }
+
+    /// The corner-aware bound never exceeds the forced yaw of any placement in its window,
+    /// on routes with fillets, corners that turn back, smooth curvature and none; with the
+    /// quick per-frame ranges, and in the tight loop, it is the same bound.
+    #[test]
+    fn the_windowed_forced_yaw_bound_holds_for_every_start_in_the_window() {
+        let mut uniform = crate::testing::uniform(0x2545_f491_4f6c_dd1du64);
+        let vertices: Vec<Vec<(f64, f64)>> = (0..40)
+            .map(|i| {
+                let frames = 2 + i % 14;
+                let rate = uniform(-1.5, 1.5);
+                (0..frames)
+                    .map(|_| {
+                        let d = uniform(-0.01, 0.07);
+                        (d, d * rate + uniform(-0.03, 0.03))
+                    })
+                    .collect()
+            })
+            .collect();
+        let g = steps_graph(&vertices);
+        let routes = [
+            "polyline:0,0;2,3;0,6;2,9;0,12",
+            "polyline:0,0;0,1;0.2,1.1;0.1,1.3;0.3,1.4;0.2,1.6;0,0",
+            "sine:amplitude=1,wavelength=3,length=6",
+            "circle:radius=1.5",
+            "line:length=3",
+        ];
+        let (mut tight, mut loops) = (0usize, 0usize);
+        for spec in routes {
+            let route = Route::parse(spec).unwrap();
+            let table = HeadingTable::new(&route);
+            let index = table.curvature_index();
+            let length = route.length_m();
+            let frames = FrameRuns::new(&g, 0.1);
+            let runs = index.runs(frames.lens.0..=frames.lens.1, -0.15 - 1.0, length + 0.2 + 1.5);
+            let mut lo = -0.15;
+            while lo < length + 0.1 {
+                let window = (lo, lo + 0.1);
+                for w in 0..g.len() {
+                    let bound = least_forced_yaw_in(&g, index, w, window);
+                    // The quick ranges are the index's: the same bound to the bit.
+                    let quick = least_forced_yaw_quick(&g, index, Some(&runs), w, window);
+                    assert_eq!(quick.to_bits(), bound.to_bits(), "{spec}: vertex {w} from {lo:.3}");
+                    if let Some(fast) = least_forced_yaw_runs(&g, &frames, &runs, w, window) {
+                        assert_eq!(fast.to_bits(), bound.to_bits(), "{spec}: vertex {w} from {lo:.3}");
+                        loops += 1;
+                    }
+                    let least = (0..=20)
+                        .map(|i| forced_yaw(&table, lo + 0.1 * i as f64 / 20.0, g.steps(w)))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(bound <= least + 1e-9, "{spec}: vertex {w} from {lo:.3}: bound {bound} > {least}");
+                    tight += usize::from(bound > 0.5 * least && least > 0.05);
+                }
+                lo += 0.037;
+            }
+        }
+        // Not vacuous; and the tight loop takes most vertices.
+        assert!(tight > 100, "{tight}");
+        assert!(loops > 1000, "{loops}");
+    }
+}
