@@ -382,15 +382,53 @@ fn the_previous_versions_still_read_with_the_same_results() {
     assert_eq!((again.steps, again.cost.to_bits()), (before.steps, before.cost.to_bits()));
 }
 
-#[test]
-fn a_graph_carries_its_straight_route_table_and_damage_to_it_is_caught() {
-    let tmp = tempfile::tempdir().unwrap();
-    let d = tmp.path();
+/// `mps graph` of the committed sample library into `d` (as `g.mpsgraph`), and the graph.
+fn graph_of_compat_library(d: &Path) -> (std::path::PathBuf, graph::GraphFile) {
     let l = compat(ArtifactKind::Library);
     let o = mps(d, &["graph", l.to_str().unwrap(), "-o", "g.mpsgraph", "-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let path = d.join("g.mpsgraph");
     let (_, g) = graph::GraphFile::load(&path).unwrap();
+    (path, g)
+}
+
+/// `mps graph` stores the planner's ratio ladder ([`graph::RatioLadder`]); `mps inspect`
+/// shows it, and every plan reads it (a few megabytes), so damage to any of its sections
+/// is named with exit 2 by a plan of any route.
+#[test]
+fn a_graph_carries_its_ratio_ladder_and_damage_to_it_is_caught() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let (path, g) = graph_of_compat_library(d);
+    let ladder = g.ladder.as_ref().expect("mps graph stores the ratio ladder");
+    assert_eq!(ladder.meta.code, mps_model::build::code_id());
+    assert_eq!(ladder.potentials.len(), ladder.meta.kappas.len());
+    let o = mps(d, &["inspect", path.to_str().unwrap(), "--json"]);
+    let shown = serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["ratio_ladder"].clone();
+    assert_eq!(shown["kappas_per_m"].as_array().map(Vec::len), Some(ladder.meta.kappas.len()));
+    assert_eq!(shown["this_build"].as_bool(), Some(true));
+    let o = mps(d, &["inspect", compat(ArtifactKind::Graph).to_str().unwrap(), "--json"]);
+    assert!(serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["ratio_ladder"].is_null());
+    let bytes = std::fs::read(&path).unwrap();
+    let entries = sections_of(ArtifactKind::Graph, &path);
+    let rungs: Vec<_> = entries.iter().filter(|e| [b"ladm", b"ladx"].contains(&&e.tag.name)).collect();
+    assert_eq!(rungs.len(), 1 + ladder.meta.kappas.len());
+    for e in rungs {
+        for at in [e.offset as usize, (e.offset + e.len) as usize - 1] {
+            std::fs::write(d.join("f.mpsgraph"), flip(&bytes, at)).unwrap();
+            let damaged = format!("f.mpsgraph: the {} section is damaged", e.tag);
+            for route in ["sine:amplitude=0.5,wavelength=4,length=6", "line:length=2"] {
+                assert_bad_input(&mps(d, &["plan", "f.mpsgraph", "--route", route, "-o", "out.mpsplan"]), &damaged);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_graph_carries_its_straight_route_table_and_damage_to_it_is_caught() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let (path, g) = graph_of_compat_library(d);
     let t = g.straight.as_ref().expect("mps graph stores the straight-route table");
     assert_eq!(t.meta.code, mps_model::build::code_id());
     assert_eq!(t.table.len(), (t.meta.levels as usize + 1) * g.vertices.len());

@@ -308,6 +308,7 @@ fn graph_file(
         pruning,
         // The planner adds its straight-route heuristic (`mps graph` does).
         straight: None,
+        ladder: None,
     }
 }
 

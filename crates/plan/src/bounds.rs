@@ -42,9 +42,17 @@ const WIDE_TURN_RAD: f64 = 0.01;
 
 /// The route's turning between positions `s + from` and `s + to` for any start `s` in
 /// `window`: between the least and greatest difference of the headings there.
-fn turn_between(curvature: &CurvatureIndex, window: (f64, f64), from: f64, to: f64) -> (f64, f64) {
-    let (a_lo, a_hi) = curvature.heading_range(window.0 + from, window.1 + from);
-    let (b_lo, b_hi) = curvature.heading_range(window.0 + to, window.1 + to);
+fn turn_between(
+    curvature: &CurvatureIndex,
+    headings: Option<&CellRuns>,
+    window: (f64, f64),
+    from: f64,
+    to: f64,
+) -> (f64, f64) {
+    let range =
+        |a: f64, b: f64| headings.and_then(|h| h.heading_range(a, b)).unwrap_or_else(|| curvature.heading_range(a, b));
+    let (a_lo, a_hi) = range(window.0 + from, window.1 + from);
+    let (b_lo, b_hi) = range(window.0 + to, window.1 + to);
     (b_lo - a_hi, b_hi - a_lo)
 }
 
@@ -67,14 +75,14 @@ fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, wind
 /// route turning is bounded by the heading differences between its ends. A run's bound
 /// is the greater of the two.
 ///
-/// With `quick` each frame's curvature range is read from [`CellRuns`] (the same cells,
-/// so the same values, as the index's range query, as one load) where it holds the
-/// stretch's length; [`least_forced_yaw_runs`] is the loop for the vertices without a wide
+/// With `quick` each frame's curvature range, and near a corner the heading ranges, are
+/// read from [`CellRuns`] (the same cells or samples, so the same values, as the index's
+/// queries, as one load) where they hold the stretch's length; [`least_forced_yaw_runs`] is the loop for the vertices without a wide
 /// frame.
 pub(crate) fn least_forced_yaw_quick(
     g: &PlanGraph,
     curvature: &CurvatureIndex,
-    quick: Option<&CellRuns>,
+    quick: Option<(&CellRuns, &CellRuns)>,
     w: usize,
     window: (f64, f64),
 ) -> f64 {
@@ -86,7 +94,7 @@ pub(crate) fn least_forced_yaw_quick(
     let mut run: Option<(f64, f64, f64, f64, f64)> = None;
     let close = |run: (f64, f64, f64, f64, f64), end: f64| -> f64 {
         let (start, turn, sum_lo, sum_hi, each) = run;
-        let (t_lo, t_hi) = turn_between(curvature, window, start, end);
+        let (t_lo, t_hi) = turn_between(curvature, quick.map(|q| q.1), window, start, end);
         let (r_lo, r_hi) = (sum_lo.max(t_lo), sum_hi.min(t_hi));
         if r_lo <= r_hi {
             outside(turn, r_lo, r_hi).max(each)
@@ -99,11 +107,11 @@ pub(crate) fn least_forced_yaw_quick(
         // d·[κ_lo, κ_hi] as an ordered interval (d may be negative).
         let (a, b) = (least(at, next), most(at, next));
         let (from, to) = (lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M);
-        let kappa = quick.and_then(|runs| runs.range(from, to)).unwrap_or_else(|| curvature.range(from, to));
+        let kappa = quick.and_then(|(runs, _)| runs.range(from, to)).unwrap_or_else(|| curvature.range(from, to));
         let (k0, k1) = (d * kappa.0, d * kappa.1);
         let (mut i_lo, mut i_hi) = (least(k0, k1), most(k0, k1));
         if i_hi - i_lo > WIDE_TURN_RAD {
-            let (t_lo, t_hi) = turn_between(curvature, window, at, next);
+            let (t_lo, t_hi) = turn_between(curvature, quick.map(|q| q.1), window, at, next);
             if i_lo.max(t_lo) <= i_hi.min(t_hi) {
                 (i_lo, i_hi) = (i_lo.max(t_lo), i_hi.min(t_hi));
             }
@@ -122,6 +130,16 @@ pub(crate) fn least_forced_yaw_quick(
         yaw += close(r, at);
     }
     yaw
+}
+
+/// Fewest heading samples a quick heading range covers (a window straddling the route's
+/// start).
+pub(crate) const HEADING_RUNS_FROM: usize = 2;
+
+/// Most heading samples a quick heading range over a window of `window_m` covers: the
+/// index reads one sample more either side than the window's, and one more for rounding.
+pub(crate) fn heading_lens(window_m: f64) -> usize {
+    (window_m / TABLE_STEP_M).ceil() as usize + 5
 }
 
 /// Longest run of cells the quick ranges cover (a frame stepping further than about
@@ -251,13 +269,14 @@ mod tests {
             let length = route.length_m();
             let frames = FrameRuns::new(&g, 0.1);
             let runs = index.runs(frames.lens.0..=frames.lens.1, -0.15 - 1.0, length + 0.2 + 1.5);
+            let headings = index.heading_runs(HEADING_RUNS_FROM..=heading_lens(0.1), -0.15 - 1.0, length + 0.2 + 1.5);
             let mut lo = -0.15;
             while lo < length + 0.1 {
                 let window = (lo, lo + 0.1);
                 for w in 0..g.len() {
                     let bound = least_forced_yaw_in(&g, index, w, window);
                     // The quick ranges are the index's: the same bound to the bit.
-                    let quick = least_forced_yaw_quick(&g, index, Some(&runs), w, window);
+                    let quick = least_forced_yaw_quick(&g, index, Some((&runs, &headings)), w, window);
                     assert_eq!(quick.to_bits(), bound.to_bits(), "{spec}: vertex {w} from {lo:.3}");
                     if let Some(fast) = least_forced_yaw_runs(&g, &frames, &runs, w, window) {
                         assert_eq!(fast.to_bits(), bound.to_bits(), "{spec}: vertex {w} from {lo:.3}");

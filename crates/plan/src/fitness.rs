@@ -358,15 +358,7 @@ impl CellRuns {
         // (and before adding the origin, which would round 57.99… up to the next cell).
         let (u, v) = (from_m * PER_M, to_m * PER_M);
         let (t, s) = (u as i64, v as i64);
-        let first = t - i64::from(u < t as f64);
-        let end = s + i64::from(v > s as f64);
-        let len = (end - first) as usize;
-        let c = (first + self.origin) as usize;
-        if len.wrapping_sub(self.first_len) >= self.lens || c >= self.width {
-            return None;
-        }
-        let p = self.rows[(len - self.first_len) * self.width + c];
-        Some((p[0], p[1]))
+        self.cells(t - i64::from(u < t as f64), s + i64::from(v > s as f64))
     }
 }
 
@@ -374,20 +366,35 @@ impl CurvatureIndex {
     /// The runs of `lens` cells starting anywhere in `[from_m, to_m]` (arc positions, may
     /// lie beyond the ends), for [`CellRuns::range`].
     pub fn runs(&self, lens: std::ops::RangeInclusive<usize>, from_m: f64, to_m: f64) -> CellRuns {
-        let (first_len, last_len) = (*lens.start(), (*lens.end()).max(*lens.start()));
         let cells = self.kappa.len as i64;
-        // Start cells from one before `from_m`'s to one after `to_m`'s.
+        let cell = |i: i64| if (0..cells).contains(&i) { self.kappa.value(i as usize) } else { 0.0 };
+        CellRuns::new(&cell, lens, from_m, to_m)
+    }
+
+    /// The runs of `lens` heading samples starting anywhere in `[from_m, to_m]`, the
+    /// samples held beyond the ends, for [`CellRuns::heading_range`].
+    pub fn heading_runs(&self, lens: std::ops::RangeInclusive<usize>, from_m: f64, to_m: f64) -> CellRuns {
+        let last = self.theta.len as i64 - 1;
+        let sample = |i: i64| self.theta.value(i.clamp(0, last.max(0)) as usize);
+        CellRuns::new(&sample, lens, from_m, to_m)
+    }
+}
+
+impl CellRuns {
+    /// Runs of `lens` values (`value(i)` for any index i) starting from one cell before
+    /// `from_m`'s to one after `to_m`'s.
+    fn new(value: &dyn Fn(i64) -> f64, lens: std::ops::RangeInclusive<usize>, from_m: f64, to_m: f64) -> CellRuns {
+        let (first_len, last_len) = (*lens.start(), (*lens.end()).max(*lens.start()));
         let lo = (from_m * PER_M).floor() as i64 - 1;
         let hi = (to_m * PER_M).floor() as i64 + 1;
         let width = (hi - lo + 1).max(1) as usize;
-        let cell = |i: i64| if (0..cells).contains(&i) { self.kappa.value(i as usize) } else { 0.0 };
         let mut rows = Vec::with_capacity((last_len - first_len + 1) * width);
-        // Runs of first_len cells, then each row from the one before and one more cell.
+        // Runs of first_len values, then each row from the one before and one more value.
         for c in 0..width as i64 {
             let start = lo + c;
             let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
             for i in start..start + first_len as i64 {
-                let k = cell(i);
+                let k = value(i);
                 a = least(a, k);
                 b = most(b, k);
             }
@@ -396,12 +403,38 @@ impl CurvatureIndex {
         for len in first_len + 1..=last_len {
             let prev = (len - 1 - first_len) * width;
             for c in 0..width {
-                let k = cell(lo + c as i64 + len as i64 - 1);
+                let k = value(lo + c as i64 + len as i64 - 1);
                 let p = rows[prev + c];
                 rows.push([least(p[0], k), most(p[1], k)]);
             }
         }
         CellRuns { first_len, lens: last_len - first_len + 1, width, origin: -lo, rows }
+    }
+
+    /// [`CurvatureIndex::heading_range`] from runs of [`CurvatureIndex::heading_runs`]: the
+    /// same samples, so the same values, as one load (`None` as for
+    /// [`CellRuns::range`]).
+    #[inline]
+    pub fn heading_range(&self, from_m: f64, to_m: f64) -> Option<(f64, f64)> {
+        // The index's samples ⌊max(from, 0)/step⌋ − 1 to ⌈max(to, 0)/step⌉ + 1, held beyond
+        // the ends (which the runs' values are).
+        let (u, v) = (most(from_m, 0.0) * PER_M, most(to_m, 0.0) * PER_M);
+        let (t, s) = (u as i64, v as i64);
+        let first = t - 1;
+        let end = s + i64::from(v > s as f64) + 2;
+        self.cells(first, end)
+    }
+
+    /// The run of values `first..end`, if built.
+    #[inline]
+    fn cells(&self, first: i64, end: i64) -> Option<(f64, f64)> {
+        let len = (end - first) as usize;
+        let c = (first + self.origin) as usize;
+        if len.wrapping_sub(self.first_len) >= self.lens || c >= self.width {
+            return None;
+        }
+        let p = self.rows[(len - self.first_len) * self.width + c];
+        Some((p[0], p[1]))
     }
 }
 

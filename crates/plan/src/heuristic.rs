@@ -54,13 +54,13 @@
 //! curvature varies, one fitness bound per vertex and level.
 
 use crate::bounds::{
-    least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_runs, reach_extent, vertex_bounds, vertex_reach,
-    FrameRuns,
+    heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_runs, reach_extent, vertex_bounds,
+    vertex_reach, FrameRuns, HEADING_RUNS_FROM,
 };
 use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
 use crate::view::PlanGraph;
-use mps_model::formats::graph::{StraightMeta, StraightTable};
+use mps_model::formats::graph::{LadderMeta, RatioLadder, StraightMeta, StraightTable};
 use rayon::prelude::*;
 
 /// Finest distance step of the table, metres.
@@ -198,17 +198,73 @@ pub fn straight_table(g: &PlanGraph, sigma_rad: f64) -> Option<StraightTable> {
     Some(StraightTable { meta, potential: x, table })
 }
 
+/// The curvature bounds K of [`ratio_ladder`]'s rungs, per metre: a route whose curvature
+/// (and the straight continuation beyond its ends) stays within `[−K, K]` may use the
+/// rung's λ and potentials. The last is any curvature a route of fillets and samples has.
+pub const LADDER_KAPPAS: [f64; 10] = [0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 1000.0];
+
+/// λ and the potentials on `g` for every curvature range `[−K, K]` of [`LADDER_KAPPAS`]
+/// (costs per metre, no style or speed terms), for fitness scale `sigma_rad`, which `mps
+/// graph` stores with the graph: with the fitness bounds of such a range (each vertex's
+/// least forced yaw for any curvature in it) they depend on the graph alone. A route
+/// whose curvature varies reads the least rung covering its range instead of running
+/// policy iteration ([`CostToGo::new`]). `None` when no vertex moves forward.
+pub fn ratio_ladder(g: &PlanGraph, sigma_rad: f64) -> Option<RatioLadder> {
+    if !(0..g.len()).any(|v| g.moves_forward(v)) {
+        return None;
+    }
+    let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
+    let rungs: Vec<(f64, Vec<f64>)> = LADDER_KAPPAS
+        .iter()
+        .map(|&k| {
+            let ratio = RatioBound::new(g, &vertex_bounds(g, (-k, k), scale));
+            (ratio.per_metre(), ratio.potentials().to_vec())
+        })
+        .collect();
+    let meta = LadderMeta {
+        code: mps_model::build::code_id(),
+        fitness_scale_rad: sigma_rad,
+        per_metre: g.basis == crate::view::CostBasis::PerMetre,
+        kappas: LADDER_KAPPAS.to_vec(),
+        lambdas: rungs.iter().map(|r| r.0).collect(),
+    };
+    Some(RatioLadder { meta, potentials: rungs.into_iter().map(|r| r.1).collect() })
+}
+
+/// Whether a stored table of these parameters holds for this view: made by this code, for
+/// this σ, on a view of its cost basis without style filters or control floors (which
+/// change the bounds).
+fn holds(g: &PlanGraph, code: &str, fitness_scale_rad: f64, per_metre: bool, sigma_rad: f64) -> bool {
+    per_metre == (g.basis == crate::view::CostBasis::PerMetre)
+        && g.allowed.iter().all(|&a| a)
+        && g.step_floor.iter().all(|&f| f == 0.0)
+        && fitness_scale_rad == sigma_rad
+        && code == mps_model::build::code_id()
+}
+
+/// The stored rung for a route whose curvature, and the straight continuation beyond its
+/// ends, lies in `kappa` (widened by [`PER_METRE_MARGIN`] for the cells' rounding): λ and
+/// the potentials of the least rung covering it, if the ladder holds for this view.
+fn ladder_rung(g: &PlanGraph, sigma_rad: f64, kappa: (f64, f64)) -> Option<(f64, &[f64])> {
+    let l = g.ladder.as_ref()?;
+    let m = &l.meta;
+    if !holds(g, &m.code, m.fitness_scale_rad, m.per_metre, sigma_rad) {
+        return None;
+    }
+    let reach = kappa.0.abs().max(kappa.1.abs()) + PER_METRE_MARGIN;
+    let i = m.kappas.iter().position(|&k| k >= reach)?;
+    let x = l.potentials.get(i).filter(|x| x.len() == g.len())?;
+    Some((*m.lambdas.get(i)?, x))
+}
+
 /// The graph's stored straight-route table if it holds for this view and these knobs:
 /// made by this code, for this σ and step, on a view of its cost basis without style
 /// filters or control floors (which change the bounds).
 fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&std::sync::Arc<StraightTable>> {
     let t = g.straight.as_ref()?;
     let m = &t.meta;
-    let plain = m.per_metre == (g.basis == crate::view::CostBasis::PerMetre)
-        && g.allowed.iter().all(|&a| a)
-        && g.step_floor.iter().all(|&f| f == 0.0);
-    let same = m.fitness_scale_rad == sigma_rad && m.step_m == step_m && m.code == mps_model::build::code_id();
-    (plain && same && t.potential.len() == g.len() && t.rows() > 0).then_some(t)
+    let same = holds(g, &m.code, m.fitness_scale_rad, m.per_metre, sigma_rad) && m.step_m == step_m;
+    (same && t.potential.len() == g.len() && t.rows() > 0).then_some(t)
 }
 
 /// The highest table level a straight route needs if `table` (of a route `length_m`
@@ -442,6 +498,11 @@ impl CostToGo {
                 goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M,
                 goal_m + ahead,
             );
+            let headings = curvature.heading_runs(
+                HEADING_RUNS_FROM..=heading_lens(step_m),
+                goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M,
+                goal_m + ahead + step_m,
+            );
             let bound = |k: usize, w: usize| -> f32 {
                 if !g.moves_forward(w) {
                     return 0.0;
@@ -453,7 +514,7 @@ impl CostToGo {
                 let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
                     Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
                     None => least_forced_yaw_runs(g, &frames, &runs, w, (lo, hi))
-                        .unwrap_or_else(|| least_forced_yaw_quick(g, curvature, Some(&runs), w, (lo, hi))),
+                        .unwrap_or_else(|| least_forced_yaw_quick(g, curvature, Some((&runs, &headings)), w, (lo, hi))),
                 };
                 (yaw * scale + g.step_floor[w]) as f32
             };
@@ -508,7 +569,15 @@ impl CostToGo {
         // 0: the table is still exact then, unless a level's relaxation does not settle,
         // and then it is rebuilt with bounds that hold past the end too (reduced costs
         // ≥ 0 everywhere).
-        if let Some(r) = per_metre {
+        // On a route whose curvature varies, λ and the potentials of the stored rung
+        // covering its curvature (the whole route's and beyond its ends, which every
+        // level's bounds see a part of), instead of policy iteration.
+        // (A circle's own bounds are its exact fitness, which a range cannot match.)
+        let varies = inside_kappa.1 - inside_kappa.0 > ONE_CURVATURE;
+        let whole_route = curvature.range(-TABLE_STEP_M, curvature.length_m() + TABLE_STEP_M);
+        let rung = if varies { ladder_rung(g, sigma_rad, whole_route) } else { None }
+            .map(|(lambda, x)| RoutePerMetre { lambda, potential: x.to_vec() });
+        if let Some(r) = per_metre.or(rung.as_ref()) {
             let (lambda, x) = (r.lambda, r.potential.clone());
             let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
                 .expect("a non-strict build always finishes");
@@ -634,5 +703,58 @@ mod tests {
             t.straight = Some(std::sync::Arc::new(other));
             assert!(same(&line_costs(&g, 5.0, sigma), &line_costs(&t, 5.0, sigma)), "other code");
         }
+    }
+
+    /// The stored ratio ladder: every rung's λ and potentials keep the reduced costs ≥ 0
+    /// under each level's bounds of a sine and a zig-zag inside its range; a route whose
+    /// curvature varies reads the least rung covering it (a changed rung changes its
+    /// table), while a circle, another σ, a style filter, control floors and other code
+    /// do not.
+    #[test]
+    fn a_stored_ratio_ladder_is_feasible_and_read_only_where_it_holds() {
+        let sigma = 0.35;
+        let g = random_graph(0x2545_f491_4f6c_dd1d, 60);
+        let mut with = g.clone();
+        with.ladder = ratio_ladder(&g, sigma).map(std::sync::Arc::new);
+        let ladder = with.ladder.clone().unwrap();
+        assert_eq!(ladder.meta.kappas, LADDER_KAPPAS.to_vec());
+        let costs = |g: &PlanGraph, spec: &str, sigma: f64| {
+            let route = Route::parse(spec).unwrap();
+            CostToGo::new(g, &HeadingTable::new(&route), route.length_m() - 0.25, sigma)
+        };
+        let (sine, zigzag) = ("sine:amplitude=0.5,wavelength=4,length=8", "polyline:0,0;1,1.5;0,3;1,4.5");
+        for spec in [sine, zigzag] {
+            let h = costs(&with, spec, sigma);
+            let (lambda, x) = (h.lambda, &h.potential);
+            assert!(ladder.meta.lambdas.contains(&lambda), "{spec}: λ {lambda} is a rung's");
+            for k in 0..=h.levels {
+                let fit = h.fitness_floors(k as f64 * h.step_m);
+                for v in (0..g.len()).filter(|&v| g.moves_forward(v)) {
+                    for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
+                        let reduced = c + fit[w] as f64 - lambda * g.advance_m[w] + x[w] - x[v];
+                        assert!(reduced >= -1e-5, "{spec}: level {k}, {v} → {w}: {reduced}");
+                    }
+                }
+            }
+        }
+        // A changed rung shows whether it is read.
+        let mut tampered = (*ladder).clone();
+        tampered.meta.lambdas.iter_mut().for_each(|l| *l *= 0.5);
+        let mut t = g.clone();
+        t.ladder = Some(std::sync::Arc::new(tampered.clone()));
+        assert!(!same(&costs(&with, sine, sigma), &costs(&t, sine, sigma)), "the ladder is read");
+        assert!(same(&costs(&g, "circle:radius=2", sigma), &costs(&t, "circle:radius=2", sigma)), "a circle");
+        assert!(same(&costs(&g, sine, 0.5), &costs(&t, sine, 0.5)), "another σ");
+        let (mut filtered, mut plain) = (t.clone(), g.clone());
+        filtered.allowed[7] = false;
+        plain.allowed[7] = false;
+        assert!(same(&costs(&plain, sine, sigma), &costs(&filtered, sine, sigma)), "a style filter");
+        let (mut floored, mut plain) = (t.clone(), g.clone());
+        floored.step_floor[3] = 0.5;
+        plain.step_floor[3] = 0.5;
+        assert!(same(&costs(&plain, sine, sigma), &costs(&floored, sine, sigma)), "control floors");
+        tampered.meta.code.push_str(" other");
+        t.ladder = Some(std::sync::Arc::new(tampered));
+        assert!(same(&costs(&g, sine, sigma), &costs(&t, sine, sigma)), "other code");
     }
 }

@@ -239,6 +239,15 @@ pub fn straight_table(graph: &GraphFile) -> Option<std::sync::Arc<mps_model::for
     heuristic::straight_table(&pg, Config::default().fitness_scale_rad).map(std::sync::Arc::new)
 }
 
+/// The cost-per-metre bounds of `graph` for a ladder of curvature ranges, for the default
+/// planner knobs, which `mps graph` stores with the graph so that a plan of a route whose
+/// curvature varies reads them instead of running policy iteration
+/// ([`heuristic::ratio_ladder`]); `None` when no vertex moves forward.
+pub fn ratio_ladder(graph: &GraphFile) -> Option<std::sync::Arc<mps_model::formats::graph::RatioLadder>> {
+    let pg = view::PlanGraph::with_basis(graph, view::CostBasis::PerMetre);
+    heuristic::ratio_ladder(&pg, Config::default().fitness_scale_rad).map(std::sync::Arc::new)
+}
+
 /// What of the graph's stored straight-route table a plan of `route` with `cfg` reads:
 /// the rows up to the route's length if the route is straight and the search uses the
 /// heuristic without control terms, else none.

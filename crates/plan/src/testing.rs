@@ -55,6 +55,7 @@ pub fn plan_graph(vertices: &[Vec<(f64, f64)>], edges: &[(usize, usize, f64)]) -
         targets: sorted.iter().map(|e| e.1 as u32).collect(),
         cost: sorted.iter().map(|e| e.2).collect(),
         straight: None,
+        ladder: None,
         basis: crate::view::CostBasis::PerPrimitive,
     }
 }

@@ -23,7 +23,7 @@
 //!
 //! [`VertexFile::play_range`]: mps_model::formats::graph::VertexFile::play_range
 
-use mps_model::formats::graph::{GraphFile, StraightTable, VertexSteps, NO_VERTEX};
+use mps_model::formats::graph::{GraphFile, RatioLadder, StraightTable, VertexSteps, NO_VERTEX};
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -76,6 +76,9 @@ pub struct PlanGraph {
     /// only for the view it was computed on (cost basis, no vertex filtered out, no
     /// control floors): the heuristic checks that before using it.
     pub straight: Option<Arc<StraightTable>>,
+    /// The graph's stored cost-per-metre bounds for a ladder of curvature ranges
+    /// ([`crate::heuristic`]), under the same conditions.
+    pub ladder: Option<Arc<RatioLadder>>,
     /// The basis of the transition costs.
     pub basis: CostBasis,
 }
@@ -167,6 +170,7 @@ impl PlanGraph {
             targets: Vec::new(),
             cost: Vec::new(),
             straight: g.straight.clone(),
+            ladder: g.ladder.clone(),
             basis,
         };
         let st = &g.steps;

@@ -139,6 +139,7 @@ pub fn run(a: &GraphArgs, out: &Output) -> Result<()> {
         other => bad(format!("{}: {other}", a.library.display())),
     })?;
     built.graph.straight = mps_plan::straight_table(&built.graph);
+    built.graph.ladder = mps_plan::ratio_ladder(&built.graph);
     built
         .graph
         .save(&a.output, &built.fingerprint)
@@ -208,6 +209,13 @@ pub fn summary(path: &Path) -> Result<Value> {
                    "this_build": m.code == mps_model::build::code_id()})
         });
         o.insert("straight_table".into(), straight.unwrap_or(Value::Null));
+        // The stored cost-per-metre ladder, if any.
+        let ladder = g.ladder.as_ref().map(|l| {
+            let m = &l.meta;
+            json!({"kappas_per_m": m.kappas, "lambdas_per_m": m.lambdas, "fitness_scale_rad": m.fitness_scale_rad,
+                   "this_build": m.code == mps_model::build::code_id()})
+        });
+        o.insert("ratio_ladder".into(), ladder.unwrap_or(Value::Null));
     }
     Ok(v)
 }

@@ -133,6 +133,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
                 return Err(bad("internal error: the graph's fingerprint changed while building it"));
             }
             built.graph.straight = mps_plan::straight_table(&built.graph);
+            built.graph.ladder = mps_plan::ratio_ladder(&built.graph);
             Ok((built.graph, built.fingerprint))
         },
         |graph, p, fp| graph.save(p, fp),

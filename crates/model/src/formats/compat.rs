@@ -136,6 +136,7 @@ impl GraphFileV2 {
             pruning: self.pruning,
             steps,
             straight: None,
+            ladder: None,
         }
     }
 }

@@ -25,6 +25,7 @@
 //! | `natu` | natural successor per vertex (u32) | inspect |
 //! | `stpi`, `stfw`, `sttu` | [`VertexSteps`]: step starts (u32), forward progress and own turning per step (f64) | plan |
 //! | `strm`, `strx`, `strt` #i | optional [`StraightTable`]: bincode [`StraightMeta`], potentials (f64 per vertex), the table's rows in chunks of [`STRAIGHT_CHUNK`] levels (f32, level-major) | plan (straight routes: the chunks their length needs) |
+//! | `ladm`, `ladx` #i | optional [`RatioLadder`]: bincode [`LadderMeta`], rung i's potentials (f64 per vertex) | plan (routes whose curvature varies) |
 //!
 //! Version 2 (one bincode payload, [`super::compat::GraphFileV2`]) still reads.
 
@@ -58,6 +59,11 @@ const STRAIGHT_POTENTIAL: Tag = Tag::one(*b"strx");
 /// Chunk i of the straight-route table: levels `i·STRAIGHT_CHUNK..(i + 1)·STRAIGHT_CHUNK`.
 const fn straight_chunk(i: usize) -> Tag {
     Tag::nth(*b"strt", i as u32)
+}
+const LADDER_META: Tag = Tag::one(*b"ladm");
+/// Rung i's potentials of the ratio ladder.
+const fn ladder_potential(i: usize) -> Tag {
+    Tag::nth(*b"ladx", i as u32)
 }
 /// Levels per section of the straight-route table: a plan reads the chunks up to its
 /// route's length only.
@@ -97,6 +103,36 @@ pub struct GraphFile {
     /// The planner's heuristic for straight routes, computed once when the graph was
     /// built (optional; absent in files written before it and in v2 files).
     pub straight: Option<Arc<StraightTable>>,
+    /// The planner's cost-per-metre bound for a ladder of curvature ranges, computed once
+    /// when the graph was built (optional; absent in files written before it).
+    pub ladder: Option<Arc<RatioLadder>>,
+}
+
+/// The planner's least cost per metre λ and potentials for routes whose curvature stays
+/// within `[−K, K]`, for a ladder of K (the planner crate's `heuristic` module computes and
+/// uses it): with the fitness bounds of such a range they depend on the graph alone.
+/// Valid only for the code that made it (`meta.code`) and the parameters it records.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RatioLadder {
+    /// The small fields.
+    pub meta: LadderMeta,
+    /// Per rung, the potential per vertex.
+    pub potentials: Vec<Vec<f64>>,
+}
+
+/// [`RatioLadder`]'s small fields: its `ladm` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LadderMeta {
+    /// The producing code ([`crate::build::code_id`]).
+    pub code: String,
+    /// The fitness scale σ it was computed for, radians.
+    pub fitness_scale_rad: f64,
+    /// Whether its transition costs are per metre (the planner's default basis).
+    pub per_metre: bool,
+    /// Per rung, the curvature bound K, per metre (increasing).
+    pub kappas: Vec<f64>,
+    /// Per rung, the least cost per metre λ.
+    pub lambdas: Vec<f64>,
 }
 
 /// The planner's A* heuristic for a straight route, precomputed with the graph because on
@@ -376,6 +412,7 @@ impl GraphFile {
                 pruning,
                 steps: VertexSteps::default(),
                 straight: None,
+                ladder: None,
             });
         }
         let straight = match straight {
@@ -398,6 +435,18 @@ impl GraphFile {
                 Some(Arc::new(StraightTable { meta, potential, table }))
             }
         };
+        let ladder = if file.has(LADDER_META) {
+            let meta: LadderMeta = file.decode(LADDER_META)?;
+            if meta.kappas.len() != meta.lambdas.len() {
+                return Err(file.invalid("the ratio ladder's rungs do not match".into()));
+            }
+            let potentials = (0..meta.kappas.len())
+                .map(|i| file.array(ladder_potential(i), nv, f64::from_le_bytes))
+                .collect::<Result<Vec<_>, _>>()?;
+            Some(Arc::new(RatioLadder { meta, potentials }))
+        } else {
+            None
+        };
         let steps = VertexSteps {
             start: file.array(STEP_START, nv + 1, u32::from_le_bytes)?,
             forward_m: Arc::new(file.array(STEP_FORWARD, ns, f64::from_le_bytes)?),
@@ -417,6 +466,7 @@ impl GraphFile {
             pruning,
             steps,
             straight,
+            ladder,
         })
     }
 
@@ -432,7 +482,10 @@ impl GraphFile {
             steps: self.steps.forward_m.len() as u64,
         };
         let chunks = |t: &StraightTable| t.rows().div_ceil(STRAIGHT_CHUNK);
-        let n = 10 + clips::section_count(&self.clips) + self.straight.as_deref().map_or(0, |t| 2 + chunks(t));
+        let n = 10
+            + clips::section_count(&self.clips)
+            + self.straight.as_deref().map_or(0, |t| 2 + chunks(t))
+            + self.ladder.as_deref().map_or(0, |l| 1 + l.potentials.len());
         crate::sections::save(path, ArtifactKind::Graph, VERSION, fingerprint, n, &mut |s| {
             s.bincode(META, &meta)?;
             clips::write(s, &self.clips)?;
@@ -452,6 +505,12 @@ impl GraphFile {
                 let n = st.potential.len();
                 for (i, rows) in st.table.chunks(STRAIGHT_CHUNK * n.max(1)).enumerate() {
                     s.section(straight_chunk(i), |w| write_le(w, rows.iter().copied(), f32::to_le_bytes))?;
+                }
+            }
+            if let Some(l) = &self.ladder {
+                s.bincode(LADDER_META, &l.meta)?;
+                for (i, x) in l.potentials.iter().enumerate() {
+                    s.section(ladder_potential(i), |w| write_le(w, x.iter().copied(), f64::to_le_bytes))?;
                 }
             }
             Ok(())
@@ -542,6 +601,23 @@ impl GraphFile {
             // the least of candidates, which a NaN cannot enter.)
             if t.potential.iter().any(|x| !x.is_finite()) {
                 return Err("the straight-route table's potentials are not finite numbers".into());
+            }
+        }
+        if let Some(l) = &self.ladder {
+            let m = &l.meta;
+            let rungs = m.kappas.len();
+            if !(m.fitness_scale_rad.is_finite() && m.fitness_scale_rad > 0.0)
+                || m.kappas.iter().any(|k| !(k.is_finite() && *k >= 0.0))
+                || m.kappas.windows(2).any(|k| k[0] >= k[1])
+                || m.lambdas.iter().any(|x| !(x.is_finite() && *x >= 0.0))
+            {
+                return Err("the ratio ladder's parameters are not valid numbers".into());
+            }
+            if m.lambdas.len() != rungs || l.potentials.len() != rungs || l.potentials.iter().any(|x| x.len() != nv) {
+                return Err("the ratio ladder does not match the vertices".into());
+            }
+            if l.potentials.iter().flatten().any(|x| !x.is_finite()) {
+                return Err("the ratio ladder's potentials are not finite numbers".into());
             }
         }
         Ok(())

@@ -43,10 +43,12 @@ pub fn graph(clips: Vec<ClipFile>, vertices: Vec<VertexFile>, natural: Vec<u32>,
         pruning: PruningFile::default(),
         steps: VertexSteps::default(),
         straight: None,
+        ladder: None,
     };
     g.steps = VertexSteps::derive(&g.clips, &g.vertices, FPS);
     // As `mps graph` writes it.
     g.straight = mps_plan::straight_table(&g);
+    g.ladder = mps_plan::ratio_ladder(&g);
     g
 }
 
