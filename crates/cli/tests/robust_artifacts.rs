@@ -392,6 +392,13 @@ fn graph_of_compat_library(d: &Path) -> (std::path::PathBuf, graph::GraphFile) {
     (path, g)
 }
 
+/// `key` of `mps inspect ARTIFACT --json`.
+fn inspected(d: &Path, artifact: &Path, key: &str) -> serde_json::Value {
+    let o = mps(d, &["inspect", artifact.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()[key].clone()
+}
+
 /// `mps graph` stores the planner's ratio ladder ([`graph::RatioLadder`]); `mps inspect`
 /// shows it, and every plan reads it (a few megabytes), so damage to any of its sections
 /// is named with exit 2 by a plan of any route.
@@ -403,12 +410,10 @@ fn a_graph_carries_its_ratio_ladder_and_damage_to_it_is_caught() {
     let ladder = g.ladder.as_ref().expect("mps graph stores the ratio ladder");
     assert_eq!(ladder.meta.code, mps_model::build::code_id());
     assert_eq!(ladder.potentials.len(), ladder.meta.kappas.len());
-    let o = mps(d, &["inspect", path.to_str().unwrap(), "--json"]);
-    let shown = serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["ratio_ladder"].clone();
+    let shown = inspected(d, &path, "ratio_ladder");
     assert_eq!(shown["kappas_per_m"].as_array().map(Vec::len), Some(ladder.meta.kappas.len()));
     assert_eq!(shown["this_build"].as_bool(), Some(true));
-    let o = mps(d, &["inspect", compat(ArtifactKind::Graph).to_str().unwrap(), "--json"]);
-    assert!(serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["ratio_ladder"].is_null());
+    assert!(inspected(d, &compat(ArtifactKind::Graph), "ratio_ladder").is_null());
     let bytes = std::fs::read(&path).unwrap();
     let entries = sections_of(ArtifactKind::Graph, &path);
     let rungs: Vec<_> = entries.iter().filter(|e| [b"ladm", b"ladx"].contains(&&e.tag.name)).collect();
@@ -433,11 +438,7 @@ fn a_graph_carries_its_straight_route_table_and_damage_to_it_is_caught() {
     assert_eq!(t.meta.code, mps_model::build::code_id());
     assert_eq!(t.table.len(), (t.meta.levels as usize + 1) * g.vertices.len());
     // `mps inspect` says so; a graph written before it has none.
-    let inspect = |p: &Path| -> serde_json::Value {
-        let o = mps(d, &["inspect", p.to_str().unwrap(), "--json"]);
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["straight_table"].clone()
-    };
+    let inspect = |p: &Path| inspected(d, p, "straight_table");
     let shown = inspect(&path);
     assert_eq!((shown["levels"].as_u64(), shown["this_build"].as_bool()), (Some(t.meta.levels as u64), Some(true)));
     assert!(inspect(&compat(ArtifactKind::Graph)).is_null());

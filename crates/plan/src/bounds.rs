@@ -77,8 +77,8 @@ fn least_forced_yaw_in(g: &PlanGraph, curvature: &CurvatureIndex, w: usize, wind
 ///
 /// With `quick` each frame's curvature range, and near a corner the heading ranges, are
 /// read from [`CellRuns`] (the same cells or samples, so the same values, as the index's
-/// queries, as one load) where they hold the stretch's length; [`least_forced_yaw_runs`] is the loop for the vertices without a wide
-/// frame.
+/// queries, as one load) where they hold the stretch's length; [`least_forced_yaw_runs`]
+/// is the loop for the vertices without a wide frame.
 pub(crate) fn least_forced_yaw_quick(
     g: &PlanGraph,
     curvature: &CurvatureIndex,

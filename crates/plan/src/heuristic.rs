@@ -135,13 +135,19 @@ const PER_METRE_MARGIN: f64 = 1e-3;
 impl RoutePerMetre {
     /// λ and the potentials on `g` for the route of `table`, fitness scale `sigma_rad`.
     pub fn new(g: &PlanGraph, table: &HeadingTable, sigma_rad: f64) -> RoutePerMetre {
-        let curvature = table.curvature_index();
-        let (lo, hi) = curvature.range(-TABLE_STEP_M, curvature.length_m() + TABLE_STEP_M);
+        let (lo, hi) = route_curvature(table);
         let kappa = (lo.min(0.0) - PER_METRE_MARGIN, hi.max(0.0) + PER_METRE_MARGIN);
         let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
         let ratio = RatioBound::new(g, &vertex_bounds(g, kappa, scale));
         RoutePerMetre { lambda: ratio.per_metre(), potential: ratio.potentials().to_vec() }
     }
+}
+
+/// The least and greatest curvature of the route of `table` and of its straight
+/// continuation beyond the ends (κ = 0).
+fn route_curvature(table: &HeadingTable) -> (f64, f64) {
+    let curvature = table.curvature_index();
+    curvature.range(-TABLE_STEP_M, curvature.length_m() + TABLE_STEP_M)
 }
 
 /// The heuristic: λ, the potentials and the table J.
@@ -492,17 +498,12 @@ impl CostToGo {
             // (the bounds read every frame) stay in cache from level to level: level by
             // level over all vertices, the 100k-primitive graph's frames streamed from
             // memory once per level and that was most of the bounds' time.
+            // Every stretch start the levels' frames ask for.
+            let first_m = goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M;
             let frames = FrameRuns::new(g, step_m);
-            let runs = curvature.runs(
-                frames.lens.0..=frames.lens.1,
-                goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M,
-                goal_m + ahead,
-            );
-            let headings = curvature.heading_runs(
-                HEADING_RUNS_FROM..=heading_lens(step_m),
-                goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M,
-                goal_m + ahead + step_m,
-            );
+            let runs = curvature.runs(frames.lens.0..=frames.lens.1, first_m, goal_m + ahead);
+            let lens = HEADING_RUNS_FROM..=heading_lens(step_m);
+            let headings = curvature.heading_runs(lens, first_m, goal_m + ahead + step_m);
             let bound = |k: usize, w: usize| -> f32 {
                 if !g.moves_forward(w) {
                     return 0.0;
@@ -562,6 +563,23 @@ impl CostToGo {
             };
             return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: whole };
         }
+        // λ and the potentials given (a window's), or on a route whose curvature varies
+        // those of the graph's stored rung covering it (the whole route's curvature and
+        // beyond its ends, which every level's bounds see a part of), instead of policy
+        // iteration. (A circle's own bounds are its exact fitness, which a range cannot
+        // match.)
+        let varies = inside_kappa.1 - inside_kappa.0 > ONE_CURVATURE;
+        let given = match per_metre {
+            Some(r) => Some((r.lambda, r.potential.clone())),
+            None if varies => ladder_rung(g, sigma_rad, route_curvature(table)).map(|(lambda, x)| (lambda, x.to_vec())),
+            None => None,
+        };
+        if let Some((lambda, x)) = given {
+            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
+                .expect("a non-strict build always finishes");
+            let fitness = if constant { whole } else { per_level };
+            return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness };
+        }
         // The rounding-free part: the least cost per metre λ and potentials x
         // (crate::ratio). First with the fitness bounds of the route's own stretch (on a
         // circle, its exact curvature), which leaves the reduced costs of the last levels
@@ -569,21 +587,6 @@ impl CostToGo {
         // 0: the table is still exact then, unless a level's relaxation does not settle,
         // and then it is rebuilt with bounds that hold past the end too (reduced costs
         // ≥ 0 everywhere).
-        // On a route whose curvature varies, λ and the potentials of the stored rung
-        // covering its curvature (the whole route's and beyond its ends, which every
-        // level's bounds see a part of), instead of policy iteration.
-        // (A circle's own bounds are its exact fitness, which a range cannot match.)
-        let varies = inside_kappa.1 - inside_kappa.0 > ONE_CURVATURE;
-        let whole_route = curvature.range(-TABLE_STEP_M, curvature.length_m() + TABLE_STEP_M);
-        let rung = if varies { ladder_rung(g, sigma_rad, whole_route) } else { None }
-            .map(|(lambda, x)| RoutePerMetre { lambda, potential: x.to_vec() });
-        if let Some(r) = per_metre.or(rung.as_ref()) {
-            let (lambda, x) = (r.lambda, r.potential.clone());
-            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
-                .expect("a non-strict build always finishes");
-            let fitness = if constant { whole } else { per_level };
-            return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness };
-        }
         let inside = bounds_for(inside_kappa);
         let build = |fit_for_ratio: &[f32], strict: bool| -> Option<(Vec<f32>, f64, Vec<f64>)> {
             let ratio = RatioBound::new(g, fit_for_ratio);
