@@ -205,6 +205,83 @@ pub(crate) fn least_forced_yaw_runs(
     Some(yaw)
 }
 
+/// [`least_forced_yaw_runs`] of vertex `w` for `L` windows `step` cells apart: window l
+/// is `(lo − l·step·TS, hi − l·step·TS)` (a group of the table's levels, whose windows
+/// step back by Δ, a whole number of cells). Each window's bound, or `None` where the
+/// tight loop has none (a wide frame, or a run not built: then for all the windows).
+///
+/// A frame's cells for window l are its cells for window 0 moved back l·step cells, so
+/// only window 0's are computed and the windows are the inner loop, which the compiler
+/// turns into vector code. The cells are those of [`least_forced_yaw_runs`] for each
+/// window but where its start falls within rounding of a cell boundary; both cover the
+/// frame's stretch widened by a cell either side, so either bound holds.
+pub(crate) fn least_forced_yaw_stepped<const L: usize>(
+    g: &PlanGraph,
+    frames: &FrameRuns,
+    runs: &CellRuns,
+    w: usize,
+    window: (f64, f64),
+    step: usize,
+) -> [Option<f64>; L] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { stepped_avx2(g, frames, runs, w, window, step) };
+        }
+    }
+    stepped(g, frames, runs, w, window, step)
+}
+
+/// [`stepped`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn stepped_avx2<const L: usize>(
+    g: &PlanGraph,
+    frames: &FrameRuns,
+    runs: &CellRuns,
+    w: usize,
+    window: (f64, f64),
+    step: usize,
+) -> [Option<f64>; L] {
+    stepped(g, frames, runs, w, window, step)
+}
+
+#[inline(always)]
+fn stepped<const L: usize>(
+    g: &PlanGraph,
+    frames: &FrameRuns,
+    runs: &CellRuns,
+    w: usize,
+    (lo, hi): (f64, f64),
+    step: usize,
+) -> [Option<f64>; L] {
+    let (first, end) = (g.step_start[w] as usize, g.step_start[w + 1] as usize);
+    // Each window's sum and its widest frame interval.
+    let (mut yaw, mut widest) = ([0.0f64; L], [0.0f64; L]);
+    for i in first..end {
+        let Some(cells) = runs.stepped(lo + frames.a[i] - TABLE_STEP_M, hi + frames.b[i] + TABLE_STEP_M, step, L)
+        else {
+            return [None; L];
+        };
+        let (d, turn) = (g.forward_m[i], g.turn_rad[i]);
+        // The windows' ranges gathered (window l's run is `step·l` cells before the last),
+        // then the arithmetic on whole arrays.
+        let last = cells.len() - 1;
+        let (mut k0, mut k1) = ([0.0f64; L], [0.0f64; L]);
+        for l in 0..L {
+            let p = cells[last - l * step];
+            (k0[l], k1[l]) = (d * p[0], d * p[1]);
+        }
+        for l in 0..L {
+            let (i_lo, i_hi) = (least(k0[l], k1[l]), most(k0[l], k1[l]));
+            widest[l] = most(widest[l], i_hi - i_lo);
+            yaw[l] += outside(turn, i_lo, i_hi);
+        }
+    }
+    std::array::from_fn(|l| (widest[l] <= WIDE_TURN_RAD).then_some(yaw[l]))
+}
+
 /// How far `x` lies outside the interval spanned by `a` and `b` (without branches: at
 /// most one of the two terms is not 0).
 #[inline]
@@ -261,7 +338,7 @@ mod tests {
             "circle:radius=1.5",
             "line:length=3",
         ];
-        let (mut tight, mut loops) = (0usize, 0usize);
+        let (mut tight, mut loops, mut stepped) = (0usize, 0usize, 0usize);
         for spec in routes {
             let route = Route::parse(spec).unwrap();
             let table = HeadingTable::new(&route);
@@ -278,10 +355,40 @@ mod tests {
                     // The quick ranges are the index's: the same bound to the bit.
                     let quick = least_forced_yaw_quick(&g, index, Some((&runs, &headings)), w, window);
                     assert_eq!(quick.to_bits(), bound.to_bits(), "{spec}: vertex {w} from {lo:.3}");
-                    if let Some(fast) = least_forced_yaw_runs(&g, &frames, &runs, w, window) {
+                    let fast = least_forced_yaw_runs(&g, &frames, &runs, w, window);
+                    if let Some(fast) = fast {
                         assert_eq!(fast.to_bits(), bound.to_bits(), "{spec}: vertex {w} from {lo:.3}");
                         loops += 1;
                     }
+                    // This window and the three 0.1 m before it at once: each holds, and is
+                    // the same bound where the windows' ends do not fall within rounding of a
+                    // cell boundary (their cells are then the same), or none for all four.
+                    let many: [Option<f64>; 4] = least_forced_yaw_stepped(&g, &frames, &runs, w, window, 10);
+                    let each: Vec<Option<f64>> = (0..4)
+                        .map(|l| {
+                            least_forced_yaw_runs(
+                                &g,
+                                &frames,
+                                &runs,
+                                w,
+                                (lo - 0.1 * l as f64, lo + 0.1 - 0.1 * l as f64),
+                            )
+                        })
+                        .collect();
+                    let on_boundary = ((lo * 100.0).round() - lo * 100.0).abs() < 1e-6;
+                    for (l, (m, e)) in many.iter().zip(&each).enumerate() {
+                        let Some(m) = m else { continue };
+                        let start = lo - 0.1 * l as f64;
+                        let least = (0..=20)
+                            .map(|i| forced_yaw(&table, start + 0.1 * i as f64 / 20.0, g.steps(w)))
+                            .fold(f64::INFINITY, f64::min);
+                        assert!(*m <= least + 1e-9, "{spec}: vertex {w} from {start:.3}: stepped {m} > {least}");
+                        if !on_boundary {
+                            assert_eq!(Some(m.to_bits()), e.map(f64::to_bits), "{spec}: vertex {w} from {start:.3}");
+                            stepped += 1;
+                        }
+                    }
+                    assert!(many.iter().any(Option::is_some) || !each.iter().all(Option::is_some));
                     let least = (0..=20)
                         .map(|i| forced_yaw(&table, lo + 0.1 * i as f64 / 20.0, g.steps(w)))
                         .fold(f64::INFINITY, f64::min);
@@ -294,5 +401,6 @@ mod tests {
         // Not vacuous; and the tight loop takes most vertices.
         assert!(tight > 100, "{tight}");
         assert!(loops > 1000, "{loops}");
+        assert!(stepped > 1000, "{stepped}");
     }
 }

@@ -425,6 +425,24 @@ impl CellRuns {
         self.cells(first, end)
     }
 
+    /// The runs over arc positions `[from_m, to_m]` and those starting `step` cells
+    /// earlier, `2·step` earlier, …, `count` of them: the least and greatest curvature of
+    /// each, from the last (earliest) to the first, as a slice to step through backwards
+    /// (`step` apart); `None` where [`CellRuns::range`] of the first or the last would be.
+    #[inline]
+    pub fn stepped(&self, from_m: f64, to_m: f64, step: usize, count: usize) -> Option<&[[f64; 2]]> {
+        let (u, v) = (from_m * PER_M, to_m * PER_M);
+        let (t, s) = (u as i64, v as i64);
+        let (first, end) = (t - i64::from(u < t as f64), s + i64::from(v > s as f64));
+        let len = ((end - first) as usize).wrapping_sub(self.first_len);
+        let c = first + self.origin;
+        let earliest = c - (step * (count - 1)) as i64;
+        if len >= self.lens || earliest < 0 || c as usize >= self.width {
+            return None;
+        }
+        Some(&self.rows[len * self.width..][earliest as usize..=c as usize])
+    }
+
     /// The run of values `first..end`, if built.
     #[inline]
     fn cells(&self, first: i64, end: i64) -> Option<(f64, f64)> {

@@ -54,8 +54,8 @@
 //! curvature varies, one fitness bound per vertex and level.
 
 use crate::bounds::{
-    heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_runs, reach_extent, vertex_bounds,
-    vertex_reach, FrameRuns, HEADING_RUNS_FROM,
+    heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_runs, least_forced_yaw_stepped,
+    reach_extent, vertex_bounds, vertex_reach, FrameRuns, HEADING_RUNS_FROM,
 };
 use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
@@ -93,9 +93,6 @@ pub const TABLE_CELLS: usize = 1 << 27;
 const PARALLEL_VERTICES: usize = 2048;
 /// Levels per task of the per-level fitness bounds.
 const BOUND_LEVELS: usize = 16;
-/// Vertices per block of the per-level fitness bounds (a block's frames, 10–40 a vertex at
-/// 26 bytes each, stay in a core's cache across a task's levels).
-const BOUND_VERTICES: usize = 256;
 /// Most relaxation passes over one level before its in-level term is bounded by J's least
 /// possible value.
 const LEVEL_PASSES: usize = 12;
@@ -493,49 +490,71 @@ impl CostToGo {
                     rows.push((*kappa, bounds_for((kappa - spread, kappa + spread))));
                 }
             }
-            // Into the table's own rows, each task a group of levels written in place,
-            // walking the vertices in blocks across its levels so that a block's frames
-            // (the bounds read every frame) stay in cache from level to level: level by
-            // level over all vertices, the 100k-primitive graph's frames streamed from
-            // memory once per level and that was most of the bounds' time.
+            let row_of = |kappa: f64| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE).map(|r| &r.1);
             // Every stretch start the levels' frames ask for.
-            let first_m = goal_m - (levels + 1) as f64 * step_m + behind - 2.0 * TABLE_STEP_M;
+            // (And the windows of the last group's levels past the table's, which the
+            // stepped bounds compute and never read.)
+            let first_m = goal_m - (levels + 1 + BOUND_LEVELS) as f64 * step_m + behind - 2.0 * TABLE_STEP_M;
+            // Δ in cells, if whole: the levels' windows then step back by it and a group's
+            // bounds take one tight loop (`least_forced_yaw_stepped`).
+            let step_cells = Some((step_m / TABLE_STEP_M).round())
+                .filter(|c| *c >= 1.0 && (c * TABLE_STEP_M - step_m).abs() <= 1e-9 * step_m)
+                .map(|c| c as usize);
             let frames = FrameRuns::new(g, step_m);
             let runs = curvature.runs(frames.lens.0..=frames.lens.1, first_m, goal_m + ahead);
             let lens = HEADING_RUNS_FROM..=heading_lens(step_m);
             let headings = curvature.heading_runs(lens, first_m, goal_m + ahead + step_m);
-            let bound = |k: usize, w: usize| -> f32 {
-                if !g.moves_forward(w) {
-                    return 0.0;
-                }
-                // One curvature over all that this vertex can reach (not every vertex's
-                // reach): its bound is that curvature's, as in `rows`.
+            // A vertex's bound at level k where the curvature is one value over all that
+            // this vertex can reach there (not every vertex's reach): that curvature's, as
+            // in `rows`.
+            let one = |k: usize, w: usize| -> Option<f32> {
                 let (lo, hi) = window(k);
                 let (back, on) = reaches[w];
-                let yaw = match curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M) {
-                    Some(kappa) => least_forced_yaw(g, w, (kappa - spread, kappa + spread)),
-                    None => least_forced_yaw_runs(g, &frames, &runs, w, (lo, hi))
-                        .unwrap_or_else(|| least_forced_yaw_quick(g, curvature, Some((&runs, &headings)), w, (lo, hi))),
-                };
-                (yaw * scale + g.step_floor[w]) as f32
+                let kappa = curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M)?;
+                Some((least_forced_yaw(g, w, (kappa - spread, kappa + spread)) * scale + g.step_floor[w]) as f32)
             };
-            let shared_row = |k: usize| {
-                level_kappa[k]
-                    .and_then(|kappa| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE))
-                    .map(|r| &r.1)
-            };
+            let shared_row = |k: usize| level_kappa[k].and_then(row_of);
             let width = n.max(1);
             let mut per_level = vec![0.0f32; (levels + 1) * n];
+            // Into the table's own rows, each task a group of levels written in place: the
+            // levels' rows of one curvature copied, the others' bounds vertex by vertex with
+            // the tight loop over all of the group's levels at once (a vertex's frames read
+            // once a group; level by level over all vertices, the 100k-primitive graph's
+            // frames were streamed from memory once per level, most of the bounds' time).
             per_level.par_chunks_mut(width * BOUND_LEVELS).enumerate().for_each(|(group, out)| {
                 let first = group * BOUND_LEVELS;
-                for w0 in (0..n).step_by(BOUND_VERTICES) {
-                    let w1 = (w0 + BOUND_VERTICES).min(n);
-                    for (i, row) in out.chunks_mut(width).enumerate() {
-                        let k = first + i;
-                        match shared_row(k) {
-                            Some(shared) => row[w0..w1].copy_from_slice(&shared[w0..w1]),
-                            None => row[w0..w1].iter_mut().zip(w0..w1).for_each(|(cell, w)| *cell = bound(k, w)),
-                        }
+                let count = out.len() / width;
+                let mut own = Vec::with_capacity(count);
+                for (i, row) in out.chunks_mut(width).enumerate() {
+                    match shared_row(first + i) {
+                        Some(shared) => row.copy_from_slice(&shared[..n]),
+                        None => own.push(i),
+                    }
+                }
+                if own.is_empty() {
+                    return;
+                }
+                let mine: [bool; BOUND_LEVELS] = std::array::from_fn(|i| own.contains(&i));
+                for w in (0..n).filter(|&w| g.moves_forward(w)) {
+                    let ones: [Option<f32>; BOUND_LEVELS] =
+                        std::array::from_fn(|i| if mine[i] { one(first + i, w) } else { None });
+                    // Elsewhere the tight loop's bound, for all the group's levels at once
+                    // (the windows past its last level are never read), or where that has
+                    // none the quick bound.
+                    let tight: [Option<f64>; BOUND_LEVELS] = match step_cells {
+                        _ if own.iter().all(|&i| ones[i].is_some()) => [None; BOUND_LEVELS],
+                        Some(step) => least_forced_yaw_stepped(g, &frames, &runs, w, window(first), step),
+                        None => std::array::from_fn(|i| {
+                            least_forced_yaw_runs(g, &frames, &runs, w, window(first + i.min(count - 1)))
+                        }),
+                    };
+                    for &i in &own {
+                        out[i * width + w] = ones[i].unwrap_or_else(|| {
+                            let yaw = tight[i].unwrap_or_else(|| {
+                                least_forced_yaw_quick(g, curvature, Some((&runs, &headings)), w, window(first + i))
+                            });
+                            (yaw * scale + g.step_floor[w]) as f32
+                        });
                     }
                 }
             });
@@ -631,11 +650,16 @@ mod tests {
     /// A random graph: vertices of 4–15 frames walking forward with some turning, five
     /// random successors each.
     fn random_graph(seed: u64, n: usize) -> PlanGraph {
+        random_graph_of(seed, n, 4)
+    }
+
+    /// [`random_graph`] with vertices of `least` to `least + 11` frames.
+    fn random_graph_of(seed: u64, n: usize, least: usize) -> PlanGraph {
         let mut uniform = crate::testing::uniform(seed);
         let vertices: Vec<Vec<(f64, f64)>> = (0..n)
             .map(|i| {
                 let rate = uniform(-0.8, 0.8);
-                (0..4 + i % 12).map(|_| (uniform(0.01, 0.06), uniform(-0.01, 0.01) + 0.03 * rate)).collect()
+                (0..least + i % 12).map(|_| (uniform(0.01, 0.06), uniform(-0.01, 0.01) + 0.03 * rate)).collect()
             })
             .collect();
         let mut edges = Vec::new();
@@ -662,6 +686,43 @@ mod tests {
             && a.potential == b.potential
             && bits(&a.table.cells()[..(a.levels + 1) * a.n]) == bits(&b.table.cells()[..(b.levels + 1) * b.n])
             && (a.step_m, a.levels) == (b.step_m, b.levels)
+    }
+
+    /// The table satisfies its recurrence at every level and vertex: a cell is the least
+    /// over the vertex's edges of the reduced cost, the target's fitness bound and the
+    /// smaller of the target's two cells after it (the goal's floor below level 0). The
+    /// random graphs' vertices cover 1 to 5 levels and more, so the in-level relaxation
+    /// (a vertex covering one level) is checked too.
+    #[test]
+    fn every_cell_of_the_table_is_the_least_over_its_vertexs_edges() {
+        let route = Route::parse("sine:amplitude=0.5,wavelength=4,length=8").unwrap();
+        for seed in [5u64, 99, 4242] {
+            let g = random_graph_of(0x51_7cc1_b727_220a ^ seed, 80, 1);
+            let h = CostToGo::new(&g, &HeadingTable::new(&route), 7.75, 0.35);
+            let (n, cells) = (g.len(), h.table.cells());
+            let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / h.step_m).ceil() as i64).collect();
+            assert!((1..=5).all(|c| covers.contains(&c)), "seed {seed}: vertices cover 1 to 5 levels");
+            let cell = |k: i64, w: usize| if k < 0 { -h.potential[w] as f32 } else { cells[k as usize * n + w] };
+            for k in 0..=h.levels {
+                let fit = h.fitness_floors((k as f64 + 0.5) * h.step_m);
+                for v in 0..n {
+                    let want = g
+                        .successors(v)
+                        .filter(|&(w, _)| g.moves_forward(w))
+                        .map(|(w, c)| {
+                            let reduced = (c - h.lambda * g.advance_m[w] + h.potential[w] - h.potential[v]) as f32;
+                            let j = k as i64 - covers[w];
+                            reduced + fit[w] + cell(j, w).min(cell(j + 1, w))
+                        })
+                        .fold(f32::INFINITY, f32::min);
+                    let got = cells[k * n + v];
+                    assert!(
+                        (got == want) || (got - want).abs() <= 1e-5 * want.abs().max(1.0),
+                        "seed {seed}, level {k}, vertex {v}: {got} against {want}"
+                    );
+                }
+            }
+        }
     }
 
     /// The stored straight-route table is exactly what a line's build computes, for lines
