@@ -484,6 +484,12 @@ impl CostToGo {
                 .collect();
             let spread = 2.0 * ONE_CURVATURE;
             let reaches: Vec<(f64, f64)> = (0..n).map(|v| vertex_reach(g, v)).collect();
+            // The shortest stretch a vertex can reach from a level's window.
+            let shortest_reach = (0..n)
+                .filter(|&v| g.moves_forward(v))
+                .map(|v| step_m + reaches[v].1 - reaches[v].0 + 2.0 * TABLE_STEP_M)
+                .fold(f64::INFINITY, f64::min);
+            let longest_run = curvature.longest_run_m();
             let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
             for kappa in level_kappa.iter().flatten() {
                 if !rows.iter().any(|r| (r.0 - kappa).abs() <= ONE_CURVATURE) {
@@ -534,7 +540,13 @@ impl CostToGo {
                 if own.is_empty() {
                     return;
                 }
-                let mine: [bool; BOUND_LEVELS] = std::array::from_fn(|i| own.contains(&i));
+                // No vertex sees one curvature on these levels when every stretch it can
+                // reach lies inside the route and is longer than the route's longest run of
+                // one curvature (a sine's is a cell).
+                let inside = window(first + count - 1).0 + behind - TABLE_STEP_M >= 0.0
+                    && window(first).1 + ahead + TABLE_STEP_M <= curvature.length_m();
+                let none_one = inside && shortest_reach > longest_run + TABLE_STEP_M;
+                let mine: [bool; BOUND_LEVELS] = std::array::from_fn(|i| !none_one && own.contains(&i));
                 for w in (0..n).filter(|&w| g.moves_forward(w)) {
                     let ones: [Option<f32>; BOUND_LEVELS] =
                         std::array::from_fn(|i| if mine[i] { one(first + i, w) } else { None });
