@@ -383,8 +383,7 @@ fn fill<'f>(
         };
         let cheapest = |ahead: &[f32], v: usize| -> f32 {
             let (a, b) = (edge_start[v], edge_start[v + 1]);
-            let to = edge_to[a..b].iter();
-            to.zip(&edge_reduced[a..b]).map(|(&w, &r)| r + ahead[w as usize]).fold(f32::INFINITY, f32::min)
+            least_through(&edge_to[a..b], &edge_reduced[a..b], ahead)
         };
         if n >= PARALLEL_VERTICES {
             let ahead: Vec<f32> = (0..n).into_par_iter().map(ahead).collect();
@@ -417,6 +416,49 @@ fn fill<'f>(
         }
     }
     Some(h)
+}
+
+/// The least `reduced[i] + ahead[to[i]]` (+∞ for no edges): the first pass of a level of
+/// [`fill`] for one vertex, in eight lanes (the minimum is the same in any order) and for
+/// AVX2 where the CPU has it.
+fn least_through(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { least_through_avx2(to, reduced, ahead) };
+        }
+    }
+    least_through_lanes(to, reduced, ahead)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn least_through_avx2(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
+    least_through_lanes(to, reduced, ahead)
+}
+
+#[inline(always)]
+fn least_through_lanes(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
+    const LANES: usize = 8;
+    let mut acc = [f32::INFINITY; LANES];
+    let (to_chunks, reduced_chunks) = (to.chunks_exact(LANES), reduced.chunks_exact(LANES));
+    let (to_rest, reduced_rest) = (to_chunks.remainder(), reduced_chunks.remainder());
+    for (t, r) in to_chunks.zip(reduced_chunks) {
+        let mut x = [0.0f32; LANES];
+        for l in 0..LANES {
+            x[l] = ahead[t[l] as usize];
+        }
+        for l in 0..LANES {
+            let y = r[l] + x[l];
+            acc[l] = if y < acc[l] { y } else { acc[l] };
+        }
+    }
+    let mut best = acc.iter().copied().fold(f32::INFINITY, f32::min);
+    for (&t, &r) in to_rest.iter().zip(reduced_rest) {
+        best = best.min(r + ahead[t as usize]);
+    }
+    best
 }
 
 impl CostToGo {
@@ -734,6 +776,20 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The eight-lane least over a vertex's edges is the plain one, for any number of
+    /// edges (whole lanes and a remainder).
+    #[test]
+    fn the_least_through_a_vertexs_edges_is_the_plain_least() {
+        let mut uniform = crate::testing::uniform(0x6a09_e667_f3bc_c908);
+        let ahead: Vec<f32> = (0..50).map(|_| uniform(-3.0, 3.0) as f32).collect();
+        for len in 0..40 {
+            let to: Vec<u32> = (0..len).map(|_| uniform(0.0, 49.99) as u32).collect();
+            let reduced: Vec<f32> = (0..len).map(|_| uniform(0.0, 2.0) as f32).collect();
+            let plain = to.iter().zip(&reduced).map(|(&w, &r)| r + ahead[w as usize]).fold(f32::INFINITY, f32::min);
+            assert_eq!(least_through(&to, &reduced, &ahead).to_bits(), plain.to_bits(), "{len} edges");
         }
     }
 
