@@ -36,6 +36,10 @@ pub(crate) fn least_forced_yaw(g: &PlanGraph, v: usize, kappa: (f64, f64)) -> f6
     g.steps(v).map(|(d, turn)| outside(turn, d * kappa.0, d * kappa.1)).sum()
 }
 
+/// An open run of wide frames: where it starts, Σ own turning, Σ of the frames' route
+/// turning intervals (lo, hi), Σ of the frames' own bounds.
+type WideRun = (f64, f64, f64, f64, f64);
+
 /// Widest interval of a frame's route turning (radians) that the curvature bound alone
 /// gives before [`least_forced_yaw_quick`] consults the headings (a corner in its stretch).
 const WIDE_TURN_RAD: f64 = 0.01;
@@ -91,8 +95,8 @@ pub(crate) fn least_forced_yaw_quick(
     let mut yaw = 0.0;
     // The open run of wide frames: where it starts, Σ own turning, Σ of the frames'
     // intervals (lo, hi), Σ of the frames' own bounds.
-    let mut run: Option<(f64, f64, f64, f64, f64)> = None;
-    let close = |run: (f64, f64, f64, f64, f64), end: f64| -> f64 {
+    let mut run: Option<WideRun> = None;
+    let close = |run: WideRun, end: f64| -> f64 {
         let (start, turn, sum_lo, sum_hi, each) = run;
         let (t_lo, t_hi) = turn_between(curvature, quick.map(|q| q.1), window, start, end);
         let (r_lo, r_hi) = (sum_lo.max(t_lo), sum_hi.min(t_hi));
@@ -282,6 +286,89 @@ fn stepped<const L: usize>(
     std::array::from_fn(|l| (widest[l] <= WIDE_TURN_RAD).then_some(yaw[l]))
 }
 
+/// The heading ranges at both ends of a stretch for a group of windows
+/// ([`CellRuns::heading_stepped`]).
+type Ranges<'a> = (&'a [[f64; 2]], &'a [[f64; 2]]);
+
+/// [`least_forced_yaw_quick`] (with the quick ranges) of vertex `w` for `L` windows `step`
+/// cells apart, as [`least_forced_yaw_stepped`] takes them: for the vertices with a wide
+/// frame (near a corner), each frame's curvature range and, where a window finds it wide,
+/// its heading ranges read once for all the windows. Each window's arithmetic is the quick
+/// bound's, in its order; the cells are the same but where a window's end falls within
+/// rounding of a cell boundary (both hold). `None` where a run of the quick ranges was not
+/// built for all the windows, or the earliest heading range starts before the route (the
+/// caller then takes each window's quick bound).
+pub(crate) fn least_forced_yaw_quick_stepped<const L: usize>(
+    g: &PlanGraph,
+    runs: &CellRuns,
+    headings: &CellRuns,
+    w: usize,
+    (lo, hi): (f64, f64),
+    step: usize,
+) -> Option<[f64; L]> {
+    // Window l's heading ranges of `[lo + from, hi + from]` and `[lo + to, hi + to]`, for
+    // the first `count` windows, from the last: the route's turning between (as
+    // `turn_between`).
+    let between = |from: f64, to: f64, count: usize| -> Option<Ranges> {
+        Some((
+            headings.heading_stepped(lo + from, hi + from, step, count)?,
+            headings.heading_stepped(lo + to, hi + to, step, count)?,
+        ))
+    };
+    let turn_at = |(a, b): Ranges, l: usize| -> (f64, f64) {
+        let (a, b) = (a[a.len() - 1 - l * step], b[b.len() - 1 - l * step]);
+        (b[0] - a[1], b[1] - a[0])
+    };
+    let mut at = 0.0;
+    let mut yaw = [0.0f64; L];
+    // Each window's open run of wide frames, as in the quick bound: where it starts, Σ own
+    // turning, Σ of the frames' intervals (lo, hi), Σ of the frames' own bounds.
+    let mut run: [Option<WideRun>; L] = [None; L];
+    let close = |run: WideRun, end: f64, l: usize| -> Option<f64> {
+        let (start, turn, sum_lo, sum_hi, each) = run;
+        let (t_lo, t_hi) = turn_at(between(start, end, l + 1)?, l);
+        let (r_lo, r_hi) = (sum_lo.max(t_lo), sum_hi.min(t_hi));
+        Some(if r_lo <= r_hi { outside(turn, r_lo, r_hi).max(each) } else { each })
+    };
+    for (d, turn) in g.steps(w) {
+        let next = at + d;
+        let (a, b) = (least(at, next), most(at, next));
+        let cells = runs.stepped(lo + a - TABLE_STEP_M, hi + b + TABLE_STEP_M, step, L)?;
+        let last = cells.len() - 1;
+        let mut frame_turn = None;
+        for l in 0..L {
+            let p = cells[last - l * step];
+            let (k0, k1) = (d * p[0], d * p[1]);
+            let (mut i_lo, mut i_hi) = (least(k0, k1), most(k0, k1));
+            if i_hi - i_lo > WIDE_TURN_RAD {
+                let ranges = match frame_turn {
+                    Some(r) => r,
+                    None => *frame_turn.insert(between(at, next, L)?),
+                };
+                let (t_lo, t_hi) = turn_at(ranges, l);
+                if i_lo.max(t_lo) <= i_hi.min(t_hi) {
+                    (i_lo, i_hi) = (i_lo.max(t_lo), i_hi.min(t_hi));
+                }
+                let own = outside(turn, i_lo, i_hi);
+                let r = run[l].get_or_insert((at, 0.0, 0.0, 0.0, 0.0));
+                (r.1, r.2, r.3, r.4) = (r.1 + turn, r.2 + i_lo, r.3 + i_hi, r.4 + own);
+            } else {
+                if let Some(r) = run[l].take() {
+                    yaw[l] += close(r, at, l)?;
+                }
+                yaw[l] += outside(turn, i_lo, i_hi);
+            }
+        }
+        at = next;
+    }
+    for l in 0..L {
+        if let Some(r) = run[l].take() {
+            yaw[l] += close(r, at, l)?;
+        }
+    }
+    Some(yaw)
+}
+
 /// How far `x` lies outside the interval spanned by `a` and `b` (without branches: at
 /// most one of the two terms is not 0).
 #[inline]
@@ -338,7 +425,7 @@ mod tests {
             "circle:radius=1.5",
             "line:length=3",
         ];
-        let (mut tight, mut loops, mut stepped) = (0usize, 0usize, 0usize);
+        let (mut tight, mut loops, mut stepped, mut quick_stepped) = (0usize, 0usize, 0usize, 0usize);
         for spec in routes {
             let route = Route::parse(spec).unwrap();
             let table = HeadingTable::new(&route);
@@ -389,6 +476,23 @@ mod tests {
                         }
                     }
                     assert!(many.iter().any(Option::is_some) || !each.iter().all(Option::is_some));
+                    // And the quick bound for the four windows at once: the same where no
+                    // window end falls on a cell boundary.
+                    if let Some(group) = least_forced_yaw_quick_stepped::<4>(&g, &runs, &headings, w, window, 10) {
+                        for (l, q) in group.iter().enumerate() {
+                            let start = lo - 0.1 * l as f64;
+                            let one =
+                                least_forced_yaw_quick(&g, index, Some((&runs, &headings)), w, (start, start + 0.1));
+                            if !on_boundary {
+                                assert_eq!(q.to_bits(), one.to_bits(), "{spec}: vertex {w} from {start:.3}: quick");
+                                quick_stepped += 1;
+                            }
+                            let least = (0..=20)
+                                .map(|i| forced_yaw(&table, start + 0.1 * i as f64 / 20.0, g.steps(w)))
+                                .fold(f64::INFINITY, f64::min);
+                            assert!(*q <= least + 1e-9, "{spec}: vertex {w} from {start:.3}: quick {q} > {least}");
+                        }
+                    }
                     let least = (0..=20)
                         .map(|i| forced_yaw(&table, lo + 0.1 * i as f64 / 20.0, g.steps(w)))
                         .fold(f64::INFINITY, f64::min);
@@ -402,5 +506,6 @@ mod tests {
         assert!(tight > 100, "{tight}");
         assert!(loops > 1000, "{loops}");
         assert!(stepped > 1000, "{stepped}");
+        assert!(quick_stepped > 1000, "{quick_stepped}");
     }
 }

@@ -425,6 +425,34 @@ impl CellRuns {
         self.cells(first, end)
     }
 
+    /// [`CellRuns::heading_range`] of `[from_m, to_m]` and of the stretches `step`
+    /// samples earlier, `2·step` earlier, …, `count` of them, as [`CellRuns::stepped`]
+    /// gives them; `None` where the earliest starts before the route (the index holds the
+    /// first sample there, which does not step) or a run was not built.
+    #[inline]
+    pub fn heading_stepped(&self, from_m: f64, to_m: f64, step: usize, count: usize) -> Option<&[[f64; 2]]> {
+        if from_m - (step * (count - 1)) as f64 * TABLE_STEP_M < 0.0 {
+            return None;
+        }
+        let (u, v) = (from_m * PER_M, to_m * PER_M);
+        let (t, s) = (u as i64, v as i64);
+        let (first, end) = (t - 1, s + i64::from(v > s as f64) + 2);
+        self.stepped_cells(first, end, step, count)
+    }
+
+    /// The runs of cells `first..end` and of the `count − 1` runs before it `step` apart,
+    /// from the earliest, if built.
+    #[inline]
+    fn stepped_cells(&self, first: i64, end: i64, step: usize, count: usize) -> Option<&[[f64; 2]]> {
+        let len = ((end - first) as usize).wrapping_sub(self.first_len);
+        let c = first + self.origin;
+        let earliest = c - (step * (count - 1)) as i64;
+        if len >= self.lens || earliest < 0 || c as usize >= self.width {
+            return None;
+        }
+        Some(&self.rows[len * self.width..][earliest as usize..=c as usize])
+    }
+
     /// The runs over arc positions `[from_m, to_m]` and those starting `step` cells
     /// earlier, `2·step` earlier, …, `count` of them: the least and greatest curvature of
     /// each, from the last (earliest) to the first, as a slice to step through backwards
@@ -434,13 +462,7 @@ impl CellRuns {
         let (u, v) = (from_m * PER_M, to_m * PER_M);
         let (t, s) = (u as i64, v as i64);
         let (first, end) = (t - i64::from(u < t as f64), s + i64::from(v > s as f64));
-        let len = ((end - first) as usize).wrapping_sub(self.first_len);
-        let c = first + self.origin;
-        let earliest = c - (step * (count - 1)) as i64;
-        if len >= self.lens || earliest < 0 || c as usize >= self.width {
-            return None;
-        }
-        Some(&self.rows[len * self.width..][earliest as usize..=c as usize])
+        self.stepped_cells(first, end, step, count)
     }
 
     /// The run of values `first..end`, if built.

@@ -54,8 +54,8 @@
 //! curvature varies, one fitness bound per vertex and level.
 
 use crate::bounds::{
-    heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_runs, least_forced_yaw_stepped,
-    reach_extent, vertex_bounds, vertex_reach, FrameRuns, HEADING_RUNS_FROM,
+    heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_quick_stepped, least_forced_yaw_runs,
+    least_forced_yaw_stepped, reach_extent, vertex_bounds, vertex_reach, FrameRuns, HEADING_RUNS_FROM,
 };
 use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
@@ -91,6 +91,11 @@ pub const TABLE_CELLS: usize = 1 << 27;
 /// Fewest vertices for which a level's relaxation is split over threads (below it,
 /// handing the work to the thread pool costs more than the work).
 const PARALLEL_VERTICES: usize = 2048;
+/// Fewest of a group's levels that need the quick bound (a corner in reach) for which it
+/// is computed for all the group's levels at once (fewer, level by level: the group's
+/// loop does the work of all 16; 100k tiled graph, zig-zag: 1.45–1.54 s with 4 against
+/// 1.53–1.64 with 1).
+const QUICK_GROUP_LEVELS: usize = 4;
 /// Levels per task of the per-level fitness bounds.
 const BOUND_LEVELS: usize = 16;
 /// Most relaxation passes over one level before its in-level term is bounded by J's least
@@ -602,9 +607,19 @@ impl CostToGo {
                             least_forced_yaw_runs(g, &frames, &runs, w, window(first + i.min(count - 1)))
                         }),
                     };
+                    // Near a corner the quick bound, for all the group's levels at once where
+                    // the levels step by whole cells.
+                    let near_corner =
+                        own.iter().filter(|&&i| ones[i].is_none() && tight[i].is_none()).count() >= QUICK_GROUP_LEVELS;
+                    let quick: Option<[f64; BOUND_LEVELS]> = match step_cells {
+                        Some(step) if near_corner => {
+                            least_forced_yaw_quick_stepped(g, &runs, &headings, w, window(first), step)
+                        }
+                        _ => None,
+                    };
                     for &i in &own {
                         out[i * width + w] = ones[i].unwrap_or_else(|| {
-                            let yaw = tight[i].unwrap_or_else(|| {
+                            let yaw = tight[i].or(quick.map(|q| q[i])).unwrap_or_else(|| {
                                 least_forced_yaw_quick(g, curvature, Some((&runs, &headings)), w, window(first + i))
                             });
                             (yaw * scale + g.step_floor[w]) as f32
