@@ -12,9 +12,11 @@
 //!   overestimates, so the first goal state expanded is optimal over these states (states
 //!   reached again more cheaply are reopened). Merging positions within a bin could still
 //!   lose a plan the paper's search finds, so [`astar_checked`] then runs the paper's
-//!   search for a plan cheaper than A*'s ([`paper_below`]), queueing only states whose
-//!   cost plus heuristic stays below it: the result is never more expensive than the
-//!   paper's, and the check usually costs a handful of states.
+//!   search for a plan cheaper than A*'s ([`paper_below`], or as A* runs it
+//!   [`paper_check`], the same search level by level on all cores), keeping only states
+//!   whose cost plus heuristic stays below it: the result is never more expensive than
+//!   the paper's, and the check usually costs a handful of states (on large tiled
+//!   libraries, whose copies make many near-equal paths, hundreds of thousands).
 //! - [`sweep`]: the same optimum over the same states by a dynamic programme in route
 //!   order. On small graphs A* expands nearly every state (the many near-equal walk
 //!   cycles leave most states within the heuristic's slack of the optimum: on the paper's
@@ -848,7 +850,12 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
         nodes.extend(survivors);
     }
     match best {
-        Some(b) => Ok(Some(trace(p, &mut fitness, &nodes, b, expanded))),
+        // Dijkstra would have expanded the nodes cheaper than the goal, then the goal.
+        Some(b) => {
+            let cost = nodes[b as usize].g;
+            let expanded = nodes.iter().filter(|n| n.g < cost).count() as u64 + 1;
+            Ok(Some(trace(p, &mut fitness, &nodes, b, expanded)))
+        }
         // (As `paper_below`'s queue runs dry: the expansions are counted.)
         None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
     }
