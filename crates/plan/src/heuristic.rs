@@ -57,6 +57,7 @@ use crate::bounds::{
     heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_quick_stepped, least_forced_yaw_runs,
     least_forced_yaw_stepped, reach_extent, vertex_bounds, vertex_reach, FrameRuns, HEADING_RUNS_FROM,
 };
+use crate::fill::{fill, Levels};
 use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
 use crate::view::PlanGraph;
@@ -88,9 +89,6 @@ pub const MIN_LEVELS: usize = 64;
 /// λ·r's bracket, and A* explodes (100k tiled graph, 40 m line: 0.41 m levels, over 60 s;
 /// 0.1 m levels, 101 states; docs/DECISIONS.md, "Bounded search").
 pub const TABLE_CELLS: usize = 1 << 27;
-/// Fewest vertices for which a level's relaxation is split over threads (below it,
-/// handing the work to the thread pool costs more than the work).
-const PARALLEL_VERTICES: usize = 2048;
 /// Fewest of a group's levels that need the quick bound (a corner in reach) for which it
 /// is computed for all the group's levels at once (fewer, level by level: the group's
 /// loop does the work of all 16; 100k tiled graph, zig-zag: 1.45–1.54 s with 4 against
@@ -98,9 +96,6 @@ const PARALLEL_VERTICES: usize = 2048;
 const QUICK_GROUP_LEVELS: usize = 4;
 /// Levels per task of the per-level fitness bounds.
 const BOUND_LEVELS: usize = 16;
-/// Most relaxation passes over one level before its in-level term is bounded by J's least
-/// possible value.
-const LEVEL_PASSES: usize = 12;
 
 /// J's rows, level-major: built for the route, or the graph's stored straight-route rows
 /// when they cover every level (shared, not copied; rows past the route's levels unread).
@@ -284,186 +279,6 @@ pub fn straight_levels(table: &HeadingTable, length_m: f64, goal_m: f64) -> Opti
     let kappa = table.curvature_index().range(-TABLE_STEP_M, length_m + TABLE_STEP_M);
     (kappa.0.abs() <= ONE_CURVATURE && kappa.1.abs() <= ONE_CURVATURE)
         .then(|| (goal_m.max(0.0) / MIN_STEP_M).ceil() as usize)
-}
-
-/// The table's step and highest level.
-#[derive(Clone, Copy)]
-struct Levels {
-    step_m: f64,
-    levels: usize,
-}
-
-/// The table J (level-major, `(levels + 1) × n`) for λ and potentials x, with level k's
-/// fitness bounds `fit_at(k)`; levels up to `prefix.1` copied from `prefix.0` (rows this
-/// same computation made). `None` if `strict` and a level's relaxation does not settle.
-fn fill<'f>(
-    g: &PlanGraph,
-    fit_at: &dyn Fn(usize) -> &'f [f32],
-    Levels { step_m, levels }: Levels,
-    lambda: f64,
-    x: &[f64],
-    prefix: Option<(&[f32], usize)>,
-    strict: bool,
-) -> Option<Vec<f32>> {
-    let n = g.len();
-    let width = levels + 1;
-    // Per vertex w, the levels its advance a = advance/Δ is sure to cover: the
-    // remaining length after it lies on levels k − ⌈a⌉ and k − ⌈a⌉ + 1.
-    let covers: Vec<i64> = g.advance_m.iter().map(|a| (a / step_m).ceil() as i64).collect();
-    // Each vertex's edges to moving successors, flattened for the inner loop (as two
-    // arrays, which the first pass of every level streams): target and reduced cost
-    // without the level's fitness (c − λ·a_w + x(w) − x(v)).
-    let mut edge_start = Vec::with_capacity(n + 1);
-    let mut edge_to: Vec<u32> = Vec::with_capacity(g.targets.len());
-    let mut edge_reduced: Vec<f32> = Vec::with_capacity(g.targets.len());
-    for v in 0..n {
-        edge_start.push(edge_to.len());
-        for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
-            edge_to.push(w as u32);
-            edge_reduced.push((c - lambda * g.advance_m[w] + x[w] - x[v]) as f32);
-        }
-    }
-    edge_start.push(edge_to.len());
-    // J below level 0 (the goal reached, r ≤ 0): at least −x(w).
-    let floor: Vec<f32> = x.iter().map(|x| -x as f32).collect();
-    let least = floor.iter().copied().fold(f32::INFINITY, f32::min).min(0.0);
-    // Vertices with a successor that may leave the remaining length on the same level.
-    let in_level: Vec<usize> =
-        (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
-    // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
-    // cache.
-    let mut h = vec![0.0f32; n * width];
-    let first = match prefix {
-        Some((rows, stored)) => {
-            let copied = stored.min(levels) + 1;
-            h[..copied * n].copy_from_slice(&rows[..copied * n]);
-            copied
-        }
-        None => 0,
-    };
-    for k in first..=levels {
-        let fit = fit_at(k);
-        let (done, row) = h.split_at_mut(k * n);
-        let row = &mut row[..n];
-        let below = |j: i64, w: usize| -> f32 {
-            if j >= 0 {
-                done[j as usize * n + w]
-            } else {
-                floor[w]
-            }
-        };
-        // Levels below k are final; level-k terms start at +∞.
-        let relax = |v: usize, row: &[f32], give_up: bool| -> f32 {
-            let mut best = f32::INFINITY;
-            let (a, b) = (edge_start[v], edge_start[v + 1]);
-            for (&w, &reduced) in edge_to[a..b].iter().zip(&edge_reduced[a..b]) {
-                let w = w as usize;
-                let j = k as i64 - covers[w];
-                let first = below(j, w);
-                let second = if j + 1 < k as i64 {
-                    below(j + 1, w)
-                } else if give_up {
-                    least
-                } else {
-                    row[w]
-                };
-                let total = reduced + fit[w] + first.min(second);
-                if total < best {
-                    best = total;
-                }
-            }
-            best
-        };
-        // First pass, with level k's own terms at +∞: an edge v → w adds to its
-        // reduced cost a term that depends on w alone (w's fitness bound and the
-        // smaller of its two levels below), so that term is computed once per
-        // vertex and each edge reads one value of it.
-        let ahead = |w: usize| -> f32 {
-            if !g.moves_forward(w) {
-                return f32::INFINITY; // no edge leads to it
-            }
-            let j = k as i64 - covers[w];
-            let second = if j + 1 < k as i64 { below(j + 1, w) } else { f32::INFINITY };
-            fit[w] + below(j, w).min(second)
-        };
-        let cheapest = |ahead: &[f32], v: usize| -> f32 {
-            let (a, b) = (edge_start[v], edge_start[v + 1]);
-            least_through(&edge_to[a..b], &edge_reduced[a..b], ahead)
-        };
-        if n >= PARALLEL_VERTICES {
-            let ahead: Vec<f32> = (0..n).into_par_iter().map(ahead).collect();
-            row.par_iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
-        } else {
-            let ahead: Vec<f32> = (0..n).map(ahead).collect();
-            row.iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
-        }
-        // A vertex advancing at most Δ can leave the remaining length on level k
-        // itself: those rows are relaxed until they stop changing (Bellman-Ford from
-        // +∞). If that takes too long, a strict build gives up; otherwise (reduced
-        // costs ≥ 0) the level-k term is bounded by the least J can be instead, which
-        // is weaker but still admissible.
-        for pass in 1..=LEVEL_PASSES {
-            let give_up = pass == LEVEL_PASSES;
-            if give_up && strict {
-                return None;
-            }
-            let mut changed = false;
-            for &v in &in_level {
-                let best = relax(v, row, give_up);
-                if best < row[v] || give_up {
-                    changed |= best != row[v];
-                    row[v] = best;
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
-    }
-    Some(h)
-}
-
-/// The least `reduced[i] + ahead[to[i]]` (+∞ for no edges): the first pass of a level of
-/// [`fill`] for one vertex, in eight lanes (the minimum is the same in any order) and for
-/// AVX2 where the CPU has it.
-fn least_through(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { least_through_avx2(to, reduced, ahead) };
-        }
-    }
-    least_through_lanes(to, reduced, ahead)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn least_through_avx2(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
-    least_through_lanes(to, reduced, ahead)
-}
-
-#[inline(always)]
-fn least_through_lanes(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
-    const LANES: usize = 8;
-    let mut acc = [f32::INFINITY; LANES];
-    let (to_chunks, reduced_chunks) = (to.chunks_exact(LANES), reduced.chunks_exact(LANES));
-    let (to_rest, reduced_rest) = (to_chunks.remainder(), reduced_chunks.remainder());
-    for (t, r) in to_chunks.zip(reduced_chunks) {
-        let mut x = [0.0f32; LANES];
-        for l in 0..LANES {
-            x[l] = ahead[t[l] as usize];
-        }
-        for l in 0..LANES {
-            let y = r[l] + x[l];
-            acc[l] = if y < acc[l] { y } else { acc[l] };
-        }
-    }
-    let mut best = acc.iter().copied().fold(f32::INFINITY, f32::min);
-    for (&t, &r) in to_rest.iter().zip(reduced_rest) {
-        best = best.min(r + ahead[t as usize]);
-    }
-    best
 }
 
 impl CostToGo {
@@ -791,20 +606,6 @@ mod tests {
                     );
                 }
             }
-        }
-    }
-
-    /// The eight-lane least over a vertex's edges is the plain one, for any number of
-    /// edges (whole lanes and a remainder).
-    #[test]
-    fn the_least_through_a_vertexs_edges_is_the_plain_least() {
-        let mut uniform = crate::testing::uniform(0x6a09_e667_f3bc_c908);
-        let ahead: Vec<f32> = (0..50).map(|_| uniform(-3.0, 3.0) as f32).collect();
-        for len in 0..40 {
-            let to: Vec<u32> = (0..len).map(|_| uniform(0.0, 49.99) as u32).collect();
-            let reduced: Vec<f32> = (0..len).map(|_| uniform(0.0, 2.0) as f32).collect();
-            let plain = to.iter().zip(&reduced).map(|(&w, &r)| r + ahead[w as usize]).fold(f32::INFINITY, f32::min);
-            assert_eq!(least_through(&to, &reduced, &ahead).to_bits(), plain.to_bits(), "{len} edges");
         }
     }
 

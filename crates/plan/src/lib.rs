@@ -22,8 +22,10 @@
 pub mod batch;
 mod bounds;
 pub mod control;
+mod fill;
 pub mod fitness;
 pub mod heuristic;
+mod paper;
 pub mod ratio;
 pub mod search;
 pub mod view;

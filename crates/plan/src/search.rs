@@ -57,6 +57,7 @@
 use crate::control::Control;
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::heuristic::CostToGo;
+pub use crate::paper::{paper, paper_below, paper_check};
 use crate::view::PlanGraph;
 use mps_model::progress::{Progress, Silent};
 use rayon::prelude::*;
@@ -67,7 +68,7 @@ use std::collections::BinaryHeap;
 /// Node index of each search state. FxHash: the default SipHash costs more than the rest
 /// of a relaxation, and these keys (vertex indices and position bins) are not untrusted.
 /// Nothing iterates the maps, so their order cannot reach a plan.
-type StateMap<K, V = u32> = FxHashMap<K, V>;
+pub(crate) type StateMap<K, V = u32> = FxHashMap<K, V>;
 
 /// What a search needs besides the graph.
 #[derive(Clone, Copy)]
@@ -210,15 +211,15 @@ impl<'a> Problem<'a> {
     }
 
     /// Where the goal begins: the route's end less the tolerance.
-    fn goal_m(&self) -> f64 {
+    pub(crate) fn goal_m(&self) -> f64 {
         self.length_m - self.tolerance_m
     }
 
-    fn is_goal(&self, s_m: f64) -> bool {
+    pub(crate) fn is_goal(&self, s_m: f64) -> bool {
         s_m >= self.goal_m()
     }
 
-    fn overshoots(&self, s_m: f64) -> bool {
+    pub(crate) fn overshoots(&self, s_m: f64) -> bool {
         s_m > self.length_m + self.tolerance_m
     }
 }
@@ -228,7 +229,7 @@ impl<'a> Problem<'a> {
 /// route turns by κ·d on a step of d, so the forced yaw is `Σ_f |κ·d_f − Δh_f|`, which is
 /// remembered per vertex for the last such κ (most of a line, circle or polyline has
 /// one curvature): a range query instead of a table read per frame.
-struct FitnessMemo<'a> {
+pub(crate) struct FitnessMemo<'a> {
     p: &'a Problem<'a>,
     /// Per vertex: least and greatest offset of its frames from its first.
     reach: Vec<(f64, f64)>,
@@ -243,7 +244,7 @@ struct FitnessMemo<'a> {
 
 /// A vertex's last one-curvature fitness.
 #[derive(Debug, Clone, Copy)]
-struct Memo {
+pub(crate) struct Memo {
     kappa: f64,
     cost: f64,
     /// Placements `s` in `[from, to]` see only this curvature.
@@ -252,7 +253,7 @@ struct Memo {
 }
 
 impl<'a> FitnessMemo<'a> {
-    fn new(p: &'a Problem<'a>) -> FitnessMemo<'a> {
+    pub(crate) fn new(p: &'a Problem<'a>) -> FitnessMemo<'a> {
         let reach: Vec<(f64, f64)> = (0..p.graph.len())
             .map(|v| {
                 let offsets = p.graph.offsets(v).0;
@@ -267,12 +268,12 @@ impl<'a> FitnessMemo<'a> {
 
     /// The cost of vertex `v` placed from `s_m` besides its transition: its fitness plus
     /// the control terms (≥ 0, so the heuristic's fitness bounds still hold).
-    fn cost(&mut self, v: usize, s_m: f64) -> f64 {
+    pub(crate) fn cost(&mut self, v: usize, s_m: f64) -> f64 {
         self.shape_cost(v, s_m) + self.control_cost(v, s_m)
     }
 
     /// The control terms of vertex `v` placed from `s_m` (0 without control).
-    fn control_cost(&self, v: usize, s_m: f64) -> f64 {
+    pub(crate) fn control_cost(&self, v: usize, s_m: f64) -> f64 {
         self.p.control.map_or(0.0, |c| c.cost(v, s_m, self.p.graph.advance_m[v]))
     }
 
@@ -310,7 +311,7 @@ impl<'a> FitnessMemo<'a> {
     }
 
     /// The fitness cost of vertex `v` placed from `s_m`, and the memo to store for it.
-    fn shape(&self, v: usize, s_m: f64) -> (f64, Option<Memo>) {
+    pub(crate) fn shape(&self, v: usize, s_m: f64) -> (f64, Option<Memo>) {
         let memo = self.last[v];
         if s_m >= memo.from && s_m <= memo.to {
             return (memo.cost, None);
@@ -337,10 +338,10 @@ impl<'a> FitnessMemo<'a> {
 }
 
 /// Expansions between two progress reports.
-const PROGRESS_EVERY: u64 = 1 << 14;
+pub(crate) const PROGRESS_EVERY: u64 = 1 << 14;
 
 /// Tells the problem's progress every [`PROGRESS_EVERY`] expansions.
-fn tick(p: &Problem, expanded: u64) {
+pub(crate) fn tick(p: &Problem, expanded: u64) {
     if expanded.is_multiple_of(PROGRESS_EVERY) {
         p.progress.advance(PROGRESS_EVERY);
     }
@@ -351,12 +352,12 @@ fn tick(p: &Problem, expanded: u64) {
 /// costs). Where it starts (its parent's end) and its two costs are recovered when a plan
 /// is traced.
 #[derive(Debug, Clone, Copy)]
-struct Node {
+pub(crate) struct Node {
     /// Route position after this primitive (where the next one starts).
-    s_end: f64,
-    g: f64,
-    vertex: u32,
-    parent: u32,
+    pub(crate) s_end: f64,
+    pub(crate) g: f64,
+    pub(crate) vertex: u32,
+    pub(crate) parent: u32,
 }
 
 const NO_PARENT: u32 = u32::MAX;
@@ -364,22 +365,22 @@ const NO_PARENT: u32 = u32::MAX;
 impl Node {
     /// Vertex `v` as a plan's first primitive, at the route's start: it pays its fitness
     /// (and its transition from the problem's entry, if it has one).
-    fn first(p: &Problem, v: usize, fitness: f64) -> Node {
+    pub(crate) fn first(p: &Problem, v: usize, fitness: f64) -> Node {
         let g = p.entry_cost(v) + fitness;
         Node { s_end: p.graph.advance_m[v], g, vertex: v as u32, parent: NO_PARENT }
     }
 
     /// Vertex `t` after node `parent` (`cur`), over an edge costing `ct`, with fitness `cf`.
-    fn next(p: &Problem, cur: &Node, parent: u32, t: usize, ct: f64, cf: f64) -> Node {
+    pub(crate) fn next(p: &Problem, cur: &Node, parent: u32, t: usize, ct: f64, cf: f64) -> Node {
         Node { s_end: cur.s_end + p.graph.advance_m[t], g: cur.g + ct + cf, vertex: t as u32, parent }
     }
 }
 
 /// A heap entry ordered by smallest key first, then by node index (deterministic ties).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Entry {
-    key: f64,
-    node: u32,
+pub(crate) struct Entry {
+    pub(crate) key: f64,
+    pub(crate) node: u32,
 }
 
 impl Eq for Entry {}
@@ -398,7 +399,7 @@ impl PartialOrd for Entry {
 
 /// The plan ending at node `at`: each step starts where its parent ended, and its costs
 /// are those the search added (the edge's, and the fitness where it starts).
-fn trace(p: &Problem, fitness: &mut FitnessMemo, nodes: &[Node], mut at: u32, expanded: u64) -> Found {
+pub(crate) fn trace(p: &Problem, fitness: &mut FitnessMemo, nodes: &[Node], mut at: u32, expanded: u64) -> Found {
     let end_s_m = nodes[at as usize].s_end;
     let mut steps = Vec::new();
     while at != NO_PARENT {
@@ -754,271 +755,5 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     match best {
         Some(i) => Ok(trace(p, &mut fitness, &nodes, i, expanded)),
         None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
-    }
-}
-
-/// [`paper_below`] with a heuristic, level by level on all cores (A*'s check).
-///
-/// The paper's search keeps, of every (level, primitive), the candidate with the least d,
-/// and a candidate comes from a node one level up; Dijkstra's order only decides which
-/// comes first. Since costs are ≥ 0, a node's survivor is the cheapest candidate from the
-/// survivors above it, whatever the order: so the levels can be taken one after another,
-/// each level's candidates made on all cores from the one above. A candidate below the
-/// bound even with its fitness at the heuristic's floor is kept for its target; each
-/// target's are then priced (their fitness) in order of that floor until one costs no
-/// more than the next one's floor, and the cheapest of those below the bound survives.
-/// Goals are not expanded and, as Dijkstra's first goal, the cheapest of them is the
-/// result; nodes no cheaper than it, or the bound, are not expanded either. The result is
-/// [`paper_below`]'s but where two candidates cost the same to within 10⁻¹² (then either
-/// may survive); a unit test compares them on random graphs.
-pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo) -> Result<Option<Found>, NoPlan> {
-    let g = p.graph;
-    let mut fitness = FitnessMemo::new(p);
-    if !g.moves_forward(start) {
-        return Err(NoPlan::NoUsableVertex);
-    }
-    let mut nodes = vec![Node::first(p, start, fitness.cost(start, 0.0))];
-    let mut level: Vec<u32> = vec![0];
-    let (mut best, mut expanded, mut told) = (None::<u32>, 0u64, 0u64);
-    let goal_m = p.goal_m();
-    let memo = &fitness;
-    while !level.is_empty() {
-        // Goals end their paths; the rest below the bound and the best goal expand.
-        let mut parents = Vec::with_capacity(level.len());
-        for &i in &level {
-            let n = nodes[i as usize];
-            expanded += 1;
-            if p.is_goal(n.s_end) {
-                if best.is_none_or(|b| n.g < nodes[b as usize].g) {
-                    best = Some(i);
-                }
-            } else {
-                parents.push(i);
-            }
-        }
-        if expanded >= p.max_expansions {
-            return Err(NoPlan::Budget(expanded));
-        }
-        while told + PROGRESS_EVERY <= expanded {
-            told += PROGRESS_EVERY;
-            p.progress.advance(PROGRESS_EVERY);
-        }
-        let below = best.map_or(bound, |b| bound.min(nodes[b as usize].g));
-        let nodes_now = &nodes;
-        // Candidates (target, floor of its cost, parent, edge cost), by target.
-        let mut candidates: Vec<(u32, f64, u32, f64)> = parents
-            .par_iter()
-            .flat_map_iter(|&i| {
-                let vc = nodes_now[i as usize];
-                let floors = cost_to_go.fitness_floors(goal_m - vc.s_end);
-                let open = vc.g < below;
-                g.successors(vc.vertex as usize).filter(move |_| open).filter_map(move |(t, ct)| {
-                    let p_end = vc.s_end + g.advance_m[t];
-                    let least = vc.g + ct + floors[t] as f64;
-                    let keep = !p.overshoots(p_end) && least + cost_to_go.at(t, goal_m - p_end) < bound;
-                    keep.then_some((t as u32, least, i, ct))
-                })
-            })
-            .collect();
-        candidates.par_sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-        // Each target's survivor.
-        let groups: Vec<&[(u32, f64, u32, f64)]> = candidates.chunk_by(|a, b| a.0 == b.0).collect();
-        let survivors: Vec<Node> = groups
-            .par_iter()
-            .filter_map(|group| {
-                let mut kept: Option<Node> = None;
-                for &(t, least, i, ct) in group.iter() {
-                    if kept.is_some_and(|k| k.g <= least + 1e-12) {
-                        break;
-                    }
-                    let vc = nodes_now[i as usize];
-                    let t = t as usize;
-                    let (shape, _) = memo.shape(t, vc.s_end);
-                    let n = Node::next(p, &vc, i, t, ct, shape + memo.control_cost(t, vc.s_end));
-                    if n.g + cost_to_go.at(t, goal_m - n.s_end) >= bound {
-                        continue;
-                    }
-                    if kept.is_none_or(|k| n.g < k.g - 1e-12) {
-                        kept = Some(n);
-                    }
-                }
-                kept
-            })
-            .collect();
-        let first = nodes.len() as u32;
-        level = (first..first + survivors.len() as u32).collect();
-        nodes.extend(survivors);
-    }
-    match best {
-        // Dijkstra would have expanded the nodes cheaper than the goal, then the goal.
-        Some(b) => {
-            let cost = nodes[b as usize].g;
-            let expanded = nodes.iter().filter(|n| n.g < cost).count() as u64 + 1;
-            Ok(Some(trace(p, &mut fitness, &nodes, b, expanded)))
-        }
-        // (As `paper_below`'s queue runs dry: the expansions are counted.)
-        None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
-    }
-}
-
-/// The paper's adapted Dijkstra from `start` (see the module docs).
-pub fn paper(p: &Problem, start: usize) -> Result<Found, NoPlan> {
-    paper_below(p, start, f64::INFINITY, None).map(|f| f.expect("an infinite bound never stops the search"))
-}
-
-/// The paper's search, but only for a plan cheaper than `bound`: `Ok(None)` if it has
-/// none. With a heuristic, states that cannot finish below the bound (`d + h ≥ bound`)
-/// are not queued. That cannot hide a paper plan cheaper than the bound: every state on
-/// it has `d + h` below its cost, and a state's survivor is the cheapest of its
-/// candidates, which dropping others does not change (ties aside), so by induction the
-/// whole plan survives; and anything else it finds is a real plan cheaper than the bound.
-pub fn paper_below(
-    p: &Problem,
-    start: usize,
-    bound: f64,
-    cost_to_go: Option<&CostToGo>,
-) -> Result<Option<Found>, NoPlan> {
-    let g = p.graph;
-    let mut fitness = FitnessMemo::new(p);
-    if !g.moves_forward(start) {
-        return Err(NoPlan::NoUsableVertex);
-    }
-    // Q and S: the node of each (level, primitive), its level, and whether it is in S.
-    let mut index: StateMap<(u32, u32)> = StateMap::default();
-    let first = Node::first(p, start, fitness.cost(start, 0.0));
-    let (mut nodes, mut levels, mut closed) = (vec![first], vec![0u32], vec![false]);
-    index.insert((0, start as u32), 0);
-    let mut heap = BinaryHeap::new();
-    heap.push(Entry { key: first.g, node: 0 });
-    let mut expanded = 0u64;
-    while let Some(Entry { key, node }) = heap.pop() {
-        let vc = nodes[node as usize];
-        if closed[node as usize] || key > vc.g {
-            continue;
-        }
-        if vc.g >= bound {
-            return Ok(None);
-        }
-        closed[node as usize] = true; // Add(Vc, S); Remove(Vc, Q)
-        expanded += 1;
-        tick(p, expanded);
-        if p.is_goal(vc.s_end) {
-            return Ok(Some(trace(p, &mut fitness, &nodes, node, expanded)));
-        }
-        if expanded >= p.max_expansions {
-            return Err(NoPlan::Budget(expanded));
-        }
-        let level = levels[node as usize] + 1;
-        let floors = cost_to_go.map(|h| h.fitness_floors(p.goal_m() - vc.s_end));
-        for (t, ct) in g.successors(vc.vertex as usize) {
-            let p_end = vc.s_end + g.advance_m[t]; // Reach-end(R, Vc.p_end, Vi)
-            if p.overshoots(p_end) {
-                continue;
-            }
-            // With the heuristic, first the cheap test: below the bound even with the
-            // fitness at its lower bound, and cheaper than what (level, t) holds.
-            if let (Some(h), Some(floors)) = (cost_to_go, floors) {
-                let least = vc.g + ct + floors[t] as f64;
-                let held = index.get(&(level, t as u32)).is_some_and(|&i| nodes[i as usize].g <= least + 1e-12);
-                if held || least + h.at(t, p.goal_m() - p_end) >= bound {
-                    continue;
-                }
-            }
-            let cf = fitness.cost(t, vc.s_end);
-            let n = Node::next(p, &vc, node, t, ct, cf);
-            if let Some(h) = cost_to_go {
-                if n.g + h.at(t, p.goal_m() - p_end) >= bound {
-                    continue;
-                }
-            }
-            // Keep the smaller d. A closed vertex is never improved (Dijkstra extracts in
-            // increasing d), so a node overwritten here has no children yet.
-            match index.get(&(level, t as u32)) {
-                Some(&i) if nodes[i as usize].g <= n.g + 1e-12 => {}
-                Some(&i) => {
-                    nodes[i as usize] = n;
-                    heap.push(Entry { key: n.g, node: i });
-                }
-                None => {
-                    let i = nodes.len() as u32;
-                    nodes.push(n);
-                    levels.push(level);
-                    closed.push(false);
-                    index.insert((level, t as u32), i);
-                    heap.push(Entry { key: n.g, node: i });
-                }
-            }
-        }
-    }
-    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use mps_model::route::Route;
-
-    /// A random graph: vertices of 4–15 frames walking forward with some turning, six
-    /// random successors each (one of them the next vertex).
-    fn random_graph(seed: u64, n: usize) -> PlanGraph {
-        let mut uniform = crate::testing::uniform(seed);
-        let vertices: Vec<Vec<(f64, f64)>> = (0..n)
-            .map(|i| {
-                let rate = uniform(-0.8, 0.8);
-                (0..4 + i % 12).map(|_| (uniform(0.01, 0.06), uniform(-0.01, 0.01) + 0.03 * rate)).collect()
-            })
-            .collect();
-        let mut edges = Vec::new();
-        for v in 0..n {
-            for _ in 0..5 {
-                edges.push((v, (uniform(0.0, n as f64) as usize).min(n - 1), uniform(0.0, 2.0)));
-            }
-            edges.push((v, (v + 1) % n, 0.0));
-        }
-        edges.sort_by_key(|e| (e.0, e.1));
-        edges.dedup_by_key(|e| (e.0, e.1));
-        crate::testing::plan_graph(&vertices, &edges)
-    }
-
-    /// The level-by-level check finds what the paper's Dijkstra, pruned the same way,
-    /// finds: a plan of the same cost below a bound under, at and above the paper's own
-    /// cost (nearly always the same plan), and the paper's cost with no bound.
-    #[test]
-    fn the_level_by_level_check_finds_what_the_paper_search_finds() {
-        let routes = [
-            "line:length=6",
-            "circle:radius=1.5",
-            "sine:amplitude=0.5,wavelength=4,length=7",
-            "polyline:0,0;1,1.5;0,3;1,4.5",
-        ];
-        let (mut compared, mut same) = (0, 0);
-        for seed in 1u64..=6 {
-            let g = random_graph(0x9e37_79b9_7f4a_7c15 ^ seed, 40);
-            for spec in routes {
-                let route = Route::parse(spec).unwrap();
-                let table = HeadingTable::new(&route);
-                let p = Problem::new(&g, &table, route.length_m(), &crate::Config::default());
-                let h = CostToGo::new(&g, &table, p.goal_m(), p.fitness_scale_rad);
-                let Ok(own) = paper(&p, 0) else { continue };
-                let plan = |f: &Found| (f.steps.iter().map(|s| s.vertex).collect::<Vec<_>>(), f.cost());
-                for bound in [own.cost() * 0.9, own.cost() + 1e-6, own.cost() * 1.5, f64::INFINITY] {
-                    let dijkstra = paper_below(&p, 0, bound, Some(&h)).ok().flatten();
-                    let levels = paper_check(&p, 0, bound, &h).ok().flatten();
-                    let (a, b) = (dijkstra.as_ref().map(plan), levels.as_ref().map(plan));
-                    assert_eq!(a.is_some(), b.is_some(), "seed {seed}, {spec}, bound {bound}");
-                    if let (Some(a), Some(b)) = (a, b) {
-                        // (On a line, loops of free natural continuations can come in another
-                        // order at the same cost: a tie.)
-                        assert!((a.1 - b.1).abs() <= 1e-9, "seed {seed}, {spec}: {} against {}", a.1, b.1);
-                        compared += 1;
-                        same += usize::from(a.0 == b.0);
-                    }
-                }
-                let levels = paper_check(&p, 0, f64::INFINITY, &h).unwrap().unwrap();
-                assert!((levels.cost() - own.cost()).abs() <= 1e-9, "seed {seed}, {spec}: the paper's plan");
-            }
-        }
-        assert!(compared > 40, "{compared}");
-        assert!(same * 10 >= compared * 8, "{same} of {compared} the same plan");
     }
 }
