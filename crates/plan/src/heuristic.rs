@@ -89,11 +89,11 @@ pub const MIN_LEVELS: usize = 64;
 /// λ·r's bracket, and A* explodes (100k tiled graph, 40 m line: 0.41 m levels, over 60 s;
 /// 0.1 m levels, 101 states; docs/DECISIONS.md, "Bounded search").
 pub const TABLE_CELLS: usize = 1 << 27;
-/// Fewest of a group's levels that need the quick bound (a corner in reach) for which it
-/// is computed for all the group's levels at once (fewer, level by level: the group's
-/// loop does the work of all 16; 100k tiled graph, zig-zag: 1.45–1.54 s with 4 against
-/// 1.53–1.64 with 1).
-const QUICK_GROUP_LEVELS: usize = 4;
+/// Fewest of a group's levels that need a vertex's tight-loop or quick bound for which
+/// it is computed for all the group's levels at once (fewer, level by level: the group's
+/// loop does the work of all 16; 100k tiled graph, zig-zag, quick bound: 1.45–1.54 s with
+/// 4 against 1.53–1.64 with 1).
+const GROUP_LEVELS: usize = 4;
 /// Levels per task of the per-level fitness bounds.
 const BOUND_LEVELS: usize = 16;
 
@@ -415,17 +415,21 @@ impl CostToGo {
                     // Elsewhere the tight loop's bound, for all the group's levels at once
                     // (the windows past its last level are never read), or where that has
                     // none the quick bound.
+                    let needed = own.iter().filter(|&&i| ones[i].is_none()).count();
                     let tight: [Option<f64>; BOUND_LEVELS] = match step_cells {
-                        _ if own.iter().all(|&i| ones[i].is_some()) => [None; BOUND_LEVELS],
-                        Some(step) => least_forced_yaw_stepped(g, &frames, &runs, w, window(first), step),
-                        None => std::array::from_fn(|i| {
-                            least_forced_yaw_runs(g, &frames, &runs, w, window(first + i.min(count - 1)))
+                        Some(step) if needed >= GROUP_LEVELS => {
+                            least_forced_yaw_stepped(g, &frames, &runs, w, window(first), step)
+                        }
+                        _ => std::array::from_fn(|i| {
+                            (mine[i] && ones[i].is_none())
+                                .then(|| least_forced_yaw_runs(g, &frames, &runs, w, window(first + i)))
+                                .flatten()
                         }),
                     };
                     // Near a corner the quick bound, for all the group's levels at once where
                     // the levels step by whole cells.
                     let near_corner =
-                        own.iter().filter(|&&i| ones[i].is_none() && tight[i].is_none()).count() >= QUICK_GROUP_LEVELS;
+                        own.iter().filter(|&&i| ones[i].is_none() && tight[i].is_none()).count() >= GROUP_LEVELS;
                     let quick: Option<[f64; BOUND_LEVELS]> = match step_cells {
                         Some(step) if near_corner => {
                             least_forced_yaw_quick_stepped(g, &runs, &headings, w, window(first), step)

@@ -3,9 +3,15 @@
 //! heuristic ([`paper_below`]), and level by level on all cores ([`paper_check`]).
 
 use crate::heuristic::CostToGo;
-use crate::search::{tick, trace, Entry, FitnessMemo, Found, NoPlan, Node, Problem, StateMap, PROGRESS_EVERY};
+use crate::search::{tick, trace, Entry, FitnessMemo, Found, Memo, NoPlan, Node, Problem, StateMap, PROGRESS_EVERY};
 use rayon::prelude::*;
 use std::collections::BinaryHeap;
+
+/// A candidate of [`paper_check`]: target, floor of its cost, parent node, edge cost.
+type Candidate = (u32, f64, u32, f64);
+
+/// Fewest nodes of a level for which [`paper_check`] takes it on all cores.
+const PARALLEL_PARENTS: usize = 256;
 
 /// [`paper_below`] with a heuristic, level by level on all cores (A*'s check).
 ///
@@ -31,7 +37,6 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
     let mut level: Vec<u32> = vec![0];
     let (mut best, mut expanded, mut told) = (None::<u32>, 0u64, 0u64);
     let goal_m = p.goal_m();
-    let memo = &fitness;
     while !level.is_empty() {
         // Goals end their paths; the rest below the bound and the best goal expand.
         let mut parents = Vec::with_capacity(level.len());
@@ -54,47 +59,68 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
             p.progress.advance(PROGRESS_EVERY);
         }
         let below = best.map_or(bound, |b| bound.min(nodes[b as usize].g));
-        let nodes_now = &nodes;
+        let (nodes_now, memo) = (&nodes, &fitness);
         // Candidates (target, floor of its cost, parent, edge cost), by target.
-        let mut candidates: Vec<(u32, f64, u32, f64)> = parents
-            .par_iter()
-            .flat_map_iter(|&i| {
-                let vc = nodes_now[i as usize];
-                let floors = cost_to_go.fitness_floors(goal_m - vc.s_end);
-                let open = vc.g < below;
-                g.successors(vc.vertex as usize).filter(move |_| open).filter_map(move |(t, ct)| {
-                    let p_end = vc.s_end + g.advance_m[t];
-                    let least = vc.g + ct + floors[t] as f64;
-                    let keep = !p.overshoots(p_end) && least + cost_to_go.at(t, goal_m - p_end) < bound;
-                    keep.then_some((t as u32, least, i, ct))
-                })
+        let candidates_of = |&i: &u32| {
+            let vc = nodes_now[i as usize];
+            let floors = cost_to_go.fitness_floors(goal_m - vc.s_end);
+            let open = vc.g < below;
+            g.successors(vc.vertex as usize).filter(move |_| open).filter_map(move |(t, ct)| {
+                let p_end = vc.s_end + g.advance_m[t];
+                let least = vc.g + ct + floors[t] as f64;
+                let keep = !p.overshoots(p_end) && least + cost_to_go.at(t, goal_m - p_end) < bound;
+                keep.then_some((t as u32, least, i, ct))
             })
-            .collect();
-        candidates.par_sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+        };
         // Each target's survivor.
-        let groups: Vec<&[(u32, f64, u32, f64)]> = candidates.chunk_by(|a, b| a.0 == b.0).collect();
-        let survivors: Vec<Node> = groups
-            .par_iter()
-            .filter_map(|group| {
-                let mut kept: Option<Node> = None;
-                for &(t, least, i, ct) in group.iter() {
-                    if kept.is_some_and(|k| k.g <= least + 1e-12) {
-                        break;
-                    }
-                    let vc = nodes_now[i as usize];
-                    let t = t as usize;
-                    let (shape, _) = memo.shape(t, vc.s_end);
-                    let n = Node::next(p, &vc, i, t, ct, shape + memo.control_cost(t, vc.s_end));
-                    if n.g + cost_to_go.at(t, goal_m - n.s_end) >= bound {
-                        continue;
-                    }
-                    if kept.is_none_or(|k| n.g < k.g - 1e-12) {
-                        kept = Some(n);
-                    }
+        // Each target's survivor, and the one-curvature memo its pricing leaves (stored
+        // after the level, as Dijkstra stores it as it goes).
+        let survivor = |group: &&[Candidate]| -> (Option<Node>, Option<Memo>) {
+            let (mut kept, mut last) = (None::<Node>, None);
+            for &(t, least, i, ct) in group.iter() {
+                if kept.is_some_and(|k| k.g <= least + 1e-12) {
+                    break;
                 }
-                kept
-            })
-            .collect();
+                let vc = nodes_now[i as usize];
+                let t = t as usize;
+                let (shape, m) = memo.shape_after(t, vc.s_end, last);
+                last = m.or(last);
+                let n = Node::next(p, &vc, i, t, ct, shape + memo.control_cost(t, vc.s_end));
+                if n.g + cost_to_go.at(t, goal_m - n.s_end) >= bound {
+                    continue;
+                }
+                if kept.is_none_or(|k| n.g < k.g - 1e-12) {
+                    kept = Some(n);
+                }
+            }
+            (kept, last)
+        };
+        let order = |a: &Candidate, b: &Candidate| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2));
+        // (On all cores where a level is large: a small graph's levels cost less than
+        // handing them to the thread pool.)
+        let parallel = parents.len() >= PARALLEL_PARENTS;
+        let mut candidates: Vec<Candidate> = if parallel {
+            parents.par_iter().flat_map_iter(candidates_of).collect()
+        } else {
+            parents.iter().flat_map(candidates_of).collect()
+        };
+        let groups: Vec<&[Candidate]> = if parallel {
+            candidates.par_sort_unstable_by(order);
+            candidates.chunk_by(|a, b| a.0 == b.0).collect()
+        } else {
+            candidates.sort_unstable_by(order);
+            candidates.chunk_by(|a, b| a.0 == b.0).collect()
+        };
+        let priced: Vec<(Option<Node>, Option<Memo>)> =
+            if parallel { groups.par_iter().map(survivor).collect() } else { groups.iter().map(survivor).collect() };
+        let targets: Vec<usize> = groups.iter().map(|group| group[0].0 as usize).collect();
+        let mut survivors = Vec::with_capacity(priced.len());
+        for (t, (kept, last)) in targets.into_iter().zip(priced) {
+            if let Some(m) = last {
+                fitness.remember(t, m);
+            }
+            survivors.extend(kept);
+        }
         let first = nodes.len() as u32;
         level = (first..first + survivors.len() as u32).collect();
         nodes.extend(survivors);

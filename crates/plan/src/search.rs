@@ -310,9 +310,19 @@ impl<'a> FitnessMemo<'a> {
             .collect()
     }
 
+    /// Stores `memo` as vertex `v`'s last one-curvature evaluation.
+    pub(crate) fn remember(&mut self, v: usize, memo: Memo) {
+        self.last[v] = memo;
+    }
+
     /// The fitness cost of vertex `v` placed from `s_m`, and the memo to store for it.
     pub(crate) fn shape(&self, v: usize, s_m: f64) -> (f64, Option<Memo>) {
-        let memo = self.last[v];
+        self.shape_after(v, s_m, None)
+    }
+
+    /// [`FitnessMemo::shape`] with `newer` (if any) in place of `v`'s stored memo.
+    pub(crate) fn shape_after(&self, v: usize, s_m: f64, newer: Option<Memo>) -> (f64, Option<Memo>) {
+        let memo = newer.unwrap_or(self.last[v]);
         if s_m >= memo.from && s_m <= memo.to {
             return (memo.cost, None);
         }
