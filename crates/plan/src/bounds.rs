@@ -11,6 +11,7 @@
 
 use crate::fitness::TABLE_STEP_M;
 use crate::fitness::{least, most, CellRuns, CurvatureIndex};
+use crate::simd::with_avx2;
 use crate::view::PlanGraph;
 
 /// The least and greatest prefix sums of a vertex's forward steps (how far behind and
@@ -209,46 +210,25 @@ pub(crate) fn least_forced_yaw_runs(
     Some(yaw)
 }
 
-/// [`least_forced_yaw_runs`] of vertex `w` for `L` windows `step` cells apart: window l
-/// is `(lo − l·step·TS, hi − l·step·TS)` (a group of the table's levels, whose windows
-/// step back by Δ, a whole number of cells). Each window's bound, or `None` where the
-/// tight loop has none (a wide frame, or a run not built: then for all the windows).
-///
-/// A frame's cells for window l are its cells for window 0 moved back l·step cells, so
-/// only window 0's are computed and the windows are the inner loop, which the compiler
-/// turns into vector code. The cells are those of [`least_forced_yaw_runs`] for each
-/// window but where its start falls within rounding of a cell boundary; both cover the
-/// frame's stretch widened by a cell either side, so either bound holds.
-pub(crate) fn least_forced_yaw_stepped<const L: usize>(
-    g: &PlanGraph,
-    frames: &FrameRuns,
-    runs: &CellRuns,
-    w: usize,
-    window: (f64, f64),
-    step: usize,
-) -> [Option<f64>; L] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { stepped_avx2(g, frames, runs, w, window, step) };
-        }
-    }
-    stepped(g, frames, runs, w, window, step)
-}
-
-/// [`stepped`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn stepped_avx2<const L: usize>(
-    g: &PlanGraph,
-    frames: &FrameRuns,
-    runs: &CellRuns,
-    w: usize,
-    window: (f64, f64),
-    step: usize,
-) -> [Option<f64>; L] {
-    stepped(g, frames, runs, w, window, step)
+with_avx2! {
+    /// [`least_forced_yaw_runs`] of vertex `w` for `L` windows `step` cells apart: window l
+    /// is `(lo − l·step·TS, hi − l·step·TS)` (a group of the table's levels, whose windows
+    /// step back by Δ, a whole number of cells). Each window's bound, or `None` where the
+    /// tight loop has none (a wide frame, or a run not built: then for all the windows).
+    ///
+    /// A frame's cells for window l are its cells for window 0 moved back l·step cells, so
+    /// only window 0's are computed and the windows are the inner loop, which the compiler
+    /// turns into vector code. The cells are those of [`least_forced_yaw_runs`] for each
+    /// window but where its start falls within rounding of a cell boundary; both cover the
+    /// frame's stretch widened by a cell either side, so either bound holds.
+    pub(crate) fn least_forced_yaw_stepped<const L: usize>(
+        g: &PlanGraph,
+        frames: &FrameRuns,
+        runs: &CellRuns,
+        w: usize,
+        window: (f64, f64),
+        step: usize,
+    ) -> [Option<f64>; L] = stepped;
 }
 
 #[inline(always)]

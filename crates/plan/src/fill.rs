@@ -2,6 +2,7 @@
 //! (see that module's docs for what it bounds), `edges × levels` steps, each level's
 //! first pass over the vertices in parallel.
 
+use crate::simd::with_avx2;
 use crate::view::PlanGraph;
 use rayon::prelude::*;
 
@@ -149,24 +150,10 @@ pub(crate) fn fill<'f>(
     Some(h)
 }
 
-/// The least `reduced[i] + ahead[to[i]]` (+∞ for no edges): the first pass of a level of
-/// [`fill`] for one vertex, in eight lanes (the minimum is the same in any order) and for
-/// AVX2 where the CPU has it.
-fn least_through(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { least_through_avx2(to, reduced, ahead) };
-        }
-    }
-    least_through_lanes(to, reduced, ahead)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn least_through_avx2(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
-    least_through_lanes(to, reduced, ahead)
+with_avx2! {
+    /// The least `reduced[i] + ahead[to[i]]` (+∞ for no edges): the first pass of a level
+    /// of [`fill`] for one vertex, in eight lanes (the minimum is the same in any order).
+    fn least_through(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 = least_through_lanes;
 }
 
 #[inline(always)]
