@@ -26,7 +26,9 @@ const PARALLEL_PARENTS: usize = 256;
 /// Goals are not expanded and, as Dijkstra's first goal, the cheapest of them is the
 /// result; nodes no cheaper than it, or the bound, are not expanded either. The result is
 /// [`paper_below`]'s but where two candidates cost the same to within 10⁻¹² (then either
-/// may survive); a unit test compares them on random graphs.
+/// may survive); a unit test compares them on random graphs. Where it finds no plan below
+/// the bound it says `Unreachable`, with the states it expanded, as [`paper_below`]'s
+/// queue running dry does.
 pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
     let mut fitness = FitnessMemo::new(p);
