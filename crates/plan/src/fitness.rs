@@ -354,11 +354,8 @@ impl CellRuns {
     /// the stretch it was built for (the caller then asks the index).
     #[inline]
     pub fn range(&self, from_m: f64, to_m: f64) -> Option<(f64, f64)> {
-        // ⌊from/step⌋ and ⌈to/step⌉ in integers, without calls to `floor` and `ceil`
-        // (and before adding the origin, which would round 57.99… up to the next cell).
-        let (u, v) = (from_m * PER_M, to_m * PER_M);
-        let (t, s) = (u as i64, v as i64);
-        self.cells(t - i64::from(u < t as f64), s + i64::from(v > s as f64))
+        let (first, end) = curvature_cells(from_m, to_m);
+        self.cells(first, end)
     }
 }
 
@@ -416,12 +413,9 @@ impl CellRuns {
     /// [`CellRuns::range`]).
     #[inline]
     pub fn heading_range(&self, from_m: f64, to_m: f64) -> Option<(f64, f64)> {
-        // The index's samples ⌊max(from, 0)/step⌋ − 1 to ⌈max(to, 0)/step⌉ + 1, held beyond
-        // the ends (which the runs' values are).
-        let (u, v) = (most(from_m, 0.0) * PER_M, most(to_m, 0.0) * PER_M);
-        let (t, s) = (u as i64, v as i64);
-        let first = t - 1;
-        let end = s + i64::from(v > s as f64) + 2;
+        // The index's samples from ⌊max(from, 0)/step⌋ − 1, held beyond the ends (which
+        // the runs' values are).
+        let (first, end) = heading_samples(most(from_m, 0.0), most(to_m, 0.0));
         self.cells(first, end)
     }
 
@@ -434,9 +428,7 @@ impl CellRuns {
         if from_m - (step * (count - 1)) as f64 * TABLE_STEP_M < 0.0 {
             return None;
         }
-        let (u, v) = (from_m * PER_M, to_m * PER_M);
-        let (t, s) = (u as i64, v as i64);
-        let (first, end) = (t - 1, s + i64::from(v > s as f64) + 2);
+        let (first, end) = heading_samples(from_m, to_m);
         self.stepped_cells(first, end, step, count)
     }
 
@@ -459,9 +451,7 @@ impl CellRuns {
     /// (`step` apart); `None` where [`CellRuns::range`] of the first or the last would be.
     #[inline]
     pub fn stepped(&self, from_m: f64, to_m: f64, step: usize, count: usize) -> Option<&[[f64; 2]]> {
-        let (u, v) = (from_m * PER_M, to_m * PER_M);
-        let (t, s) = (u as i64, v as i64);
-        let (first, end) = (t - i64::from(u < t as f64), s + i64::from(v > s as f64));
+        let (first, end) = curvature_cells(from_m, to_m);
         self.stepped_cells(first, end, step, count)
     }
 
@@ -476,6 +466,25 @@ impl CellRuns {
         let p = self.rows[(len - self.first_len) * self.width + c];
         Some((p[0], p[1]))
     }
+}
+
+/// The cells `⌊from/step⌋..⌈to/step⌉` of arc positions `[from_m, to_m]` (those
+/// [`CurvatureIndex::range`] reads), in integers, without calls to `floor` and `ceil` (and
+/// before adding an origin, which would round 57.99… up to the next cell).
+#[inline]
+fn curvature_cells(from_m: f64, to_m: f64) -> (i64, i64) {
+    let (u, v) = (from_m * PER_M, to_m * PER_M);
+    let (t, s) = (u as i64, v as i64);
+    (t - i64::from(u < t as f64), s + i64::from(v > s as f64))
+}
+
+/// The heading samples `⌊from/step⌋ − 1..⌈to/step⌉ + 2` of arc positions `[from_m, to_m]`
+/// (≥ 0; those [`CurvatureIndex::heading_range`] reads).
+#[inline]
+fn heading_samples(from_m: f64, to_m: f64) -> (i64, i64) {
+    let (u, v) = (from_m * PER_M, to_m * PER_M);
+    let (t, s) = (u as i64, v as i64);
+    (t - 1, s + i64::from(v > s as f64) + 2)
 }
 
 /// `(lo, hi)`, or (0, 0) where the range is empty (`lo > hi`: no cell was read).
