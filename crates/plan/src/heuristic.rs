@@ -119,7 +119,9 @@ impl Table {
 /// continuation beyond its ends, widened by `PER_METRE_MARGIN` (a window's table samples
 /// the headings from its own start, which can round a cell's curvature a little past the
 /// whole table's), so that every window's per-level bounds are at least these and its
-/// reduced costs stay ≥ 0. Each window then skips policy iteration.
+/// reduced costs stay ≥ 0. Each window then skips policy iteration. Where the graph's
+/// stored ladder holds, its least rung covering that range is taken instead
+/// ([`ratio_ladder`]; the same widening), and the plan runs no policy iteration at all.
 #[derive(Debug, Clone)]
 pub struct RoutePerMetre {
     lambda: f64,
@@ -130,9 +132,13 @@ pub struct RoutePerMetre {
 const PER_METRE_MARGIN: f64 = 1e-3;
 
 impl RoutePerMetre {
-    /// λ and the potentials on `g` for the route of `table`, fitness scale `sigma_rad`.
+    /// λ and the potentials on `g` for the route of `table`, fitness scale `sigma_rad`: the
+    /// stored rung's where the ladder holds, else by policy iteration.
     pub fn new(g: &PlanGraph, table: &HeadingTable, sigma_rad: f64) -> RoutePerMetre {
         let (lo, hi) = route_curvature(table);
+        if let Some((lambda, x)) = ladder_rung(g, sigma_rad, (lo, hi)) {
+            return RoutePerMetre { lambda, potential: x.to_vec() };
+        }
         let kappa = (lo.min(0.0) - PER_METRE_MARGIN, hi.max(0.0) + PER_METRE_MARGIN);
         let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
         let ratio = RatioBound::new(g, &vertex_bounds(g, kappa, scale));
@@ -161,6 +167,8 @@ pub struct CostToGo {
     /// Fitness lower bounds: per vertex (`fitness.len() == n`, the route's curvature is
     /// constant) or per level and vertex (`k·n + v`) for a start in the level's window.
     fitness: Vec<f32>,
+    /// Levels per row of `fitness` (when per level).
+    per_row: usize,
 }
 
 /// The highest table level stored with a graph for straight routes ([`straight_table`]):
@@ -285,17 +293,21 @@ impl CostToGo {
     /// The table for a route of these headings whose goal lies `goal_m` metres along it;
     /// fitness costs use the scale `sigma_rad` (see [`crate::fitness`]).
     pub fn new(g: &PlanGraph, table: &HeadingTable, goal_m: f64, sigma_rad: f64) -> CostToGo {
-        CostToGo::with_per_metre(g, table, goal_m, sigma_rad, None)
+        CostToGo::with_per_metre(g, table, goal_m, sigma_rad, None, 0.0)
     }
 
     /// [`CostToGo::new`], with λ and the potentials given (`per_metre`, made for a route this
-    /// table is a stretch of) instead of computed.
+    /// table is a stretch of) instead of computed, and on routes whose curvature varies
+    /// each row of per-level fitness bounds shared by as many levels as fit in `row_m`
+    /// metres (at least one): a row's bound holds for a start anywhere in its levels'
+    /// windows together, so it is looser, and costs a row's share of the bounds' time.
     pub fn with_per_metre(
         g: &PlanGraph,
         table: &HeadingTable,
         goal_m: f64,
         sigma_rad: f64,
         per_metre: Option<&RoutePerMetre>,
+        row_m: f64,
     ) -> CostToGo {
         let n = g.len();
         let reach = goal_m.max(0.0);
@@ -330,9 +342,14 @@ impl CostToGo {
         let levels = (reach / step_m).ceil() as usize;
         let bounds_for = |kappa: (f64, f64)| vertex_bounds(g, kappa, scale);
         let whole = bounds_for(whole_kappa);
+        // Levels per row of fitness bounds: a row holds for starts anywhere in its levels'
+        // windows together.
+        let per_row = ((row_m / step_m + 1e-9).floor() as usize).max(1);
         let per_level: Vec<f32> = if constant {
             Vec::new()
         } else {
+            // Below, a "level" of the bounds is a row: `per_row` levels of the table.
+            let (step_m, levels) = (step_m * per_row as f64, levels / per_row);
             let window = |k: usize| (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
             // Where the curvature is one value over everything a level's vertices can
             // reach, the bound is that curvature's, the same for every such level: those
@@ -452,7 +469,7 @@ impl CostToGo {
             if constant {
                 &whole
             } else {
-                &per_level[k * n..(k + 1) * n]
+                &per_level[(k / per_row) * n..(k / per_row + 1) * n]
             }
         };
         // A straight route's table is the graph's stored one as far as that goes
@@ -468,7 +485,7 @@ impl CostToGo {
                     .expect("a non-strict build always finishes");
                 Table::Built(h)
             };
-            return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: whole };
+            return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: whole, per_row };
         }
         // λ and the potentials given (a window's), or on a route whose curvature varies
         // those of the graph's stored rung covering it (the whole route's curvature and
@@ -485,7 +502,7 @@ impl CostToGo {
             let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
                 .expect("a non-strict build always finishes");
             let fitness = if constant { whole } else { per_level };
-            return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness };
+            return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row };
         }
         // The rounding-free part: the least cost per metre λ and potentials x
         // (crate::ratio). First with the fitness bounds of the route's own stretch (on a
@@ -504,7 +521,7 @@ impl CostToGo {
         let (h, lambda, x) =
             build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
         let fitness = if constant { whole } else { per_level };
-        CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness }
+        CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row }
     }
 
     /// Lower bounds on every vertex's fitness cost when its first frame lies `remaining_m`
@@ -514,8 +531,8 @@ impl CostToGo {
             return &self.fitness;
         }
         // Starts beyond the goal are never expanded; level 0's window is the nearest.
-        let k = ((remaining_m.max(0.0) / self.step_m) as usize).min(self.levels);
-        &self.fitness[k * self.n..(k + 1) * self.n]
+        let row = ((remaining_m.max(0.0) / self.step_m) as usize).min(self.levels) / self.per_row;
+        &self.fitness[row * self.n..(row + 1) * self.n]
     }
 
     /// The lower bound on the cost of finishing a route whose goal lies `remaining_m`
@@ -574,6 +591,39 @@ mod tests {
             && a.potential == b.potential
             && bits(&a.table.cells()[..(a.levels + 1) * a.n]) == bits(&b.table.cells()[..(b.levels + 1) * b.n])
             && (a.step_m, a.levels) == (b.step_m, b.levels)
+    }
+
+    /// Rows of bounds shared by several levels (`row_m`) are still lower bounds on every
+    /// vertex's fitness wherever in their levels it starts (and differ from a row per level
+    /// somewhere, so that the rows are in use; a bound need not be monotone in its window,
+    /// since a wider one may take another of the bounds).
+    #[test]
+    fn a_row_of_bounds_holds_for_every_start_in_its_levels() {
+        use crate::fitness::{fitness_cost, forced_yaw_at};
+        let sigma = 0.35;
+        let g = random_graph(0x9e37_79b9_7f4a_7c15, 60);
+        for spec in ["sine:amplitude=0.5,wavelength=4,length=8", "polyline:0,0;1,1.5;0,3;1,4.5"] {
+            let route = Route::parse(spec).unwrap();
+            let table = HeadingTable::new(&route);
+            let goal = route.length_m() - 0.25;
+            let (each, rows) = (
+                CostToGo::with_per_metre(&g, &table, goal, sigma, None, 0.0),
+                CostToGo::with_per_metre(&g, &table, goal, sigma, None, 0.4),
+            );
+            assert!(rows.per_row >= 4 && each.per_row == 1, "{spec}: {} levels a row", rows.per_row);
+            let mut looser = 0;
+            for i in 0..400 {
+                let r = goal * i as f64 / 400.0;
+                let (a, b) = (each.fitness_floors(r), rows.fitness_floors(r));
+                for w in (0..g.len()).filter(|&w| g.moves_forward(w)) {
+                    let (offsets, turns) = g.offsets(w);
+                    let exact = fitness_cost(forced_yaw_at(&table, goal - r, offsets, turns), sigma);
+                    assert!(b[w] as f64 <= exact + 1e-5, "{spec}: {w} at {r}: {} > {exact}", b[w]);
+                    looser += usize::from(b[w] < a[w]);
+                }
+            }
+            assert!(looser > 0, "{spec}: the rows are the levels' bounds");
+        }
     }
 
     /// The table satisfies its recurrence at every level and vertex: a cell is the least

@@ -21,10 +21,25 @@
 //! by the bounded search, without style or speed terms, on routes longer than
 //! [`WINDOWED_FROM`] windows whose whole search is too large to sweep ([`is_windowed`]);
 //! `--horizon 0` turns them off.
+//!
+//! **Each window's search is bounded too** ([`Caps`]). A window's table is most of its
+//! time and its search a few hundred states on smooth routes, so it is first built with
+//! rows of fitness bounds shared by four levels ([`ROW_M`], a quarter of the bounds'
+//! work, a looser heuristic): 100k tiled graph, 200 m wander, 10.6 → 5.7 s, 1,458 → 2,254
+//! states. Where that search passes `row_states` the window is searched again with a row
+//! per level, and so is the rest of the plan (a 200 m sine's windows take 3–27k states
+//! with them and pass 20k without). Where a search with a row per level passes
+//! `window_states`, the window is searched again at half the length, down to
+//! [`MIN_WINDOW_M`], and the rest of the plan keeps that length: on a zig-zag the gap
+//! grows with every corner, and a 40 m window took 0.8M states (12k graph) where 10 m take
+//! 0.1–15k. The 200 m zig-zag went from 15.9 s to 4.4 s on the 12k graph, and from no plan
+//! (5M states, 50 s) to one in 30 s on the 100k graph (docs/DECISIONS.md, "Bounded
+//! windows").
 
 use crate::fitness::{fitness_cost, forced_yaw_at, HeadingTable};
 use crate::heuristic::{CostToGo, RoutePerMetre};
 use crate::search::{optimal, Found, NoPlan, Problem, Step};
+use crate::MIN_WINDOW_M;
 use mps_model::route::Route;
 
 /// Share of a window whose steps (by where they start) are committed; the rest is seen,
@@ -47,6 +62,26 @@ pub fn is_windowed(length_m: f64, window_m: f64, states: usize) -> bool {
     window_m > 0.0 && length_m > WINDOWED_FROM * window_m && states > crate::search::SWEEP_STATES
 }
 
+/// Width of a row of a window's fitness bounds, metres ([`CostToGo::with_per_metre`]).
+pub const ROW_M: f64 = 0.4;
+
+/// How many states a window's searches may expand before the planner changes course.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Caps {
+    /// With rows of bounds [`ROW_M`] wide; past them the window is searched again with a
+    /// row per level, and so are the plan's later windows.
+    pub row_states: u64,
+    /// With a row per level; past them the window is searched again at half the length
+    /// (down to [`MIN_WINDOW_M`]), and so are the plan's later windows.
+    pub window_states: u64,
+}
+
+impl Default for Caps {
+    fn default() -> Caps {
+        Caps { row_states: 20_000, window_states: 100_000 }
+    }
+}
+
 /// A plan made in windows, and how many.
 #[derive(Debug, Clone)]
 pub struct Windowed {
@@ -67,18 +102,32 @@ pub fn plan(
     starts: &[usize],
     position_step_m: f64,
 ) -> Result<Windowed, NoPlan> {
+    plan_capped(base, route, window_m, starts, position_step_m, Caps::default())
+}
+
+/// [`plan`], with these [`Caps`].
+pub fn plan_capped(
+    base: &Problem,
+    route: &Route,
+    window_m: f64,
+    starts: &[usize],
+    position_step_m: f64,
+    caps: Caps,
+) -> Result<Windowed, NoPlan> {
     let g = base.graph;
     let length_m = route.length_m();
-    let commit_m = window_m * COMMIT_SHARE;
     let (mut from_m, mut entry) = (0.0f64, None::<usize>);
     let mut steps: Vec<Step> = Vec::new();
     let (mut expanded, mut windows) = (0u64, 0usize);
     let per_metre = RoutePerMetre::new(g, base.table, base.fitness_scale_rad);
+    // The window's length now (halved where a search passed `caps.window_states`, and kept
+    // so for the windows after), and whether rows of bounds still do.
+    let (mut now_m, mut rows) = (window_m, true);
     let end_s_m = loop {
         // The last window takes the rest when that is at most LAST_WINDOWS windows, so
         // that it is never a short stretch the entry's successors cannot end in.
-        let last = length_m - from_m <= LAST_WINDOWS * window_m;
-        let to_m = if last { length_m } else { from_m + window_m };
+        let last = length_m - from_m <= LAST_WINDOWS * now_m;
+        let to_m = if last { length_m } else { from_m + now_m };
         let table = HeadingTable::part(route, from_m, to_m);
         let budget = base.max_expansions.saturating_sub(expanded).max(1);
         let p = Problem { table: &table, length_m: to_m - from_m, max_expansions: budget, entry, ..*base };
@@ -86,11 +135,19 @@ pub fn plan(
             None => starts.to_vec(),
             Some(u) => g.successors(u).map(|(w, _)| w).filter(|&w| g.moves_forward(w)).collect(),
         };
-        let cost_to_go =
-            CostToGo::with_per_metre(g, &table, p.length_m - p.tolerance_m, p.fitness_scale_rad, Some(&per_metre));
-        let found = optimal(&p, &cost_to_go, &here, position_step_m).map_err(|e| e.after(expanded))?;
+        let halve = now_m / 2.0 >= MIN_WINDOW_M;
+        let found = match search(&p, &per_metre, &here, position_step_m, caps, &mut rows, halve) {
+            Searched::Found(found) => found,
+            Searched::Over(spent) => {
+                expanded += spent;
+                now_m /= 2.0;
+                continue;
+            }
+            Searched::Failed(e) => return Err(e.after(expanded)),
+        };
         expanded += found.expanded;
         windows += 1;
+        let commit_m = now_m * COMMIT_SHARE;
         // The steps to keep: all in the last window; else those starting within the
         // committed share (at least one, so that every window moves on).
         let keep =
@@ -115,4 +172,58 @@ pub fn plan(
         s.cost_fitness = fitness_cost(forced_yaw_at(base.table, s.s_m, offsets, turns), base.fitness_scale_rad);
     }
     Ok(Windowed { found: Found { steps, end_s_m, expanded }, windows })
+}
+
+/// What one window's [`search`] came to.
+enum Searched {
+    /// A plan (its states those of every attempt).
+    Found(Found),
+    /// The search passed [`Caps::window_states`], after this many states in all: the
+    /// window is to be searched again at half the length.
+    Over(u64),
+    /// No plan.
+    Failed(NoPlan),
+}
+
+/// One window's search `p` from `here`: first, while `rows` (they have done so far), with
+/// rows of bounds [`ROW_M`] wide and at most `caps.row_states` states; then with a row per
+/// level, at most `caps.window_states` states if the window may be `halve`d.
+fn search(
+    p: &Problem,
+    per_metre: &RoutePerMetre,
+    here: &[usize],
+    position_step_m: f64,
+    caps: Caps,
+    rows: &mut bool,
+    halve: bool,
+) -> Searched {
+    let cost_to_go = |row_m: f64| {
+        CostToGo::with_per_metre(
+            p.graph,
+            p.table,
+            p.length_m - p.tolerance_m,
+            p.fitness_scale_rad,
+            Some(per_metre),
+            row_m,
+        )
+    };
+    let within = |cap: u64| Problem { max_expansions: cap, ..*p };
+    let mut spent = 0;
+    if *rows {
+        match optimal(&within(p.max_expansions.min(caps.row_states)), &cost_to_go(ROW_M), here, position_step_m) {
+            Ok(found) => return Searched::Found(found),
+            Err(NoPlan::Budget(n)) if n < p.max_expansions => {
+                spent = n;
+                *rows = false;
+            }
+            Err(e) => return Searched::Failed(e),
+        }
+    }
+    let rest = p.max_expansions - spent;
+    let cap = if halve { rest.min(caps.window_states) } else { rest };
+    match optimal(&within(cap), &cost_to_go(0.0), here, position_step_m) {
+        Ok(found) => Searched::Found(Found { expanded: found.expanded + spent, ..found }),
+        Err(NoPlan::Budget(n)) if n < rest => Searched::Over(spent + n),
+        Err(e) => Searched::Failed(e.after(spent)),
+    }
 }

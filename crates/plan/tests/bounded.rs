@@ -7,6 +7,7 @@ use common::{clip, Rows};
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::{GraphFile, VertexFile, NO_VERTEX};
 use mps_model::route::Route;
+use mps_plan::window::Caps;
 use mps_plan::{plan, Config, Search};
 use proptest::prelude::*;
 
@@ -117,6 +118,9 @@ proptest! {
     }
 }
 
+/// Caps that every window's first searches pass (see `mps_plan::window::Caps`).
+const TIGHT: Caps = Caps { row_states: 2, window_states: 3 };
+
 /// Long random routes for the windowed planner: lines and sines of 12–30 m.
 fn long_route_strategy() -> impl Strategy<Value = String> {
     prop_oneof![common::line_routes(12.0..30.0), common::sine_routes(12.0..30.0)]
@@ -128,7 +132,7 @@ proptest! {
     /// last one ended and follows an edge of it, its recorded costs are that edge's and
     /// its fitness on the whole route, and it ends within the tolerance of the route's end.
     #[test]
-    fn a_windowed_plan_is_one_walk_that_reaches_the_end(spec in spec_strategy(), route in long_route_strategy(), window in 5.0f64..8.0) {
+    fn a_windowed_plan_is_one_walk_that_reaches_the_end(spec in spec_strategy(), route in long_route_strategy(), window in 5.0f64..8.0, capped in any::<bool>()) {
         use mps_plan::fitness::{fitness_cost, forced_yaw_at, HeadingTable};
         use mps_plan::search::Problem;
         let g = graph(&spec);
@@ -139,7 +143,10 @@ proptest! {
         let problem = Problem::new(&pg, &table, route.length_m(), &cfg);
         let starts: Vec<usize> = (0..pg.len()).collect();
         // (Whether a plan exists is the next test's; here, what one is.)
-        let Ok(w) = mps_plan::window::plan(&problem, &route, window, &starts, cfg.position_step_m) else {
+        // Caps of a few states: rows of bounds given up and windows twice as long halved at
+        // once.
+        let (caps, asked) = if capped { (TIGHT, 2.0 * window) } else { (Caps::default(), window) };
+        let Ok(w) = mps_plan::window::plan_capped(&problem, &route, asked, &starts, cfg.position_step_m, caps) else {
             return Ok(());
         };
         let steps = &w.found.steps;
@@ -182,6 +189,15 @@ fn long_routes_are_planned_in_windows() {
         let starts: Vec<usize> = (0..pg.len()).collect();
         let w = mps_plan::window::plan(&problem, &route, 6.0, &starts, cfg.position_step_m).unwrap();
         assert!(w.windows >= 3, "{spec}: {} windows", w.windows);
+        // Where every search passes its caps, the windows are halved down to the
+        // shortest (5 m: at least 4 on 25 m), and the search there has the whole budget.
+        let tight = mps_plan::window::plan_capped(&problem, &route, 12.0, &starts, cfg.position_step_m, TIGHT).unwrap();
+        assert!(tight.windows >= 4, "{spec}: {} windows", tight.windows);
+        assert!(
+            (tight.found.end_s_m - route.length_m()).abs() <= cfg.end_tolerance_m,
+            "{spec}: {}",
+            tight.found.end_s_m
+        );
         let length = route.length_m();
         assert!(
             (w.found.end_s_m - length).abs() <= cfg.end_tolerance_m,
