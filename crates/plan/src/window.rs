@@ -32,7 +32,7 @@
 //! `window_states`, the window is searched again at half the length, down to
 //! [`MIN_WINDOW_M`], and the rest of the plan keeps that length: on a zig-zag the gap
 //! grows with every corner, and a 40 m window took 0.8M states (12k graph) where 10 m take
-//! 0.1–15k. The 200 m zig-zag went from 15.9 s to 4.4 s on the 12k graph, and from no plan
+//! 0.1–15k. The 198 m zig-zag went from 15.9 s to 4.4 s on the 12k graph, and from no plan
 //! (5M states, 50 s) to one in 30 s on the 100k graph (docs/DECISIONS.md, "Bounded
 //! windows").
 
