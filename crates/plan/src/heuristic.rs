@@ -298,9 +298,10 @@ impl CostToGo {
 
     /// [`CostToGo::new`], with λ and the potentials given (`per_metre`, made for a route this
     /// table is a stretch of) instead of computed, and on routes whose curvature varies
-    /// each row of per-level fitness bounds shared by as many levels as fit in `row_m`
-    /// metres (at least one): a row's bound holds for a start anywhere in its levels'
-    /// windows together, so it is looser, and costs a row's share of the bounds' time.
+    /// (but for the fine step, [`FINE_STEP_M`]) each row of per-level fitness bounds shared
+    /// by as many levels as fit in `row_m` metres (at least one): a row's bound holds for a
+    /// start anywhere in its levels' windows together, so it is looser, and costs a row's
+    /// share of the bounds' time ([`CostToGo::shares_rows`]).
     pub fn with_per_metre(
         g: &PlanGraph,
         table: &HeadingTable,
@@ -343,8 +344,9 @@ impl CostToGo {
         let bounds_for = |kappa: (f64, f64)| vertex_bounds(g, kappa, scale);
         let whole = bounds_for(whole_kappa);
         // Levels per row of fitness bounds: a row holds for starts anywhere in its levels'
-        // windows together.
-        let per_row = ((row_m / step_m + 1e-9).floor() as usize).max(1);
+        // windows together. Not on the fine step: there most rows are shared by levels of
+        // one curvature already, and the corners between need their levels' own.
+        let per_row = if fine { 1 } else { ((row_m / step_m + 1e-9).floor() as usize).max(1) };
         let per_level: Vec<f32> = if constant {
             Vec::new()
         } else {
@@ -524,6 +526,11 @@ impl CostToGo {
         CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row }
     }
 
+    /// Whether rows of per-level fitness bounds are shared by several levels (`row_m`).
+    pub fn shares_rows(&self) -> bool {
+        self.per_row > 1 && self.fitness.len() != self.n
+    }
+
     /// Lower bounds on every vertex's fitness cost when its first frame lies `remaining_m`
     /// metres before the goal (the bounds the table used for that start), by vertex.
     pub fn fitness_floors(&self, remaining_m: f64) -> &[f32] {
@@ -596,13 +603,16 @@ mod tests {
     /// Rows of bounds shared by several levels (`row_m`) are still lower bounds on every
     /// vertex's fitness wherever in their levels it starts (and differ from a row per level
     /// somewhere, so that the rows are in use; a bound need not be monotone in its window,
-    /// since a wider one may take another of the bounds).
+    /// since a wider one may take another of the bounds). The fine step and a line share
+    /// none.
     #[test]
     fn a_row_of_bounds_holds_for_every_start_in_its_levels() {
         use crate::fitness::{fitness_cost, forced_yaw_at};
         let sigma = 0.35;
         let g = random_graph(0x9e37_79b9_7f4a_7c15, 60);
-        for spec in ["sine:amplitude=0.5,wavelength=4,length=8", "polyline:0,0;1,1.5;0,3;1,4.5"] {
+        // A sine and a curve drawn as points (fillets at every point, as the bench wander).
+        let drawn = "polyline:0,0;0.1,0.5;0.3,1;0.6,1.4;1,1.7;1.5,1.9;2,2;2.5,1.9;2.9,1.6;3.2,1.2;3.4,0.7";
+        for spec in ["sine:amplitude=0.5,wavelength=4,length=8", drawn] {
             let route = Route::parse(spec).unwrap();
             let table = HeadingTable::new(&route);
             let goal = route.length_m() - 0.25;
@@ -610,7 +620,7 @@ mod tests {
                 CostToGo::with_per_metre(&g, &table, goal, sigma, None, 0.0),
                 CostToGo::with_per_metre(&g, &table, goal, sigma, None, 0.4),
             );
-            assert!(rows.per_row >= 4 && each.per_row == 1, "{spec}: {} levels a row", rows.per_row);
+            assert!(rows.per_row >= 4 && rows.shares_rows() && !each.shares_rows(), "{spec}: {} a row", rows.per_row);
             let mut looser = 0;
             for i in 0..400 {
                 let r = goal * i as f64 / 400.0;
@@ -623,6 +633,12 @@ mod tests {
                 }
             }
             assert!(looser > 0, "{spec}: the rows are the levels' bounds");
+        }
+        // Not on the fine step (a zig-zag's), nor on a line.
+        for spec in ["polyline:0,0;1,1.5;0,3;1,4.5", "line:length=6"] {
+            let route = Route::parse(spec).unwrap();
+            let h = CostToGo::with_per_metre(&g, &HeadingTable::new(&route), 5.0, sigma, None, 0.4);
+            assert!(!h.shares_rows(), "{spec}");
         }
     }
 

@@ -209,19 +209,28 @@ fn search(
     };
     let within = |cap: u64| Problem { max_expansions: cap, ..*p };
     let mut spent = 0;
+    // The table with a row per level: this one where rows are not shared (a constant
+    // curvature, the fine step).
+    let mut each = None;
     if *rows {
-        match optimal(&within(p.max_expansions.min(caps.row_states)), &cost_to_go(ROW_M), here, position_step_m) {
-            Ok(found) => return Searched::Found(found),
-            Err(NoPlan::Budget(n)) if n < p.max_expansions => {
-                spent = n;
-                *rows = false;
+        let shared = cost_to_go(ROW_M);
+        if shared.shares_rows() {
+            match optimal(&within(p.max_expansions.min(caps.row_states)), &shared, here, position_step_m) {
+                Ok(found) => return Searched::Found(found),
+                Err(NoPlan::Budget(n)) if n < p.max_expansions => {
+                    spent = n;
+                    *rows = false;
+                }
+                Err(e) => return Searched::Failed(e),
             }
-            Err(e) => return Searched::Failed(e),
+        } else {
+            each = Some(shared);
         }
     }
+    let each = each.unwrap_or_else(|| cost_to_go(0.0));
     let rest = p.max_expansions - spent;
     let cap = if halve { rest.min(caps.window_states) } else { rest };
-    match optimal(&within(cap), &cost_to_go(0.0), here, position_step_m) {
+    match optimal(&within(cap), &each, here, position_step_m) {
         Ok(found) => Searched::Found(Found { expanded: found.expanded + spent, ..found }),
         Err(NoPlan::Budget(n)) if n < rest => Searched::Over(spent + n),
         Err(e) => Searched::Failed(e.after(spent)),
