@@ -168,8 +168,8 @@ pub struct Planned {
     pub fingerprint: Fingerprint,
 }
 
-/// Shortest window `--horizon` accepts, metres: a window's plan commits three quarters of it,
-/// and a shorter one would commit less than a few primitives.
+/// Shortest window `--horizon` accepts, metres: a window's plan commits 90 % of it
+/// (`window::COMMIT_SHARE`), and a shorter one would commit less than a few primitives.
 pub const MIN_WINDOW_M: f64 = 5.0;
 
 fn validate(graph: &GraphFile, cfg: &Config) -> Result<(), PlanError> {

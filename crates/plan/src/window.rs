@@ -43,10 +43,13 @@ use crate::MIN_WINDOW_M;
 use mps_model::route::Route;
 
 /// Share of a window whose steps (by where they start) are committed; the rest is seen,
-/// not kept.
-pub const COMMIT_SHARE: f64 = 0.75;
+/// not kept. A window's table costs its length's levels, so a plan's levels per committed
+/// metre are 1/share: 0.9 takes 1.11 where ¾ took 1.33, for plans within −1.7 … +0.4 %
+/// of ¾'s cost on five 200–250 m routes (12k and 100k tiled graphs; docs/DECISIONS.md,
+/// "Bounded windows").
+pub const COMMIT_SHARE: f64 = 0.9;
 /// The last window is the rest of the route once that is at most this many windows (so
-/// it is between about 3/4 and 3/2 of a window long).
+/// it is between about half and 3/2 of a window long).
 pub const LAST_WINDOWS: f64 = 1.5;
 /// Routes longer than this many windows are planned in windows.
 pub const WINDOWED_FROM: f64 = 2.0;

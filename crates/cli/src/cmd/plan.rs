@@ -103,9 +103,9 @@ pub struct PlanKnobs {
     #[arg(long, default_value_t = Config::default().control.style_window_m)]
     pub style_window: f64,
     /// Receding horizon: on a large graph the bounded search plans a route longer than
-    /// two horizons in overlapping windows of this many metres, keeping the first three
-    /// quarters of each (no whole-route cost bound then); 0 searches the whole route at
-    /// once.
+    /// two horizons in overlapping windows of this many metres (shorter where a window's
+    /// search passes 100k states), keeping the first 90 % of each (no whole-route cost
+    /// bound then); 0 searches the whole route at once.
     #[arg(long, value_name = "METRES", default_value_t = Config::default().horizon_m)]
     pub horizon: f64,
 }
