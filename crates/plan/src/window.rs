@@ -24,11 +24,12 @@
 //!
 //! **Each window's search is bounded too** ([`Caps`]). A window's table is most of its
 //! time and its search a few hundred states on smooth routes, so it is first built with
-//! rows of fitness bounds shared by four levels ([`ROW_M`], a quarter of the bounds'
-//! work, a looser heuristic; not on the fine step, whose corners need their own): 100k tiled graph, 200 m wander, 10.6 → 5.7 s, 1,458 → 2,254
-//! states. Where that search passes `row_states` the window is searched again with a row
-//! per level, and so is the rest of the plan (a 200 m sine's windows take 3–27k states
-//! with them and pass 20k without). Where a search with a row per level passes
+//! rows of fitness bounds shared by four levels ([`ROW_M`]: a quarter of the bounds' work,
+//! a looser heuristic; not on the fine step, whose corners need their own levels): 100k
+//! tiled graph, 200 m wander, 10.6 → 5.7 s, 1,458 → 2,254 states. Where that search
+//! passes `row_states` the window is searched again with a row per level, and so is the
+//! rest of the plan (a 200 m sine's first window passes 20k states with rows; with a row
+//! per level its windows take 3–27k). Where a search with a row per level passes
 //! `window_states`, the window is searched again at half the length, down to
 //! [`MIN_WINDOW_M`], and the rest of the plan keeps that length: on a zig-zag the gap
 //! grows with every corner, and a 40 m window took 0.8M states (12k graph) where 10 m take
