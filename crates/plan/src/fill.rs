@@ -57,6 +57,24 @@ pub(crate) fn fill<'f>(
     // Vertices with a successor that may leave the remaining length on the same level.
     let in_level: Vec<usize> =
         (0..n).filter(|&v| g.successors(v).any(|(w, _)| g.moves_forward(w) && covers[w] <= 1)).collect();
+    let slabs = Slabs::new(&edge_start, edge_to, edge_reduced);
+    let (edge_to, edge_reduced) = (&slabs.edge_to, &slabs.edge_reduced);
+    // The first pass's per-vertex terms, one buffer for every level (+∞ for vertices that
+    // do not move forward: no edge leads to them); the moving vertices of each task by
+    // cover.
+    let mut terms = vec![f32::INFINITY; n];
+    let by_cover: Vec<Vec<(i64, Vec<u32>)>> = (0..n.div_ceil(TASK_VERTICES))
+        .map(|i| {
+            let mut classes: Vec<(i64, Vec<u32>)> = Vec::new();
+            for w in (i * TASK_VERTICES..((i + 1) * TASK_VERTICES).min(n)).filter(|&w| g.moves_forward(w)) {
+                match classes.iter_mut().find(|c| c.0 == covers[w]) {
+                    Some(c) => c.1.push(w as u32),
+                    None => classes.push((covers[w], vec![w as u32])),
+                }
+            }
+            classes
+        })
+        .collect();
     // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
     // cache.
     let mut h = vec![0.0f32; n * width];
@@ -105,25 +123,38 @@ pub(crate) fn fill<'f>(
         // reduced cost a term that depends on w alone (w's fitness bound and the
         // smaller of its two levels below), so that term is computed once per
         // vertex and each edge reads one value of it.
-        let ahead = |w: usize| -> f32 {
-            if !g.moves_forward(w) {
-                return f32::INFINITY; // no edge leads to it
+        // By task of vertices and, within it, by cover, so that each cover's two rows
+        // below are read in order (the ~10 rows a level reads, interleaved vertex by
+        // vertex, were most of this pass's time on large graphs).
+        let task = |(i, out): (usize, &mut [f32])| {
+            let from = i * TASK_VERTICES;
+            for (cover, ws) in &by_cover[i] {
+                let j = k as i64 - cover;
+                let row_of = |j: i64| -> &[f32] {
+                    if j >= 0 {
+                        &done[j as usize * n..(j as usize + 1) * n]
+                    } else {
+                        &floor
+                    }
+                };
+                let first = row_of(j);
+                let second = (j + 1 < k as i64).then(|| row_of(j + 1));
+                for &w in ws {
+                    let w = w as usize;
+                    let below = match second {
+                        Some(second) => first[w].min(second[w]),
+                        None => first[w],
+                    };
+                    out[w - from] = fit[w] + below;
+                }
             }
-            let j = k as i64 - covers[w];
-            let second = if j + 1 < k as i64 { below(j + 1, w) } else { f32::INFINITY };
-            fit[w] + below(j, w).min(second)
-        };
-        let cheapest = |ahead: &[f32], v: usize| -> f32 {
-            let (a, b) = (edge_start[v], edge_start[v + 1]);
-            least_through(&edge_to[a..b], &edge_reduced[a..b], ahead)
         };
         if n >= PARALLEL_VERTICES {
-            let ahead: Vec<f32> = (0..n).into_par_iter().map(ahead).collect();
-            row.par_iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
+            terms.par_chunks_mut(TASK_VERTICES).enumerate().for_each(task);
         } else {
-            let ahead: Vec<f32> = (0..n).map(ahead).collect();
-            row.iter_mut().enumerate().for_each(|(v, cell)| *cell = cheapest(&ahead, v));
+            terms.chunks_mut(TASK_VERTICES).enumerate().for_each(task);
         }
+        slabs.least(&terms, row, n >= PARALLEL_VERTICES);
         // A vertex advancing at most Δ can leave the remaining length on level k
         // itself: those rows are relaxed until they stop changing (Bellman-Ford from
         // +∞). If that takes too long, a strict build gives up; otherwise (reduced
@@ -148,6 +179,116 @@ pub(crate) fn fill<'f>(
         }
     }
     Some(h)
+}
+
+/// Vertices side by side in a slab of [`Slabs`] (one vector of `f32`s with AVX2).
+const LANES: usize = 8;
+/// Vertices per task of a level's first pass (a multiple of [`LANES`]).
+const TASK_VERTICES: usize = 1024;
+
+/// The edges of [`fill`]'s first pass, laid out so that it runs over vertices in lanes:
+/// the first `width` edges of every vertex (`width` the degree of nine vertices in ten)
+/// in slabs of [`LANES`] vertices, slot by slot, each slab one contiguous stretch, and
+/// slots past a vertex's degree costing +∞; the edges past `width` of the vertices in
+/// `over` in compressed rows. The first pass then reads each slab's edges once, in order,
+/// with no per-vertex loop: on the 100k-primitive tiled graph, whose vertices have 20 or
+/// 21 edges, per-vertex loops of 8-edge lanes spent most of their time in their ends.
+struct Slabs {
+    width: usize,
+    to: Vec<u32>,
+    reduced: Vec<f32>,
+    over: Vec<usize>,
+    rest: Vec<(usize, usize)>,
+    edge_to: Vec<u32>,
+    edge_reduced: Vec<f32>,
+}
+
+impl Slabs {
+    /// Slabs of the compressed rows `start`, `to`, `reduced` (kept, for the edges past
+    /// `width` and for the relaxation within a level).
+    fn new(start: &[usize], to: Vec<u32>, reduced: Vec<f32>) -> Slabs {
+        let n = start.len() - 1;
+        let degree = |v: usize| start[v + 1] - start[v];
+        let mut degrees: Vec<usize> = (0..n).map(degree).collect();
+        degrees.sort_unstable();
+        let width = degrees.get(n * 9 / 10).copied().unwrap_or(0).max(1);
+        let slabs = n.div_ceil(LANES);
+        let mut slab = Slabs {
+            width,
+            to: vec![0; slabs * width * LANES],
+            reduced: vec![f32::INFINITY; slabs * width * LANES],
+            over: Vec::new(),
+            rest: Vec::new(),
+            edge_to: Vec::new(),
+            edge_reduced: Vec::new(),
+        };
+        for v in 0..n {
+            let (a, b) = (start[v], start[v + 1]);
+            for e in 0..(b - a).min(width) {
+                let at = ((v / LANES) * width + e) * LANES + v % LANES;
+                slab.to[at] = to[a + e];
+                slab.reduced[at] = reduced[a + e];
+            }
+            if b - a > width {
+                slab.over.push(v);
+                slab.rest.push((a + width, b));
+            }
+        }
+        (slab.edge_to, slab.edge_reduced) = (to, reduced);
+        slab
+    }
+
+    /// Into `row`, every vertex's least `reduced + terms[to]` over its edges (+∞ for none),
+    /// in tasks over the vertices if `parallel`.
+    fn least(&self, terms: &[f32], row: &mut [f32], parallel: bool) {
+        let per_task = TASK_VERTICES * self.width;
+        let task = |(i, out): (usize, &mut [f32])| {
+            let edges = i * per_task..((i + 1) * per_task).min(self.to.len());
+            least_in_slabs(self.width, &self.to[edges.clone()], &self.reduced[edges], terms, out);
+        };
+        let through = |&(a, b): &(usize, usize)| least_through(&self.edge_to[a..b], &self.edge_reduced[a..b], terms);
+        if parallel {
+            row.par_chunks_mut(TASK_VERTICES).enumerate().for_each(task);
+            let rest: Vec<f32> = self.rest.par_iter().map(through).collect();
+            self.over.iter().zip(rest).for_each(|(&v, r)| row[v] = row[v].min(r));
+        } else {
+            row.chunks_mut(TASK_VERTICES).enumerate().for_each(task);
+            self.over.iter().zip(&self.rest).for_each(|(&v, r)| row[v] = row[v].min(through(r)));
+        }
+    }
+}
+
+with_avx2! {
+    /// Into `out`, for each vertex of these slabs (`width` edge slots each), the least
+    /// `reduced[i] + ahead[to[i]]` over its slots: [`Slabs::least`]'s loop, in lanes of
+    /// vertices.
+    fn least_in_slabs(width: usize, to: &[u32], reduced: &[f32], ahead: &[f32], out: &mut [f32]) -> () = least_in_slabs_lanes;
+}
+
+#[inline(always)]
+fn least_in_slabs_lanes(width: usize, to: &[u32], reduced: &[f32], ahead: &[f32], out: &mut [f32]) {
+    // Indices clamped to the last (every target is a vertex, so this changes none): the
+    // loads then need no bounds checks.
+    let Some(last) = ahead.len().checked_sub(1) else {
+        out.fill(f32::INFINITY);
+        return;
+    };
+    let last = last.min(u32::MAX as usize) as u32;
+    let slab = width * LANES;
+    for ((cells, t), r) in out.chunks_mut(LANES).zip(to.chunks_exact(slab)).zip(reduced.chunks_exact(slab)) {
+        let mut acc = [f32::INFINITY; LANES];
+        for (t, r) in t.chunks_exact(LANES).zip(r.chunks_exact(LANES)) {
+            let mut x = [0.0f32; LANES];
+            for l in 0..LANES {
+                x[l] = ahead[t[l].min(last) as usize];
+            }
+            for l in 0..LANES {
+                let y = r[l] + x[l];
+                acc[l] = if y < acc[l] { y } else { acc[l] };
+            }
+        }
+        cells.copy_from_slice(&acc[..cells.len()]);
+    }
 }
 
 with_avx2! {
