@@ -5,6 +5,7 @@
 use crate::simd::with_avx2;
 use crate::view::PlanGraph;
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Fewest vertices for which a level's relaxation is split over threads (below it,
 /// handing the work to the thread pool costs more than the work).
@@ -77,7 +78,7 @@ pub(crate) fn fill<'f>(
         .collect();
     // Level-major: level k's row is J[k·n..(k+1)·n], so the rows a level reads stay in
     // cache.
-    let mut h = vec![0.0f32; n * width];
+    let mut h = table_cells(n * width);
     let first = match prefix {
         Some((rows, stored)) => {
             let copied = stored.min(levels) + 1;
@@ -179,6 +180,30 @@ pub(crate) fn fill<'f>(
         }
     }
     Some(h)
+}
+
+/// The cells of the last table dropped ([`recycle`]), for the next to reuse: the windows
+/// of a long plan build tables of one size one after the other, and a fresh allocation of
+/// one (160 MB on the 100k-primitive graph) is mapped and zeroed by the kernel page by
+/// page as its levels are written (100k graph, 200 m wander: 4.47 → 3.95 s, median of 3).
+static SPARE: Mutex<Vec<f32>> = Mutex::new(Vec::new());
+
+/// `len` zeroed cells, in the spare's allocation if it is large enough.
+fn table_cells(len: usize) -> Vec<f32> {
+    let spare = SPARE.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
+    let mut cells = if spare.capacity() >= len { spare } else { Vec::new() };
+    cells.clear();
+    cells.resize(len, 0.0);
+    cells
+}
+
+/// Keeps a dropped table's cells for the next [`fill`] (the larger of them and the spare).
+pub(crate) fn recycle(cells: Vec<f32>) {
+    if let Ok(mut spare) = SPARE.lock() {
+        if cells.capacity() > spare.capacity() {
+            *spare = cells;
+        }
+    }
 }
 
 /// Vertices side by side in a slab of [`Slabs`] (one vector of `f32`s with AVX2).

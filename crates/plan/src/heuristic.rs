@@ -289,6 +289,15 @@ pub fn straight_levels(table: &HeadingTable, length_m: f64, goal_m: f64) -> Opti
         .then(|| (goal_m.max(0.0) / MIN_STEP_M).ceil() as usize)
 }
 
+impl Drop for CostToGo {
+    /// A built table's cells go to the next table ([`crate::fill::recycle`]).
+    fn drop(&mut self) {
+        if let Table::Built(cells) = &mut self.table {
+            crate::fill::recycle(std::mem::take(cells));
+        }
+    }
+}
+
 impl CostToGo {
     /// The table for a route of these headings whose goal lies `goal_m` metres along it;
     /// fitness costs use the scale `sigma_rad` (see [`crate::fitness`]).
