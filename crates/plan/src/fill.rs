@@ -349,6 +349,37 @@ fn least_through_lanes(to: &[u32], reduced: &[f32], ahead: &[f32]) -> f32 {
 mod tests {
     use super::*;
 
+    /// The slabs' least over every vertex's edges is the plain least, bit for bit: for
+    /// degrees 0–40 (slots padded, edges past the width in compressed rows), vertex counts
+    /// that are not a whole number of slabs or of tasks, in one task and in many.
+    #[test]
+    fn the_slabs_least_is_every_vertexs_plain_least() {
+        let mut uniform = crate::testing::uniform(0xbb67_ae85_84ca_a73b);
+        for n in [0, 1, 7, 9, 300, 2 * TASK_VERTICES + 13] {
+            let terms: Vec<f32> = (0..n).map(|_| uniform(-3.0, 3.0) as f32).collect();
+            let mut start = vec![0];
+            let (mut to, mut reduced) = (Vec::new(), Vec::new());
+            for v in 0..n {
+                let degree = if v % 5 == 0 { uniform(0.0, 40.99) as usize } else { 20 + v % 2 };
+                for _ in 0..degree {
+                    to.push(uniform(0.0, n as f64 - 0.01) as u32);
+                    reduced.push(uniform(0.0, 2.0) as f32);
+                }
+                start.push(to.len());
+            }
+            let plain: Vec<f32> = (0..n)
+                .map(|v| (start[v]..start[v + 1]).map(|e| reduced[e] + terms[to[e] as usize]).fold(f32::INFINITY, f32::min))
+                .collect();
+            let slabs = Slabs::new(&start, to, reduced);
+            for parallel in [false, true] {
+                let mut row = vec![0.0f32; n];
+                slabs.least(&terms, &mut row, parallel);
+                let bits = |r: &[f32]| r.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&row), bits(&plain), "{n} vertices, parallel {parallel}");
+            }
+        }
+    }
+
     /// The eight-lane least over a vertex's edges is the plain one, for any number of
     /// edges (whole lanes and a remainder).
     #[test]
