@@ -95,9 +95,11 @@ pub fn finish_at_end(
         replaced.push(None);
         cur = next;
     }
-    // Never drop the last primitive's first frame (its junction) or anything before it.
+    // Never drop the last primitive's first frame (its junction) or anything before it,
+    // nor the second frame of a motion (a one-step plan's motion is at least two frames).
     let first_of_last = out.iter().rposition(|s| s.step != last.step).map_or(0, |i| i + 1);
-    while out.len() > first_of_last + 1 && gap(&out[out.len() - 2]) < gap(&out[out.len() - 1]) {
+    let keep = (first_of_last + 1).max(2);
+    while out.len() > keep && gap(&out[out.len() - 2]) < gap(&out[out.len() - 1]) {
         out.pop();
         replaced.pop();
     }
@@ -252,5 +254,10 @@ mod tests {
         let (mut out, mut replaced, locos) = played(19);
         finish_at_end(&mut out, &mut replaced, &locos, 0.3);
         assert_eq!(out.last().unwrap().frame, 10, "the last primitive's first frame stays");
+        // A one-step motion keeps two frames, however short the route.
+        let (mut out, mut replaced, locos) = played(9);
+        finish_at_end(&mut out, &mut replaced, &locos, 0.01);
+        assert_eq!(out.len(), 2);
+        assert_eq!(replaced.len(), 2);
     }
 }

@@ -368,7 +368,9 @@ mod tests {
                 start.push(to.len());
             }
             let plain: Vec<f32> = (0..n)
-                .map(|v| (start[v]..start[v + 1]).map(|e| reduced[e] + terms[to[e] as usize]).fold(f32::INFINITY, f32::min))
+                .map(|v| {
+                    (start[v]..start[v + 1]).map(|e| reduced[e] + terms[to[e] as usize]).fold(f32::INFINITY, f32::min)
+                })
                 .collect();
             let slabs = Slabs::new(&start, to, reduced);
             for parallel in [false, true] {

@@ -35,6 +35,9 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
     if !g.moves_forward(start) {
         return Err(NoPlan::NoUsableVertex);
     }
+    if p.overshoots(g.advance_m[start]) {
+        return Err(p.unreachable(0));
+    }
     let mut nodes = vec![Node::first(p, start, fitness.cost(start, 0.0))];
     let mut level: Vec<u32> = vec![0];
     let (mut best, mut expanded, mut told) = (None::<u32>, 0u64, 0u64);
@@ -135,7 +138,7 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
             Ok(Some(trace(p, &mut fitness, &nodes, b, expanded)))
         }
         // (As `paper_below`'s queue runs dry: the expansions are counted.)
-        None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
+        None => Err(p.unreachable(expanded)),
     }
 }
 
@@ -160,6 +163,11 @@ pub fn paper_below(
     let mut fitness = FitnessMemo::new(p);
     if !g.moves_forward(start) {
         return Err(NoPlan::NoUsableVertex);
+    }
+    // A start that passes the route's end by more than the tolerance is no plan (a route
+    // shorter than the start's advance less the tolerance), as in A*.
+    if p.overshoots(g.advance_m[start]) {
+        return Err(p.unreachable(0));
     }
     // Q and S: the node of each (level, primitive), its level, and whether it is in S.
     let mut index: StateMap<(u32, u32)> = StateMap::default();
@@ -228,7 +236,7 @@ pub fn paper_below(
             }
         }
     }
-    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+    Err(p.unreachable(expanded))
 }
 
 #[cfg(test)]

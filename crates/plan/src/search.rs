@@ -222,6 +222,11 @@ impl<'a> Problem<'a> {
     pub(crate) fn overshoots(&self, s_m: f64) -> bool {
         s_m > self.length_m + self.tolerance_m
     }
+
+    /// No plan ends within the tolerance, after `expanded` states.
+    pub(crate) fn unreachable(&self, expanded: u64) -> NoPlan {
+        NoPlan::Unreachable { tolerance_m: self.tolerance_m, expanded }
+    }
 }
 
 /// A search's fitness costs: [`Problem::fitness`], with a shortcut where the route's
@@ -606,7 +611,10 @@ pub fn astar(
         add(&mut nodes, &mut states, &mut heap, Node::first(p, v, cost));
     }
     if nodes.is_empty() {
-        return Err(NoPlan::NoUsableVertex);
+        // Either nothing moves forward, or every start passes the route's end by more
+        // than the tolerance (a route shorter than any primitive's advance less it).
+        let moving = starts.iter().any(|&v| g.moves_forward(v));
+        return Err(if moving { p.unreachable(0) } else { NoPlan::NoUsableVertex });
     }
     let mut expanded = 0u64;
     // Every node is queued once, when made, so it comes up once.
@@ -637,7 +645,7 @@ pub fn astar(
             add(&mut nodes, &mut states, &mut heap, Node::next(p, &cur, node, t, ct, cf));
         }
     }
-    Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded })
+    Err(p.unreachable(expanded))
 }
 
 /// The same optimum over the same states as [`astar`], by a forward sweep: every edge
@@ -680,7 +688,10 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
         }
     }
     if nodes.is_empty() {
-        return Err(NoPlan::NoUsableVertex);
+        // Either nothing moves forward, or every start passes the route's end by more
+        // than the tolerance (a route shorter than any primitive's advance less it).
+        let moving = starts.iter().any(|&v| g.moves_forward(v));
+        return Err(if moving { p.unreachable(0) } else { NoPlan::NoUsableVertex });
     }
     let mut expanded = 0u64;
     let mut queue: Vec<u32> = Vec::new();
@@ -764,6 +775,6 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
     }
     match best {
         Some(i) => Ok(trace(p, &mut fitness, &nodes, i, expanded)),
-        None => Err(NoPlan::Unreachable { tolerance_m: p.tolerance_m, expanded }),
+        None => Err(p.unreachable(expanded)),
     }
 }

@@ -93,6 +93,14 @@ fn failures_are_reasons_not_hangs() {
     let cfg = Config { end_tolerance_m: 1e-6, search: Search::Paper, max_expansions: 2_000_000, ..Config::default() };
     let e = plan(&g, &Fingerprint::default(), &Route::parse("line:length=0.7").unwrap(), &cfg).unwrap_err();
     assert!(e.to_string().contains("no sequence of primitives ends within"), "{e}");
+    // A route shorter than every primitive's advance less the tolerance: no plan by any
+    // search, rather than one primitive passing the end by more than the tolerance.
+    let short = Route::parse("line:length=0.01").unwrap();
+    let tight = |search| Config { search, end_tolerance_m: 0.05, ..Config::default() };
+    for search in [Search::Bounded, Search::Optimal, Search::Paper] {
+        let e = plan(&g, &Fingerprint::default(), &short, &tight(search)).unwrap_err();
+        assert!(e.to_string().contains("no sequence of primitives ends within 0.05 m"), "{search:?}: {e}");
+    }
     let bad = Config { start: Start::Vertex(999), ..Config::default() };
     assert!(plan(&g, &Fingerprint::default(), &route, &bad).unwrap_err().to_string().contains("--start 999"));
 }
