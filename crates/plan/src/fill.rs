@@ -216,8 +216,10 @@ const TASK_VERTICES: usize = 1024;
 /// in slabs of [`LANES`] vertices, slot by slot, each slab one contiguous stretch, and
 /// slots past a vertex's degree costing +∞; the edges past `width` of the vertices in
 /// `over` in compressed rows. The first pass then reads each slab's edges once, in order,
-/// with no per-vertex loop: on the 100k-primitive tiled graph, whose vertices have 20 or
-/// 21 edges, per-vertex loops of 8-edge lanes spent most of their time in their ends.
+/// with no per-vertex loop. Before, each vertex took a call, 8-edge lanes, a scalar tail
+/// and a horizontal minimum: on the 100k-primitive tiled graph, whose vertices have 20 or
+/// 21 edges, that was 12 % slower on the 200 m wander (docs/DECISIONS.md, "The table's
+/// first pass in slabs").
 struct Slabs {
     width: usize,
     to: Vec<u32>,
