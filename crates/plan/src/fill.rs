@@ -218,8 +218,8 @@ const TASK_VERTICES: usize = 1024;
 /// `over` in compressed rows. The first pass then reads each slab's edges once, in order,
 /// with no per-vertex loop. Before, each vertex took a call, 8-edge lanes, a scalar tail
 /// and a horizontal minimum: on the 100k-primitive tiled graph, whose vertices have 20 or
-/// 21 edges, that was 14 % slower on the 200 m wander (medians of three; docs/DECISIONS.md, "The table's
-/// first pass in slabs").
+/// 21 edges, that was 14 % slower on the 200 m wander (medians of three;
+/// docs/DECISIONS.md, "The table's first pass in slabs").
 struct Slabs {
     width: usize,
     to: Vec<u32>,
