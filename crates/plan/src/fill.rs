@@ -191,11 +191,50 @@ static SPARE: Mutex<Vec<f32>> = Mutex::new(Vec::new());
 /// `len` zeroed cells, in the spare's allocation if it is large enough.
 fn table_cells(len: usize) -> Vec<f32> {
     let spare = SPARE.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
-    let mut cells = if spare.capacity() >= len { spare } else { Vec::new() };
+    if spare.capacity() < len {
+        return zeroed_cells(len);
+    }
+    let mut cells = spare;
     cells.clear();
     cells.resize(len, 0.0);
     cells
 }
+
+/// Allocations from this many bytes ask for transparent huge pages ([`zeroed_cells`]).
+const HUGE_FROM: usize = 16 << 20;
+
+/// `len` zeroed cells in a new allocation, which, from [`HUGE_FROM`] bytes on Linux, asks
+/// the kernel for transparent huge pages before it is written (`madvise(MADV_HUGEPAGE)`;
+/// where the system gives none on request, nothing changes). A table and its per-level
+/// bounds are 160 MB each on the 100k-primitive graph: in 4 kB pages, 80k page faults
+/// and as many TLB entries (100k graph, sine 40 m: 2.18, 1.98, 2.58 → 2.05, 1.82, 2.23 s
+/// with huge pages, alternating).
+pub(crate) fn zeroed_cells(len: usize) -> Vec<f32> {
+    let mut cells: Vec<f32> = Vec::with_capacity(len);
+    advise_huge_pages(&mut cells);
+    cells.resize(len, 0.0);
+    cells
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge_pages(cells: &mut Vec<f32>) {
+    const PAGE: usize = 4096;
+    let bytes = cells.capacity() * std::mem::size_of::<f32>();
+    if bytes < HUGE_FROM {
+        return;
+    }
+    let start = cells.as_mut_ptr() as usize;
+    let (first, end) = (start.next_multiple_of(PAGE), (start + bytes) / PAGE * PAGE);
+    if end > first {
+        // SAFETY: [first, end) lies inside this vector's own allocation, which nothing else
+        // refers to; MADV_HUGEPAGE changes only how the kernel backs those pages, never
+        // what they hold, and where it fails (no transparent huge pages) nothing changes.
+        unsafe { libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE) };
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge_pages(_: &mut Vec<f32>) {}
 
 /// Keeps a dropped table's cells for the next [`fill`] (the larger of them and the spare).
 pub(crate) fn recycle(cells: Vec<f32>) {

@@ -411,7 +411,7 @@ impl CostToGo {
             };
             let shared_row = |k: usize| level_kappa[k].and_then(row_of);
             let width = n.max(1);
-            let mut per_level = vec![0.0f32; (levels + 1) * n];
+            let mut per_level = crate::fill::zeroed_cells((levels + 1) * n);
             // Into the table's own rows, each task a group of levels written in place: the
             // levels' rows of one curvature copied, the others' bounds vertex by vertex with
             // the tight loop over all of the group's levels at once (a vertex's frames read
