@@ -32,11 +32,10 @@ const PARALLEL_PARENTS: usize = 256;
 pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
     let mut fitness = FitnessMemo::new(p);
-    if !g.moves_forward(start) {
-        return Err(NoPlan::NoUsableVertex);
-    }
-    if p.overshoots(g.advance_m[start]) {
-        return Err(p.unreachable(0));
+    // A start that does not move, or passes the route's end by more than the tolerance,
+    // is no plan, as in A*.
+    if !g.moves_forward(start) || p.overshoots(g.advance_m[start]) {
+        return Err(p.no_start(&[start]));
     }
     let mut nodes = vec![Node::first(p, start, fitness.cost(start, 0.0))];
     let mut level: Vec<u32> = vec![0];
@@ -161,13 +160,10 @@ pub fn paper_below(
 ) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
     let mut fitness = FitnessMemo::new(p);
-    if !g.moves_forward(start) {
-        return Err(NoPlan::NoUsableVertex);
-    }
-    // A start that passes the route's end by more than the tolerance is no plan (a route
-    // shorter than the start's advance less the tolerance), as in A*.
-    if p.overshoots(g.advance_m[start]) {
-        return Err(p.unreachable(0));
+    // A start that does not move, or passes the route's end by more than the tolerance,
+    // is no plan, as in A*.
+    if !g.moves_forward(start) || p.overshoots(g.advance_m[start]) {
+        return Err(p.no_start(&[start]));
     }
     // Q and S: the node of each (level, primitive), its level, and whether it is in S.
     let mut index: StateMap<(u32, u32)> = StateMap::default();

@@ -227,6 +227,17 @@ impl<'a> Problem<'a> {
     pub(crate) fn unreachable(&self, expanded: u64) -> NoPlan {
         NoPlan::Unreachable { tolerance_m: self.tolerance_m, expanded }
     }
+
+    /// Why none of `starts` can begin a plan: nothing moves forward, or every start passes
+    /// the route's end by more than the tolerance (a route shorter than any primitive's
+    /// advance less it).
+    pub(crate) fn no_start(&self, starts: &[usize]) -> NoPlan {
+        if starts.iter().any(|&v| self.graph.moves_forward(v)) {
+            self.unreachable(0)
+        } else {
+            NoPlan::NoUsableVertex
+        }
+    }
 }
 
 /// A search's fitness costs: [`Problem::fitness`], with a shortcut where the route's
@@ -611,10 +622,7 @@ pub fn astar(
         add(&mut nodes, &mut states, &mut heap, Node::first(p, v, cost));
     }
     if nodes.is_empty() {
-        // Either nothing moves forward, or every start passes the route's end by more
-        // than the tolerance (a route shorter than any primitive's advance less it).
-        let moving = starts.iter().any(|&v| g.moves_forward(v));
-        return Err(if moving { p.unreachable(0) } else { NoPlan::NoUsableVertex });
+        return Err(p.no_start(starts));
     }
     let mut expanded = 0u64;
     // Every node is queued once, when made, so it comes up once.
@@ -688,10 +696,7 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
         }
     }
     if nodes.is_empty() {
-        // Either nothing moves forward, or every start passes the route's end by more
-        // than the tolerance (a route shorter than any primitive's advance less it).
-        let moving = starts.iter().any(|&v| g.moves_forward(v));
-        return Err(if moving { p.unreachable(0) } else { NoPlan::NoUsableVertex });
+        return Err(p.no_start(starts));
     }
     let mut expanded = 0u64;
     let mut queue: Vec<u32> = Vec::new();
