@@ -188,14 +188,16 @@ pub(crate) fn fill<'f>(
 /// page as its levels are written (100k graph, 200 m wander: 4.47 → 3.95 s, median of 3).
 static SPARE: Mutex<Vec<f32>> = Mutex::new(Vec::new());
 
-/// `len` zeroed cells, in the spare's allocation if it is large enough.
+/// `len` cells for a table, in the spare's allocation if it is large enough, whose
+/// values are left as they are (zero, or a dropped table's): [`fill`] writes every cell,
+/// so zeroing them first would only cost a pass over 160 MB.
 fn table_cells(len: usize) -> Vec<f32> {
     let spare = SPARE.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
     if spare.capacity() < len {
         return zeroed_cells(len);
     }
     let mut cells = spare;
-    cells.clear();
+    cells.truncate(len);
     cells.resize(len, 0.0);
     cells
 }
@@ -208,11 +210,13 @@ const HUGE_FROM: usize = 16 << 20;
 /// where the system gives none on request, nothing changes). A table and its per-level
 /// bounds are 160 MB each on the 100k-primitive graph: in 4 kB pages, 80k page faults
 /// and as many TLB entries (100k graph, sine 40 m: 2.18, 1.98, 2.58 → 2.05, 1.82, 2.23 s
-/// with huge pages, alternating).
+/// with huge pages, alternating). The zeros come from the allocator as zeroed memory
+/// (`calloc`: a large one is fresh pages, zero without being written), so the pages are
+/// first touched where the cells are first written, on the threads that write them,
+/// not by one thread clearing them all beforehand.
 pub(crate) fn zeroed_cells(len: usize) -> Vec<f32> {
-    let mut cells: Vec<f32> = Vec::with_capacity(len);
+    let mut cells = vec![0.0f32; len];
     advise_huge_pages(&mut cells);
-    cells.resize(len, 0.0);
     cells
 }
 
