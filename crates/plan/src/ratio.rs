@@ -32,9 +32,12 @@ const MAX_ROUNDS: usize = 200;
 /// Vertices per parallel task of a policy-improvement pass.
 const PARALLEL_VERTICES: usize = 4096;
 
-/// What an improvement pass reads of a successor w, side by side.
+/// What an improvement pass reads of a successor w, side by side: 32 bytes, aligned, so
+/// that each read is one cache line (as bool and four floats, 40 bytes, one read in five
+/// spanned two). A vertex that cannot walk on forever has η = +∞, which no test takes.
+#[derive(Clone, Copy, Default)]
+#[repr(align(32))]
 struct Facts {
-    alive: bool,
     eta: f64,
     x: f64,
     /// w's fitness bound.
@@ -116,6 +119,9 @@ fn howard(g: &PlanGraph, fit: &[f32]) -> Option<(f64, Vec<f64>)> {
     let mut x = vec![0.0; n];
     let eps = 1e-10;
     let mut converged = false;
+    // One buffer for every round (a new one each round was 3.8 MB of fresh pages on the
+    // 100k-primitive graph, zeroed by the kernel 25 to 40 times a plan).
+    let mut facts = vec![Facts::default(); n];
     for _ in 0..MAX_ROUNDS {
         evaluate(g, fit, &alive, &policy, &mut eta, &mut x);
         // Improve each vertex's choice in one pass over its edges: to a successor that
@@ -123,20 +129,16 @@ fn howard(g: &PlanGraph, fit: &[f32]) -> Option<(f64, Vec<f64>)> {
         // η with lower potential. Each vertex's choice depends only on η and x, so the
         // rows are scanned in parallel, over the successors' facts packed side by side
         // (one cache line per edge instead of four).
-        let facts: Vec<Facts> = (0..n)
-            .into_par_iter()
-            .with_min_len(PARALLEL_VERTICES)
-            .map(|w| Facts { alive: alive[w], eta: eta[w], x: x[w], fit: fit[w] as f64, len: g.advance_m[w] })
-            .collect();
+        facts.par_iter_mut().with_min_len(PARALLEL_VERTICES).enumerate().for_each(|(w, f)| {
+            let eta = if alive[w] { eta[w] } else { f64::INFINITY };
+            *f = Facts { eta, x: x[w], fit: fit[w] as f64, len: g.advance_m[w] };
+        });
         let choose = |v: usize| -> Option<(usize, f64)> {
             let (eta_v, x_v) = (eta[v], x[v]);
             let mut by_ratio = (eta_v - eps, usize::MAX, 0.0);
             let mut by_potential = (x_v - eps * (1.0 + x_v.abs()), usize::MAX, 0.0);
             for (w, c) in g.successors(v) {
                 let f = &facts[w];
-                if !f.alive {
-                    continue;
-                }
                 if f.eta < by_ratio.0 {
                     by_ratio = (f.eta, w, c);
                 }
