@@ -551,6 +551,26 @@ impl CostToGo {
         &self.fitness[row * self.n..(row + 1) * self.n]
     }
 
+    /// Asks the processor to start loading the table cell that [`CostToGo::at`] reads for
+    /// `v` and `remaining_m` (nothing else happens): a search that looks up many
+    /// successors at random in the table (160 MB on the 100k-primitive graph) then waits
+    /// for their loads together instead of one after another.
+    #[inline]
+    pub fn prefetch(&self, v: usize, remaining_m: f64) {
+        #[cfg(target_arch = "x86_64")]
+        if remaining_m > 0.0 {
+            let k = ((remaining_m / self.step_m) as usize).min(self.levels);
+            if let Some(cell) = self.table.cells().get(k * self.n + v) {
+                use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+                // SAFETY: a prefetch only hints the cache; `cell` is a valid reference, and
+                // SSE, which the instruction needs, is part of every x86-64 processor.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>((cell as *const f32).cast::<i8>()) };
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = (v, remaining_m);
+    }
+
     /// The lower bound on the cost of finishing a route whose goal lies `remaining_m`
     /// metres ahead, right after vertex `v` (0 once the goal is reached).
     pub fn at(&self, v: usize, remaining_m: f64) -> f64 {

@@ -12,6 +12,8 @@ type Candidate = (u32, f64, u32, f64);
 
 /// Fewest nodes of a level for which [`paper_check`] takes it on all cores.
 const PARALLEL_PARENTS: usize = 256;
+/// Successors whose table cells [`paper_check`] asks for at once.
+const PREFETCH: usize = 16;
 
 /// [`paper_below`] with a heuristic, level by level on all cores (A*'s check).
 ///
@@ -64,17 +66,33 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
         }
         let below = best.map_or(bound, |b| bound.min(nodes[b as usize].g));
         let (nodes_now, memo) = (&nodes, &fitness);
-        // Candidates (target, floor of its cost, parent, edge cost), by target.
-        let candidates_of = |&i: &u32| {
+        // Candidates (target, floor of its cost, parent, edge cost), by target: a parent's
+        // successors in runs of `PREFETCH`, each run's table cells asked for before any
+        // is read (each is a load at random in the table; one after another, they were
+        // most of this check's time on the 100k-primitive graph).
+        let candidates_of = |out: &mut Vec<Candidate>, i: u32| {
             let vc = nodes_now[i as usize];
+            if vc.g >= below {
+                return;
+            }
             let floors = cost_to_go.fitness_floors(goal_m - vc.s_end);
-            let open = vc.g < below;
-            g.successors(vc.vertex as usize).filter(move |_| open).filter_map(move |(t, ct)| {
-                let p_end = vc.s_end + g.advance_m[t];
-                let least = vc.g + ct + floors[t] as f64;
-                let keep = !p.overshoots(p_end) && least + cost_to_go.at(t, goal_m - p_end) < bound;
-                keep.then_some((t as u32, least, i, ct))
-            })
+            let v = vc.vertex as usize;
+            let (first, end) = (g.offsets[v] as usize, g.offsets[v + 1] as usize);
+            for run in (first..end).step_by(PREFETCH) {
+                let run = run..(run + PREFETCH).min(end);
+                for &t in &g.targets[run.clone()] {
+                    let t = t as usize;
+                    cost_to_go.prefetch(t, goal_m - (vc.s_end + g.advance_m[t]));
+                }
+                for (&t, &ct) in g.targets[run.clone()].iter().zip(&g.cost[run]) {
+                    let t = t as usize;
+                    let p_end = vc.s_end + g.advance_m[t];
+                    let least = vc.g + ct + floors[t] as f64;
+                    if !p.overshoots(p_end) && least + cost_to_go.at(t, goal_m - p_end) < bound {
+                        out.push((t as u32, least, i, ct));
+                    }
+                }
+            }
         };
         // Each target's survivor.
         // Each target's survivor, and the one-curvature memo its pricing leaves (stored
@@ -103,10 +121,17 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
         // (On all cores where a level is large: a small graph's levels cost less than
         // handing them to the thread pool.)
         let parallel = parents.len() >= PARALLEL_PARENTS;
+        let of_all = |parents: &[u32]| {
+            let mut out = Vec::new();
+            for &i in parents {
+                candidates_of(&mut out, i);
+            }
+            out
+        };
         let mut candidates: Vec<Candidate> = if parallel {
-            parents.par_iter().flat_map_iter(candidates_of).collect()
+            parents.par_chunks(PARALLEL_PARENTS / 4).map(of_all).collect::<Vec<_>>().concat()
         } else {
-            parents.iter().flat_map(candidates_of).collect()
+            of_all(&parents)
         };
         let groups: Vec<&[Candidate]> = if parallel {
             candidates.par_sort_unstable_by(order);
