@@ -66,7 +66,7 @@ METHODS = [
      "the paper's method on our segmentation (threshold 0.15: primitives half the paper's "
      "length) and our sparse graph (20 best successors, largest strongly connected "
      "component): the base of the one-change rows below"),
-    ("+A*", "paper", "astar", False, False, "optimal A* search (`--search astar`)"),
+    ("+A*", "paper", "optimal", False, False, "optimal A* search (`--search optimal`)"),
     ("+sway", "paper", "paper", True, False, "natural pelvis sway kept (`--sway`, default)"),
     ("+foot lock", "paper", "paper", False, True, "planted feet locked with leg IK (default)"),
     ("+min-loop", "minloop", "paper", False, False,
@@ -76,7 +76,9 @@ METHODS = [
     ("+junction costs", "junction", "paper", False, False,
      "graph: transitions priced by the visible junction, natural continuations free "
      "(`--costs junction`, default) instead of −lg P"),
-    ("everything", "default", "astar", True, True, "all of the above (the defaults)"),
+    ("everything", "default", "bounded", True, True,
+     "all of the above (the defaults; the search the default bounded one, cost at most 1.5× "
+     "A*'s and never above the paper search's)"),
 ]
 GEN_METHODS = [m for m in METHODS if m[0] in ("paper", "everything")]
 # The one-change rows (each the "paper, our cut" base with one change).
@@ -85,8 +87,8 @@ ONE_CHANGE = [m for m in METHODS if m[0].startswith("+")]
 # Transition costs side by side: the defaults with the paper's −lg P against the junction
 # costs, on these libraries and routes.
 COST_METHODS = [
-    ("paper weights", "paperweights", "astar", True, True, "the defaults with −lg P costs"),
-    ("junction costs", "default", "astar", True, True, "the defaults (junction costs)"),
+    ("paper weights", "paperweights", "bounded", True, True, "the defaults with −lg P costs"),
+    ("junction costs", "default", "bounded", True, True, "the defaults (junction costs)"),
 ]
 COST_LIBS = ["paper", "bandai-walks", "cmu-walks", "fixture"]
 
@@ -218,7 +220,7 @@ class Study:
         back to the paper's search (recorded in the plan as `fallback`)."""
         label, variant, search, sway, lock, _ = method
         p = self.plan(lib, variant, search, route_name, route, budget)
-        if not p["ok"] and search == "astar" and "--max-expansions" in p["error"]:
+        if not p["ok"] and search in ("optimal", "bounded") and "--max-expansions" in p["error"]:
             failed = p
             search = "paper"
             p = self.plan(lib, variant, search, route_name, route, budget)

@@ -164,7 +164,8 @@ def share(ins):
 def cost_section(st, w):
     w("## 2b. Transition costs: the paper's weights against junction costs")
     w("")
-    w("Everything else the defaults (A*, sway, foot lock, the connected sparse graph); only "
+    w("Everything else the defaults (the bounded search, sway, foot lock, the connected sparse "
+      "graph); only "
       "the edge costs differ: **paper weights** is −lg of the normalised similarity "
       "(`mps graph --costs paper`), **junction costs** the default (natural continuations "
       "free, a jump priced by its pose, velocity and contact discontinuity against the "
@@ -380,8 +381,8 @@ def findings(st, w, lib):
         de, re_ = plan_shape(ins_e)
         if es > 2 * bs[1] and es - bs[1] > 0.02:
             w(f"- **Everything is worse than {bs[0]} alone here** ({fmt(es)} vs "
-              f"{fmt(bs[1])} m/s): the combination plans differently (A* on the default "
-              f"graph) and its plan gives the lock feet it does not hold.{LOCK_NOTE.get((lib, rn), '')}")
+              f"{fmt(bs[1])} m/s): the combination plans differently (the bounded search on "
+              f"the default graph) and its plan gives the lock feet it does not hold.{LOCK_NOTE.get((lib, rn), '')}")
         a = c[(lib, rn, "+A*")]["plan"]["inspect"]
         more = "more" if a.get("expanded", 0) > ins_b.get("expanded", 0) else "fewer"
         w(f"- **Transitions, {rn}.** The paper's search plays {ins_p['primitives']} "
@@ -428,7 +429,7 @@ def general_section(st, w):
     w("## 3. Generalisation: larger libraries, harder routes")
     w("")
     w("The paper's method and everything (the defaults) on bigger libraries and routes "
-      f"that turn harder. A* has a budget of {GEN_BUDGET:,} expanded states here "
+      f"that turn harder. Each search has a budget of {GEN_BUDGET:,} expanded states here "
       "(`--max-expansions`); where it runs out, the row says so and the plan is the "
       "paper's search instead (with everything else of the defaults).")
     w("")
