@@ -68,8 +68,8 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
         let (nodes_now, memo) = (&nodes, &fitness);
         // Candidates (target, floor of its cost, parent, edge cost), by target: a parent's
         // successors in runs of `PREFETCH`, each run's table cells asked for before any
-        // is read (each is a load at random in the table; one after another, they were
-        // most of this check's time on the 100k-primitive graph).
+        // is read (each is a load at random in the table, which the check otherwise waited
+        // for one after another: 100k graph, sine 40 m, 1.78 → 1.65 s, median of five).
         let candidates_of = |out: &mut Vec<Candidate>, i: u32| {
             let vc = nodes_now[i as usize];
             if vc.g >= below {
@@ -94,7 +94,6 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
                 }
             }
         };
-        // Each target's survivor.
         // Each target's survivor, and the one-curvature memo its pricing leaves (stored
         // after the level, as Dijkstra stores it as it goes).
         let survivor = |group: &&[Candidate]| -> (Option<Node>, Option<Memo>) {

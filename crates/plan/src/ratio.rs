@@ -33,7 +33,7 @@ const MAX_ROUNDS: usize = 200;
 const PARALLEL_VERTICES: usize = 4096;
 
 /// What an improvement pass reads of a successor w, side by side: 32 bytes, aligned, so
-/// that each read is one cache line (as bool and four floats, 40 bytes, one read in five
+/// that each read is one cache line (as a flag and four floats, 40 bytes, half the reads
 /// spanned two). A vertex that cannot walk on forever has η = +∞, which no test takes.
 #[derive(Clone, Copy, Default)]
 #[repr(align(32))]
