@@ -76,11 +76,18 @@ METHODS = [
     ("+junction costs", "junction", "paper", False, False,
      "graph: transitions priced by the visible junction, natural continuations free "
      "(`--costs junction`, default) instead of −lg P"),
+    ("+junction smoothing", "paper", "paper", False, False,
+     "assembly: only jumps smoothed, each frame of a window the Gaussian mean of the frames "
+     "around it (default), instead of the paper's template at every step boundary "
+     "(`--paper-smoothing`)"),
     ("everything", "default", "bounded", True, True,
      "all of the above (the defaults; the search the default bounded one, cost at most 1.5× "
      "A*'s and never above the paper search's)"),
 ]
 GEN_METHODS = [m for m in METHODS if m[0] in ("paper", "everything")]
+# The methods assembled with the default smoothing; the others, the paper's method and its
+# one-change rows, with the paper's (`--paper-smoothing`).
+DEFAULT_SMOOTHING = {"+junction smoothing", "everything", "paper weights", "junction costs"}
 # The one-change rows (each the "paper, our cut" base with one change).
 ONE_CHANGE = [m for m in METHODS if m[0].startswith("+")]
 
@@ -166,7 +173,7 @@ class Study:
         self.libs = {}        # name -> {"inspect", "clips", "path", "floor"}
         self.graphs = {}      # (lib, variant) -> {"path", "inspect"}
         self.plans = {}       # (lib, variant, search, route) -> dict
-        self.motions = {}     # (plan key, sway, lock) -> dict
+        self.motions = {}     # (plan key, sway, lock, paper smoothing) -> dict
 
     def library(self, name, clips, flags=()):
         path = self.out / f"{name}.mpslib"
@@ -219,6 +226,7 @@ class Study:
         """Plans and assembles one method; an A* search that runs out of its budget falls
         back to the paper's search (recorded in the plan as `fallback`)."""
         label, variant, search, sway, lock, _ = method
+        paper_smoothing = label not in DEFAULT_SMOOTHING
         p = self.plan(lib, variant, search, route_name, route, budget)
         if not p["ok"] and search in ("optimal", "bounded") and "--max-expansions" in p["error"]:
             failed = p
@@ -226,26 +234,28 @@ class Study:
             p = self.plan(lib, variant, search, route_name, route, budget)
             p["fallback"] = failed["error"]
         pk = (lib, variant, search, route_name)
-        key = (pk, sway, lock)
+        key = (pk, sway, lock, paper_smoothing)
         if key in self.motions:
             m = self.motions[key]
             if svg and p["ok"]:
-                self._assemble(p, lib, variant, sway, lock, [svg])
+                self._assemble(p, lib, variant, sway, lock, paper_smoothing, [svg])
             return m
         if not p["ok"]:
             m = {"ok": False, "plan": p}
         else:
-            stem = f"{lib}-{variant}-{search}-{route_name}-{'sway' if sway else 'nosway'}-{'lock' if lock else 'nolock'}"
+            stem = (f"{lib}-{variant}-{search}-{route_name}-{'sway' if sway else 'nosway'}-"
+                    f"{'lock' if lock else 'nolock'}{'-papersmooth' if paper_smoothing else ''}")
             bvh = self.out / f"{stem}.bvh"
             outs = [bvh] + ([svg] if svg else [])
-            self._assemble(p, lib, variant, sway, lock, outs)
+            self._assemble(p, lib, variant, sway, lock, paper_smoothing, outs)
             _, ev, _ = self.r.json(["eval", bvh, "--route", route])
             m = {"ok": True, "plan": p, "eval": ev, "bvh": bvh}
         self.motions[key] = m
         return m
 
-    def _assemble(self, p, lib, variant, sway, lock, outs):
-        flags = ([] if sway else ["--no-sway"]) + ([] if lock else ["--no-foot-lock"])
+    def _assemble(self, p, lib, variant, sway, lock, paper_smoothing, outs):
+        flags = (([] if sway else ["--no-sway"]) + ([] if lock else ["--no-foot-lock"])
+                 + (["--paper-smoothing"] if paper_smoothing else []))
         o = []
         for x in outs:
             o += ["-o", x]

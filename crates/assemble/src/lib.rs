@@ -44,6 +44,13 @@ pub struct Config {
     pub smooth_frames: usize,
     /// σ of the smoothing Gaussian, frames (the paper's standard normal: 1).
     pub smooth_sigma: f64,
+    /// Smooth as the paper does: at every step boundary, natural continuations included
+    /// ("every two nearby motion primitives"), each window frame a mean of the window's
+    /// frames only. Off: only at jumps, where there is a discontinuity to hide (a natural
+    /// continuation is the source's own next frame), each window frame a mean of the
+    /// frames around it ([`smooth`]'s centred mean), so that a fast joint does not lag at
+    /// the window's last frame and catch up on the next.
+    pub paper_smoothing: bool,
     /// The fewest frames over which a released foot lock eases onto the source motion.
     pub lock_blend: usize,
     /// End at the route's end: play the last primitive's clip on, or trim it, to the frame
@@ -54,16 +61,24 @@ pub struct Config {
 
 impl Default for Config {
     fn default() -> Self {
-        Config { sway: true, foot_lock: true, smooth_frames: 3, smooth_sigma: 1.0, lock_blend: 3, finish: true }
+        Config {
+            sway: true,
+            foot_lock: true,
+            smooth_frames: 3,
+            smooth_sigma: 1.0,
+            paper_smoothing: false,
+            lock_blend: 3,
+            finish: true,
+        }
     }
 }
 
 impl Config {
-    /// The paper preset (`--paper`): the pelvis pinned to the route, feet not locked and
-    /// the motion ending where the plan's last primitive ends, as paper §4.2 joins frames;
-    /// the smoothing window stays as given.
+    /// The paper preset (`--paper`): the pelvis pinned to the route, feet not locked, every
+    /// step boundary smoothed and the motion ending where the plan's last primitive ends,
+    /// as paper §4.2 joins frames; the smoothing window stays as given.
     pub fn paper_preset(self) -> Config {
-        Config { sway: false, foot_lock: false, finish: false, ..self }
+        Config { sway: false, foot_lock: false, paper_smoothing: true, finish: false, ..self }
     }
 }
 
@@ -256,8 +271,7 @@ fn smooth_in_body_frame(
         translations,
         sk.len(),
         junctions,
-        cfg.smooth_frames,
-        cfg.smooth_sigma,
+        smooth::Window { half_width: cfg.smooth_frames, sigma_frames: cfg.smooth_sigma, centred: !cfg.paper_smoothing },
         &height_joints,
     );
 }
@@ -332,7 +346,12 @@ pub fn assemble(
         }
         contacts.push(clip.contacts[src.frame]);
     }
-    let junctions: Vec<usize> = (1..sources.len()).filter(|&i| sources[i].step != sources[i - 1].step).collect();
+    // The junctions to smooth: where a step starts, but for a natural continuation (the
+    // source's own next frame) unless asked to.
+    let junctions: Vec<usize> = (1..sources.len())
+        .filter(|&i| sources[i].step != sources[i - 1].step)
+        .filter(|&i| cfg.paper_smoothing || !plan.is_natural(sources[i].step))
+        .collect();
     smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &facing, &junctions, cfg);
     if cfg.foot_lock {
         if let Some(feet) = graph.body.feet {

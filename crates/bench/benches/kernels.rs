@@ -121,8 +121,11 @@ fn smoothing(c: &mut Criterion) {
                     &mut t,
                     joints,
                     &junctions,
-                    cfg.smooth_frames,
-                    cfg.smooth_sigma,
+                    mps_assemble::smooth::Window {
+                        half_width: cfg.smooth_frames,
+                        sigma_frames: cfg.smooth_sigma,
+                        centred: !cfg.paper_smoothing,
+                    },
                     &[0],
                 );
                 (r, t)

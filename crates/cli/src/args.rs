@@ -278,7 +278,7 @@ mod tests {
         assert_eq!(graph.sigma_t, mps_graph_build::config::DEFAULT_SIGMA_T);
         assert!(graph.validate().is_ok());
         assert_eq!(plan.search, mps_plan::Search::Paper);
-        assert!(!assemble.sway && !assemble.foot_lock && !assemble.finish);
+        assert!(!assemble.sway && !assemble.foot_lock && !assemble.finish && assemble.paper_smoothing);
         assert_eq!(assemble.smooth_frames, mps_assemble::Config::default().smooth_frames);
 
         let plain = run_args(&[]);

@@ -358,10 +358,11 @@ fn the_previous_versions_still_read_with_the_same_results() {
     }
     // The v2 graph and the plan made on it assemble to the BVH the previous build wrote
     // (fixtures/compat/v2/walk.bvh, written by commit f3ae697), byte for byte, given the
-    // one assembly change made since on purpose switched off (e3db6a4: `--no-finish`).
+    // assembly changes made since on purpose switched off (e3db6a4: `--no-finish`; smoothing
+    // only jumps, centred: `--paper-smoothing`).
     let (p, g) = (previous(ArtifactKind::Plan), previous(ArtifactKind::Graph));
-    let o =
-        mps(d, &["assemble", p.to_str().unwrap(), "--graph", g.to_str().unwrap(), "-o", "w.bvh", "-q", "--no-finish"]);
+    let (ps, gs) = (p.to_str().unwrap(), g.to_str().unwrap());
+    let o = mps(d, &["assemble", ps, "--graph", gs, "-o", "w.bvh", "-q", "--no-finish", "--paper-smoothing"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let want = std::fs::read(repo().join("fixtures/compat/v2/walk.bvh")).unwrap();
     assert!(std::fs::read(d.join("w.bvh")).unwrap() == want, "the v2 graph's motion changed");

@@ -48,6 +48,11 @@ pub struct AssembleKnobs {
     /// σ of the smoothing Gaussian, frames (the paper's standard normal is 1).
     #[arg(long, default_value_t = Config::default().smooth_sigma)]
     pub smooth_sigma: f64,
+    /// Smooth as the paper does: at every step boundary, natural continuations included,
+    /// each frame of a window a mean of the window's frames only (instead of only at jumps,
+    /// each frame a mean of the frames around it).
+    #[arg(long)]
+    pub paper_smoothing: bool,
     /// The fewest frames over which a released foot lock eases back onto the source motion.
     #[arg(long, default_value_t = Config::default().lock_blend)]
     pub lock_blend: usize,
@@ -65,6 +70,7 @@ impl AssembleKnobs {
             foot_lock: !self.no_foot_lock,
             smooth_frames: self.smooth_frames,
             smooth_sigma: self.smooth_sigma,
+            paper_smoothing: self.paper_smoothing,
             lock_blend: self.lock_blend,
             finish: !self.no_finish,
         }
