@@ -246,6 +246,16 @@ fn source_foot_speed(graph: &GraphFile, sources: &[place::FrameSource]) -> f64 {
     }
 }
 
+/// The output frames where a step starts and that are smoothed: all of them with the
+/// paper's smoothing, else only those that start a jump (a natural continuation is the
+/// source's own next frame, with nothing to hide).
+fn junctions_to_smooth(sources: &[place::FrameSource], plan: &PlanFile, paper: bool) -> Vec<usize> {
+    (1..sources.len())
+        .filter(|&i| sources[i].step != sources[i - 1].step)
+        .filter(|&i| paper || !plan.is_natural(sources[i].step))
+        .collect()
+}
+
 /// Puts a static root under the body ([`carry_ground_motion_on_root`]), then smooths the
 /// junctions ([`smooth::smooth_junctions`]) on every joint's rotation and on the heights
 /// from the root down to the hips.
@@ -346,12 +356,7 @@ pub fn assemble(
         }
         contacts.push(clip.contacts[src.frame]);
     }
-    // The junctions to smooth: where a step starts, but for a natural continuation (the
-    // source's own next frame) unless asked to.
-    let junctions: Vec<usize> = (1..sources.len())
-        .filter(|&i| sources[i].step != sources[i - 1].step)
-        .filter(|&i| cfg.paper_smoothing || !plan.is_natural(sources[i].step))
-        .collect();
+    let junctions = junctions_to_smooth(&sources, plan, cfg.paper_smoothing);
     smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &facing, &junctions, cfg);
     if cfg.foot_lock {
         if let Some(feet) = graph.body.feet {
@@ -402,6 +407,51 @@ mod tests {
             joint("Leg", Some(1), DVec3::new(0.1, -0.5, 0.0), rot()),
         ])
         .unwrap()
+    }
+
+    /// Steps a 0..5, a 5..9 (natural), b 3..6 (a jump), b 6..8 (natural): by default only
+    /// the jump's first frame is smoothed, with the paper's smoothing every step's.
+    #[test]
+    fn only_jumps_are_smoothed_unless_the_paper_is_asked_for() {
+        use mps_model::formats::plan::PlanStep;
+        let step = |clip: u32, start: u32, end: u32| PlanStep {
+            vertex: 0,
+            clip,
+            start,
+            end,
+            s_m: 0.0,
+            cost_transition: 0.0,
+            cost_fitness: 0.0,
+        };
+        let plan = PlanFile {
+            graph_fingerprint: [0; 32],
+            route: "line:length=1".into(),
+            route_length_m: 1.0,
+            search: "bounded".into(),
+            params: vec![],
+            clips: vec!["a".into(), "b".into()],
+            steps: vec![step(0, 0, 5), step(0, 5, 9), step(1, 3, 6), step(1, 6, 8)],
+            frames: 15,
+            end_s_m: 1.0,
+            cost: 0.0,
+            cost_transition: 0.0,
+            cost_fitness: 0.0,
+            expanded: 1,
+        };
+        // Output frames by step, a step's first frame replacing the last one before it.
+        let mut sources = Vec::new();
+        for (k, s) in plan.steps.iter().enumerate() {
+            for f in s.start..=s.end {
+                let src = place::FrameSource { clip: s.clip as usize, frame: f as usize, step: k, s_m: 0.0 };
+                if f == s.start && !sources.is_empty() {
+                    *sources.last_mut().unwrap() = src;
+                } else {
+                    sources.push(src);
+                }
+            }
+        }
+        assert_eq!(junctions_to_smooth(&sources, &plan, false), [9]);
+        assert_eq!(junctions_to_smooth(&sources, &plan, true), [5, 9, 12]);
     }
 
     #[test]
