@@ -559,8 +559,7 @@ impl CostToGo {
     pub fn prefetch(&self, v: usize, remaining_m: f64) {
         #[cfg(target_arch = "x86_64")]
         if remaining_m > 0.0 {
-            let k = ((remaining_m / self.step_m) as usize).min(self.levels);
-            if let Some(cell) = self.table.cells().get(k * self.n + v) {
+            if let Some(cell) = self.table.cells().get(self.cell(v, remaining_m)) {
                 use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
                 // SAFETY: a prefetch only hints the cache; `cell` is a valid reference, and
                 // SSE, which the instruction needs, is part of every x86-64 processor.
@@ -577,9 +576,15 @@ impl CostToGo {
         if remaining_m <= 0.0 {
             return 0.0;
         }
+        (self.lambda * remaining_m + self.potential[v] + self.table.cells()[self.cell(v, remaining_m)] as f64).max(0.0)
+    }
+
+    /// The table cell of vertex `v` with `remaining_m` (> 0) metres to go.
+    #[inline]
+    fn cell(&self, v: usize, remaining_m: f64) -> usize {
         // Positive, so truncation is the floor.
         let k = ((remaining_m / self.step_m) as usize).min(self.levels);
-        (self.lambda * remaining_m + self.potential[v] + self.table.cells()[k * self.n + v] as f64).max(0.0)
+        k * self.n + v
     }
 }
 

@@ -34,11 +34,7 @@ const PREFETCH: usize = 16;
 pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
     let mut fitness = FitnessMemo::new(p);
-    // A start that does not move, or passes the route's end by more than the tolerance,
-    // is no plan, as in A*.
-    if !g.moves_forward(start) || p.overshoots(g.advance_m[start]) {
-        return Err(p.no_start(&[start]));
-    }
+    p.paper_start(start)?;
     let mut nodes = vec![Node::first(p, start, fitness.cost(start, 0.0))];
     let mut level: Vec<u32> = vec![0];
     let (mut best, mut expanded, mut told) = (None::<u32>, 0u64, 0u64);
@@ -184,11 +180,7 @@ pub fn paper_below(
 ) -> Result<Option<Found>, NoPlan> {
     let g = p.graph;
     let mut fitness = FitnessMemo::new(p);
-    // A start that does not move, or passes the route's end by more than the tolerance,
-    // is no plan, as in A*.
-    if !g.moves_forward(start) || p.overshoots(g.advance_m[start]) {
-        return Err(p.no_start(&[start]));
-    }
+    p.paper_start(start)?;
     // Q and S: the node of each (level, primitive), its level, and whether it is in S.
     let mut index: StateMap<(u32, u32)> = StateMap::default();
     let first = Node::first(p, start, fitness.cost(start, 0.0));

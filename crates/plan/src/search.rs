@@ -228,6 +228,15 @@ impl<'a> Problem<'a> {
         NoPlan::Unreachable { tolerance_m: self.tolerance_m, expanded }
     }
 
+    /// Whether the paper's search may begin at `start`: not if it does not move, or passes
+    /// the route's end by more than the tolerance, as A* refuses such starts.
+    pub(crate) fn paper_start(&self, start: usize) -> Result<(), NoPlan> {
+        if !self.graph.moves_forward(start) || self.overshoots(self.graph.advance_m[start]) {
+            return Err(self.no_start(&[start]));
+        }
+        Ok(())
+    }
+
     /// Why none of `starts` can begin a plan: nothing moves forward, or every start passes
     /// the route's end by more than the tolerance (a route shorter than any primitive's
     /// advance less it).
