@@ -452,7 +452,6 @@ def main():
     fixture_clips = sorted(str(p) for p in Path("fixtures/walks").glob("*.bvh"))
     st.library("fixture", fixture_clips)
     gen_libs = [("fixture", "fixture library (`fixtures/walks`, 8 procedural walks by walkgen)")]
-    cmu_excluded = []
     if have_mocap:
         st.library("paper", [str(mocap / c) for c in PAPER_CLIPS])
         bandai = sorted(str(p) for d in ("bandai_namco_1", "bandai_namco_2")
@@ -466,10 +465,11 @@ def main():
                 continue
             d = row["description"]
             path = str(mocap / row["folder"] / row["file"])
-            if "walk" in d and "backward" not in d:
+            # Every clip described as a walk, as issue #15 counts them (10): a walk with
+            # backward and sideways stretches (09_12) is kept, the graph only keeps its
+            # primitives that move forward.
+            if "walk" in d:
                 walks.append(path)
-            elif "walk" in d:
-                cmu_excluded.append(f"`{row['file']}` ({d})")
             elif "run" in d:
                 runs.append(path)
         st.library("cmu-walks", sorted(walks))
@@ -554,7 +554,7 @@ def main():
                  costs=costs, cost_routes=cost_routes, control=control,
                  gen_libs=gen_libs, gen_routes=gen_routes, cmp_libs=cmp_libs,
                  have_mocap=have_mocap, have_rsvg=have_rsvg, skipped=skipped, notes=notes,
-                 cmu_excluded=cmu_excluded, version=version, elapsed=time.time() - t0,
+                 version=version, elapsed=time.time() - t0,
                  mocap=args.mocap)
     with open(out / "state.pickle", "wb") as f:
         pickle.dump(state, f)

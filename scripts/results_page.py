@@ -456,10 +456,13 @@ def general_section(st, w):
     w(table(["library", "clips", "frames (30 fps)", "primitives", "graph vertices",
              "sources' own figures"], rows))
     w("")
-    if st["cmu_excluded"]:
-        w(f"Left out of the CMU walks: {', '.join(st['cmu_excluded'])} — not a forward walk. "
-          "CMU clips are 120 fps, so their per-frame figures (root step, joint jump) are "
-          "about a quarter of what the same motion shows at the outputs' 30 fps.")
+    if "cmu-walks" in st["libs"]:
+        w("The CMU walks are every `cmu_cgspeed_mb` clip described as a walk, `09_12` "
+          "(navigate: walk forward, backward, sideways) included: a primitive that walks "
+          "backward carries the body no way forward (progress is measured along the body's "
+          "own facing) and no search uses it. CMU "
+          "clips are 120 fps, so their per-frame figures (root step, joint jump) are about a "
+          "quarter of what the same motion shows at the outputs' 30 fps.")
         w("")
     for lib, desc in st["gen_libs"]:
         if "error" in st["libs"][lib]:
