@@ -36,8 +36,13 @@
 //! arcs. Each fillet ends exactly on its outgoing segment, so that rounding errors cannot
 //! build up along thousands of short pieces. The first and last points are never moved
 //! (a closed polyline's start is a corner that stays sharp: the avatar starts there). A
-//! corner that turns straight
-//! back (a 180° reversal) cannot be rounded; there the heading jumps by π.
+//! hairpin corner (turning [`HAIRPIN_RAD`], 150°, or more, a 180° reversal included) is
+//! turned around by a loop instead: a short arc away from the turn, a long one of radius
+//! [`FILLET_RADIUS_M`] (at most the shorter adjacent segment's length) around the corner
+//! point, a short one back, symmetric about the corner's bisector and leaving and
+//! rejoining the segments at most that radius and half the shorter segment from the
+//! corner, so the route still reaches the corner and its heading stays continuous (a
+//! walker turning back walks such a loop).
 //!
 //! # Conventions
 //!
@@ -77,6 +82,12 @@ pub const FILLET_SHARE: f64 = 0.5;
 /// `GENTLE_TURN_RAD / φ`: every fillet's arc is at least a quarter turn of the nominal
 /// radius long (0.785 m), where the segments leave room.
 pub const GENTLE_TURN_RAD: f64 = std::f64::consts::FRAC_PI_2;
+/// Corners turning by this much or more (a hairpin, up to a 180° reversal) are not
+/// filleted but turned around by a loop of radius [`FILLET_RADIUS_M`] that reaches past
+/// the corner point (`build::hairpin`): a fillet tangent to two nearly opposite segments
+/// touches them far from the corner (t = r·tan(φ/2), 9.5 m for a 174° turn at r = 0.5 m),
+/// so it either cut the corner off by metres or, shrunk to fit, turned on the spot.
+pub const HAIRPIN_RAD: f64 = 5.0 * std::f64::consts::PI / 6.0;
 /// Default half-width (arc length) of the window a hinted [`Route::project`] searches.
 pub const PROJECT_WINDOW_M: f64 = 2.0;
 /// A hinted projection also stops where the route has turned this far from the hint's

@@ -1,6 +1,8 @@
 //! Sampling the route shapes into the dense arc-length parametrised polyline.
 
-use super::{DVec2, Route, RouteError, FILLET_RADIUS_M, FILLET_SHARE, GENTLE_TURN_RAD, MAX_VERTICES, SAGITTA_M};
+use super::{
+    DVec2, Route, RouteError, FILLET_RADIUS_M, FILLET_SHARE, GENTLE_TURN_RAD, HAIRPIN_RAD, MAX_VERTICES, SAGITTA_M,
+};
 use crate::rotation::wrap_angle;
 use std::f64::consts::{PI, TAU};
 
@@ -8,8 +10,8 @@ use std::f64::consts::{PI, TAU};
 const MAX_STEP_RAD: f64 = PI / 32.0;
 /// Points closer than this are the same point.
 pub(super) const SAME_POINT_M: f64 = 1e-9;
-/// A corner turning by more than π minus this is a reversal and is left sharp.
-const REVERSAL_RAD: f64 = 1e-6;
+/// A corner turning by less than this is straight through.
+const STRAIGHT_RAD: f64 = 1e-6;
 
 /// A route shape with its numbers checked by the parser.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,6 +95,17 @@ fn check_vertices(shape: &str, n: f64) -> Result<(), RouteError> {
 /// The angular step for an arc of radius `r`: the largest whose chord stays within
 /// [`SAGITTA_M`] of the arc (sagitta r·(1 − cos(δ/2))), at most [`MAX_STEP_RAD`], and
 /// dividing a whole turn evenly, so that the laps of a multi-turn circle share vertices.
+/// The point reached from `a` at heading `h0` (radians) by an arc of radius `radius_m`
+/// turning by `turned_rad` (positive: left). With curvature κ = ±1/r and the left normal
+/// N(h) = (cos h, −sin h) (the tangent (sin h, cos h) turned a quarter towards +x), the
+/// centre is c = a + N(h₀)/κ and the point at heading h is c − N(h)/κ.
+fn arc_point(a: DVec2, h0: f64, turned_rad: f64, radius_m: f64) -> DVec2 {
+    let inv_k = turned_rad.signum() * radius_m;
+    let normal = |h: f64| DVec2::new(h.cos(), -h.sin());
+    let centre = a + normal(h0) * inv_k;
+    centre - normal(h0 + turned_rad) * inv_k
+}
+
 fn arc_step_rad(radius_m: f64) -> f64 {
     let by_sagitta = 2.0 * (1.0 - SAGITTA_M / radius_m).max(-1.0).acos();
     let step = by_sagitta.min(MAX_STEP_RAD);
@@ -160,24 +173,17 @@ impl PathBuilder {
     }
 
     /// A circular arc from the current point and heading, turning by `sweep_rad`
-    /// (positive: left) on radius `radius_m`.
-    ///
-    /// With curvature κ = ±1/r and the left normal N(h) = (cos h, −sin h) (the tangent
-    /// (sin h, cos h) turned a quarter towards +x), the centre is c = a + N(h₀)/κ and the
-    /// point at heading h is c − N(h)/κ; the arc length grows by r·|Δh|.
+    /// (positive: left) on radius `radius_m`, its points by [`arc_point`]; the arc length
+    /// grows by r·|Δh|.
     fn arc(&mut self, sweep_rad: f64, radius_m: f64) {
         let (a, s0, h0) = self.last();
         let sign = sweep_rad.signum();
-        let inv_k = sign * radius_m;
-        let normal = |h: f64| DVec2::new(h.cos(), -h.sin());
-        let centre = a + normal(h0) * inv_k;
         let step = arc_step_rad(radius_m);
         // The 1e-9 keeps a last piece of rounding-error length from being made.
         let n = (sweep_rad.abs() / step - 1e-9).ceil().max(1.0) as usize;
         for k in 1..=n {
             let turned = if k == n { sweep_rad.abs() } else { k as f64 * step };
-            let h = h0 + sign * turned;
-            self.push(centre - normal(h) * inv_k, s0 + radius_m * turned, h);
+            self.push(arc_point(a, h0, sign * turned, radius_m), s0 + radius_m * turned, h0 + sign * turned);
         }
     }
 }
@@ -214,15 +220,17 @@ fn sample_sine(path: &mut PathBuilder, amplitude_m: f64, wavelength_m: f64, leng
     Ok(())
 }
 
-/// Straight segments through `points`, each interior corner rounded by a fillet.
+/// Straight segments through `points`, each interior corner rounded by a fillet, or
+/// turned around by a loop ([`hairpin`]) where it turns by [`HAIRPIN_RAD`] or more.
 ///
-/// At a corner turning by φ (|φ| < π), a fillet of radius r touches both segments at
-/// the tangent length t = r·tan(|φ|/2) from the corner. r is [`FILLET_RADIUS_M`] ×
-/// max(1, [`GENTLE_TURN_RAD`]/|φ|) unless t would exceed [`FILLET_SHARE`] of the shorter
-/// adjacent segment, in which case r is reduced to make t exactly that share. Reversals
-/// (|φ| ≈ π) and straight-through vertices get no fillet.
+/// At a corner turning by φ (|φ| < [`HAIRPIN_RAD`]), a fillet of radius r touches both
+/// segments at the tangent length t = r·tan(|φ|/2) from the corner. r is
+/// [`FILLET_RADIUS_M`] × max(1, [`GENTLE_TURN_RAD`]/|φ|) unless t would exceed
+/// [`FILLET_SHARE`] of the shorter adjacent segment, in which case r is reduced to make t
+/// exactly that share. Straight-through vertices get no fillet.
 fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), RouteError> {
-    check_vertices("polyline", points.len() as f64 * (PI / MAX_STEP_RAD + 3.0))?;
+    // A hairpin's loop turns by up to 2π in all.
+    check_vertices("polyline", points.len() as f64 * (2.0 * TAU / MAX_STEP_RAD + 5.0))?;
     let dir = |i: usize| (points[i + 1] - points[i]).normalize();
     let yaw = |d: DVec2| d.x.atan2(d.y);
     path.start(points[0], yaw(dir(0)));
@@ -230,8 +238,15 @@ fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), Route
         let (d_in, d_out) = (dir(i - 1), dir(i));
         let turn = wrap_angle(yaw(d_out) - yaw(d_in));
         let shorter = points[i].distance(points[i - 1]).min(points[i].distance(points[i + 1]));
+        if turn.abs() >= HAIRPIN_RAD {
+            // A loop no wider than the segments are long: a jittery drawn point that
+            // doubles back gets a small one, not a metre-wide detour.
+            let radius_m = FILLET_RADIUS_M.min(shorter);
+            hairpin(path, points[i], d_in, d_out, turn, radius_m, (FILLET_SHARE * shorter).min(radius_m));
+            continue;
+        }
         let tan_half = (turn.abs() / 2.0).tan();
-        let straight = turn.abs() < REVERSAL_RAD || turn.abs() > PI - REVERSAL_RAD;
+        let straight = turn.abs() < STRAIGHT_RAD;
         let radius_m = FILLET_RADIUS_M * (GENTLE_TURN_RAD / turn.abs()).max(1.0);
         let tangent_m = if straight { 0.0 } else { (radius_m * tan_half).min(FILLET_SHARE * shorter) };
         if tangent_m <= SAME_POINT_M {
@@ -247,4 +262,49 @@ fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), Route
     }
     path.line_to(points[points.len() - 1]);
     Ok(())
+}
+
+/// Turns the path around the hairpin corner `corner` (incoming direction `d_in`,
+/// outgoing `d_out`, turning by `turn`, |turn| ≥ [`HAIRPIN_RAD`]) by a loop: from the
+/// point `lead_m` before the corner, an arc of radius `r` turning away by
+/// β, one turning back by |turn| + 2β, and one turning away by β again, which ends
+/// `lead_m` past the corner on the outgoing segment. The loop is symmetric about the
+/// corner's bisector, so β is where its middle point lies on the bisector (found by
+/// bisection; it exists for every hairpin, see the tests). A reversal turns left
+/// (`wrap_angle` gives it +π).
+fn hairpin(path: &mut PathBuilder, corner: DVec2, d_in: DVec2, d_out: DVec2, turn: f64, r: f64, lead_m: f64) {
+    let side = if turn >= 0.0 { 1.0 } else { -1.0 };
+    let from = corner - d_in * lead_m;
+    // The bisector's direction (for a reversal, back along the incoming segment).
+    let axis = (d_out - d_in).normalize_or(-d_in);
+    let h0 = d_in.x.atan2(d_in.y);
+    // The signed distance from the bisector line through the corner of the loop's middle
+    // point for β: after the arc away and half the arc back.
+    let middle = |beta: f64| {
+        let away = arc_point(from, h0, -side * beta, r);
+        let m = arc_point(away, h0 - side * beta, side * (turn.abs() / 2.0 + beta), r);
+        let off = m - corner;
+        off.x * axis.y - off.y * axis.x
+    };
+    let (mut lo, mut hi) = (0.0, PI);
+    let at_lo = middle(lo);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (middle(mid) > 0.0) == (at_lo > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let beta = 0.5 * (lo + hi);
+    path.line_to(from);
+    if beta > STRAIGHT_RAD {
+        path.arc(-side * beta, r);
+    }
+    path.arc(side * (turn.abs() + 2.0 * beta), r);
+    if beta > STRAIGHT_RAD {
+        path.arc(-side * beta, r);
+    }
+    // The loop ends on the outgoing segment to rounding; put it there exactly.
+    path.snap_last(corner + d_out * lead_m);
 }

@@ -218,16 +218,65 @@ fn a_densely_sampled_circle_keeps_its_curvature() {
 }
 
 #[test]
-fn polyline_drops_repeats_and_keeps_reversals() {
+fn polyline_drops_repeats_and_turns_back_by_a_loop() {
     let r = route("polyline:0,0;0,0;0,2;0,2;0,5");
     assert_eq!(r.spec(), "polyline:0,0;0,2;0,5");
     assert!((r.length_m() - 5.0).abs() < 1e-12);
+    // Out 4 m and back 3: the loop leaves the segment 0.5 m before the corner, goes
+    // round it and rejoins the way back 0.5 m after it, heading continuous throughout.
     let back = route("polyline:0,0;0,4;0,1");
-    assert!((back.length_m() - 7.0).abs() < 1e-12);
     assert!(back.heading_at(3.0).abs() < 1e-12);
-    assert!((back.heading_at(5.0).abs() - PI).abs() < 1e-9);
-    assert!(close(back.point_at(5.0), DVec2::new(0.0, 3.0), 1e-12));
-    assert!(back.curvature_at(5.0).is_finite());
+    assert!(max_heading_step(&back, 0.01) < 0.03, "{}", max_heading_step(&back, 0.01));
+    let end = back.length_m();
+    assert!(close(back.end(), DVec2::new(0.0, 1.0), 1e-12));
+    assert!((back.heading_at(end - 1.0).abs() - PI).abs() < 1e-9);
+    assert!(close(back.point_at(end - 2.5), DVec2::new(0.0, 3.5), 1e-9));
+    let far = (0..=1000).map(|i| back.point_at(3.5 + i as f64 * (end - 6.0) / 1000.0).y).fold(0.0, f64::max);
+    assert!(far > 4.0 && far < 4.0 + 2.5 * FILLET_RADIUS_M, "the loop reaches {far}");
+    assert!((0..=1000).all(|i| back.curvature_at(i as f64 * end / 1000.0).abs() <= 1.0 / FILLET_RADIUS_M + 1e-9));
+}
+
+/// Hairpins of 150° to 180°, either way: the loop leaves and rejoins the segments where
+/// it should, with the segments' headings, reaches past the corner, stays within a loop's
+/// width of the bisector, and never turns tighter than its radius.
+#[test]
+fn hairpins_are_turned_by_a_symmetric_loop() {
+    for deg in [150.0, 160.0, 170.0, 179.9, 180.0, -155.0, -179.0] {
+        let phi = f64::to_radians(deg);
+        // In along +z to the corner (0, 10), out turning by φ (headings from +z to +x).
+        let h_out = phi;
+        let out = DVec2::new(h_out.sin(), h_out.cos());
+        let end = DVec2::new(0.0, 10.0) + out * 10.0;
+        let r = route(&format!("polyline:0,0;0,10;{},{}", end.x, end.y));
+        let total = r.length_m();
+        assert!(max_heading_step(&r, 0.01) < 0.03, "{deg}°: {}", max_heading_step(&r, 0.01));
+        // 9.5 m in, then the loop, then 9.5 m out along the outgoing segment.
+        assert!(close(r.point_at(9.5), DVec2::new(0.0, 9.5), 1e-9), "{deg}°");
+        assert!(r.heading_at(9.4).abs() < 1e-9, "{deg}°");
+        assert!(close(r.point_at(total - 9.5), DVec2::new(0.0, 10.0) + out * 0.5, 1e-6), "{deg}°");
+        assert!(mps_rotation_diff(r.heading_at(total - 1.0), h_out) < 1e-6, "{deg}°");
+        let loop_len = total - 19.0;
+        assert!(loop_len > FILLET_RADIUS_M * phi.abs() && loop_len < FILLET_RADIUS_M * 3.0 * TAU, "{deg}°: {loop_len}");
+        let pts: Vec<DVec2> = (0..=400).map(|i| r.point_at(9.5 + loop_len * i as f64 / 400.0)).collect();
+        assert!(pts.iter().any(|p| p.y > 10.0), "{deg}°: the loop does not reach past the corner");
+        assert!(pts.iter().all(|p| p.distance(DVec2::new(0.0, 10.0)) < 4.0 * FILLET_RADIUS_M), "{deg}°");
+        assert!(
+            (0..=400).all(|i| r.curvature_at(9.5 + loop_len * i as f64 / 400.0).abs() <= 1.0 / FILLET_RADIUS_M + 1e-9)
+        );
+    }
+}
+
+/// A drawn point that doubles back by a centimetre gets a loop of about a centimetre.
+#[test]
+fn a_jittery_reversal_gets_a_small_loop() {
+    let r = route("polyline:0,0;0,5;0,4.99;0,10");
+    assert!(r.length_m() < 10.0 + 0.2, "{}", r.length_m());
+    let n = 2000;
+    assert!((0..=n).all(|i| r.point_at(r.length_m() * i as f64 / n as f64).x.abs() < 0.05));
+}
+
+fn mps_rotation_diff(a: f64, b: f64) -> f64 {
+    crate::rotation::wrap_angle(a - b).abs()
 }
 
 #[test]
