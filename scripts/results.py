@@ -446,7 +446,10 @@ def main():
                   ("figure8", routes_json["figure8"],
                    "figure-eight (JSON, closed; x = 1.5 sin 2t, z = 4 sin t)"),
                   ("wander200", routes_json["wander200"],
-                   "200 m wandering path (JSON; curvature from three sines, radius ≥ 2.5 m)")]
+                   "200 m wandering path (JSON; curvature from three sines, radius ≥ 2.5 m)"),
+                  ("line40", "line:length=40", "straight line, 40 m"),
+                  ("outback", "polyline:0,0;0,6;0,0",
+                   "out 6 m and back (a 180° reversal, turned by a 0.5 m keyhole loop; ≈ 14.7 m)")]
 
     # Libraries.
     fixture_clips = sorted(str(p) for p in Path("fixtures/walks").glob("*.bvh"))
