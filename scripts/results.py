@@ -469,8 +469,8 @@ def main():
             d = row["description"]
             path = str(mocap / row["folder"] / row["file"])
             # Every clip described as a walk, as issue #15 counts them (10): a walk with
-            # backward and sideways stretches (09_12) is kept, the graph only keeps its
-            # primitives that move forward.
+            # backward and sideways stretches (09_12) is kept; no search uses a primitive
+            # that carries the body no way forward.
             if "walk" in d:
                 walks.append(path)
             elif "run" in d:
