@@ -7,9 +7,12 @@
 //! [`MIN_CONTACT_S`]. [`locked_path`] turns each foot's contact point
 //! (toe, else foot joint) into a ground path that is continuous by construction:
 //!
-//! - when a run of planted frames begins, the foot is *anchored* where it is shown at that
-//!   moment, and held there while the run lasts, whatever the source does under it (a
-//!   junction that moves the source foot a few centimetres is absorbed);
+//! - when a run of planted frames begins, the foot is *anchored* where it is shown, once
+//!   the captured foot has settled where the run is the source clip's own contact
+//!   ([`SETTLE_SPEED_LEGS_PER_S`]: until then it follows the source, so a heel strike's
+//!   glide ends where the source's does), and held there while the run lasts, whatever
+//!   the source does under it (a junction that moves the source foot a few centimetres is
+//!   absorbed);
 //! - if holding would pull the foot further than `hold` from where the source puts it
 //!   (the plan repeats a stance, or a junction moves the foot a long way), the anchor is
 //!   *dragged* towards the source at a speed rising smoothly from zero at `hold` to its
@@ -49,6 +52,17 @@ pub struct Leg {
     pub contact: usize,
 }
 
+/// A leg to lock, with its contact bits and how fast the captured foot moves.
+#[derive(Debug, Clone)]
+pub struct LegTrack {
+    /// The leg.
+    pub leg: Leg,
+    /// Per frame, the source clip's contact bit.
+    pub planted: Vec<bool>,
+    /// Per frame, the contact point's ground speed in the frame's own source clip, m/s.
+    pub source_speed_m_per_s: Vec<f64>,
+}
+
 /// How far a held foot may be from where the source puts it before its anchor is
 /// dragged, in leg lengths (thigh plus shin).
 pub const HOLD_LEGS: f64 = 0.25;
@@ -59,6 +73,21 @@ pub const DRAG_SPEED_LEGS_PER_S: f64 = 2.0;
 /// The mean speed, relative to the source, of a foot being released, leg lengths per
 /// second at most (a release takes longer when the foot has further to go).
 pub const RELEASE_SPEED_LEGS_PER_S: f64 = 1.0;
+
+/// The fastest the captured foot may move on the frame a run of the source clip's own
+/// contact bits is anchored, leg lengths per second. A heel strike's toe comes down low
+/// while still moving (Bandai's `walk_elderly`: 2.6 m/s for three frames, then 20–25 cm
+/// more before it stops); anchored on its first low frame, every stance was held 12–30 cm
+/// behind where the source puts it, the knee turned 0.12 rad at the release, and on a
+/// 40 m line 924 of 3,202 foot-frames were held over 15 cm off the source. Such a run
+/// follows the source until the captured foot settles and is anchored there (and one
+/// that never settles is not held). Runs found by the height rule on the assembled motion
+/// alone are anchored at once, as before: the CMU clips' floors rise from step to step,
+/// so there the rule finds swing feet passing low that the clips' own bits do not mark,
+/// and following them made the CMU walks' radius-1.5 circle skate 1.40× the sources'
+/// instead of 0.18×. At 0.5 leg/s the Bandai walks' circle skated 1.09× instead of 0.59×
+/// (docs/DECISIONS.md, "Foot lock: anchored where the foot settles").
+pub const SETTLE_SPEED_LEGS_PER_S: f64 = 1.0;
 
 /// The shortest time a release takes, seconds, whatever `blend` asks: the foot leaves
 /// the ground as the knee flexes fastest (toe-off), and an offset faded out quicker than
@@ -166,12 +195,13 @@ impl Release {
 }
 
 /// The ground path of one foot's contact point with its planted runs held (see the module
-/// docs): `source[f]` is where the source motion puts it, `planted[f]` its contact bit.
-pub fn locked_path(source: &[DVec2], planted: &[bool], p: &LockParams) -> Vec<DVec2> {
+/// docs): `source[f]` is where the source motion puts it, `planted[f]` its contact bit,
+/// `settled[f]` whether the captured foot has stopped ([`SETTLE_SPEED_LEGS_PER_S`]).
+pub fn locked_path(source: &[DVec2], planted: &[bool], settled: &[bool], p: &LockParams) -> Vec<DVec2> {
     let mut out: Vec<DVec2> = Vec::with_capacity(source.len());
     let mut anchor: Option<DVec2> = None;
     let mut release: Option<Release> = None;
-    for (f, (&s, &down)) in source.iter().zip(planted).enumerate() {
+    for (f, ((&s, &down), &still)) in source.iter().zip(planted).zip(settled).enumerate() {
         if !down {
             if let Some(a) = anchor.take() {
                 // The foot leaves the ground moving as the source's does, displaced by the
@@ -200,7 +230,8 @@ pub fn locked_path(source: &[DVec2], planted: &[bool], p: &LockParams) -> Vec<DV
         if released {
             release = None;
         }
-        if down {
+        // A run is anchored once the captured foot has settled.
+        if down && (anchor.is_some() || still) {
             // Anchored where the foot is shown when the run begins.
             let a = anchor.unwrap_or_else(|| {
                 release = None;
@@ -318,7 +349,7 @@ pub fn solve_leg(
 #[allow(clippy::too_many_arguments)]
 pub fn lock_feet(
     sk: &Skeleton,
-    legs: &[(Leg, Vec<bool>)],
+    legs: &[LegTrack],
     translations: &[DVec3],
     rotations: &mut [DQuat],
     forward: &[DVec3],
@@ -330,7 +361,7 @@ pub fn lock_feet(
     let frames = rotations.len() / nj;
     let mut world = Vec::with_capacity(nj);
     // Only the legs' joints and what they hang from are read.
-    let contacts: Vec<usize> = legs.iter().map(|(leg, _)| leg.contact).collect();
+    let contacts: Vec<usize> = legs.iter().map(|l| l.leg.contact).collect();
     let needed = with_ancestors(sk, &contacts);
     let fk =
         |t: &[DVec3], r: &[DQuat], world: &mut Vec<(DQuat, DVec3)>| forward_kinematics_of(sk, t, r, &needed, world);
@@ -340,7 +371,7 @@ pub fn lock_feet(
     let mut leg_m = vec![0.0_f64; legs.len()];
     for f in 0..frames {
         fk(&translations[f * nj..(f + 1) * nj], &rotations[f * nj..(f + 1) * nj], &mut world);
-        for (li, (leg, _)) in legs.iter().enumerate() {
+        for (li, LegTrack { leg, .. }) in legs.iter().enumerate() {
             let c = world[leg.contact].1;
             paths[li].push(DVec2::new(c.x, c.z));
             heights[li].push(c.y);
@@ -350,20 +381,24 @@ pub fn lock_feet(
     let locked: Vec<Vec<DVec2>> = legs
         .iter()
         .enumerate()
-        .map(|(li, (_, source_planted))| {
+        .map(|(li, track)| {
             // Planted where the source clip says so, and where the foot is in contact by
             // The rule of docs/CLI.md#metrics over this motion itself: clips whose floors lie at different
             // heights (CMU's rise by centimetres per step) put this motion's ground level
             // elsewhere than each clip's own, and a low foot that slides is skating.
             let own = mps_model::contact::planted(&heights[li]);
-            let planted: Vec<bool> = source_planted.iter().zip(&own).map(|(a, b)| *a || *b).collect();
+            let planted: Vec<bool> = track.planted.iter().zip(&own).map(|(a, b)| *a || *b).collect();
             let min_frames = ((MIN_CONTACT_S * fps).ceil() as usize).max(2);
             let planted = without_short_runs(&planted, min_frames);
-            locked_path(&paths[li], &planted, &LockParams::for_leg(leg_m[li], fps, blend, max_speed_m_per_s))
+            let settle = SETTLE_SPEED_LEGS_PER_S * leg_m[li];
+            let settled: Vec<bool> =
+                track.source_speed_m_per_s.iter().zip(&track.planted).map(|(&v, &bit)| !bit || v <= settle).collect();
+            let params = LockParams::for_leg(leg_m[li], fps, blend, max_speed_m_per_s);
+            locked_path(&paths[li], &planted, &settled, &params)
         })
         .collect();
     for f in 0..frames {
-        for (li, (leg, _)) in legs.iter().enumerate() {
+        for (li, LegTrack { leg, .. }) in legs.iter().enumerate() {
             let shift = locked[li][f] - paths[li][f];
             if shift.length() < 1e-6 {
                 continue;
@@ -429,10 +464,35 @@ mod tests {
         }
     }
 
+    /// Settled where the source moved at most `step` since the previous frame.
+    fn settled_below(source: &[DVec2], step: f64) -> Vec<bool> {
+        (0..source.len()).map(|f| f == 0 || (source[f] - source[f - 1]).length() <= step).collect()
+    }
+
+    #[test]
+    fn a_run_that_begins_while_the_foot_glides_is_anchored_where_it_settles() {
+        // A heel strike: planted from frame 5 while the foot still moves 0.09, 0.06, 0.03
+        // m per frame, then it stands at 0.18 m; the swing before it is not planted.
+        let stops = [0.0, 0.03, 0.06, 0.09, 0.12, 0.15, 0.18];
+        let source: Vec<DVec2> = (0..20).map(|f: usize| DVec2::new(0.0, stops[f.min(6)] + 0.0)).collect();
+        let planted: Vec<bool> = (0..20).map(|f| f >= 4).collect();
+        let out = locked_path(&source, &planted, &settled_below(&source, 0.02), &params());
+        assert_eq!(&out[..7], &source[..7], "follows the glide");
+        assert!(out[7..].iter().all(|p| *p == source[6]), "held where it stopped: {out:?}");
+    }
+
+    #[test]
+    fn a_run_that_never_settles_is_not_held() {
+        // A swing foot passing low: planted by the height rule, moving 0.1 m per frame.
+        let source: Vec<DVec2> = (0..20).map(|f| DVec2::new(0.0, 0.1 * f as f64)).collect();
+        let planted: Vec<bool> = (0..20).map(|f| (8..13).contains(&f)).collect();
+        assert_eq!(locked_path(&source, &planted, &settled_below(&source, 0.02), &params()), source);
+    }
+
     #[test]
     fn a_held_foot_absorbs_a_small_junction_jump() {
         let source: Vec<DVec2> = (0..20).map(|f| DVec2::new(if f < 10 { 0.0 } else { 0.1 }, 0.0)).collect();
-        let out = locked_path(&source, &[true; 20], &params());
+        let out = locked_path(&source, &[true; 20], &[true; 20], &params());
         assert!(out.iter().all(|p| *p == DVec2::ZERO), "{out:?}");
     }
 
@@ -448,7 +508,7 @@ mod tests {
         source.extend((1..=20).map(|k| last + DVec2::new(0.0, 0.1 * k as f64)));
         let planted: Vec<bool> = (0..source.len()).map(|f| f < 54).collect();
         let p = params();
-        let out = locked_path(&source, &planted, &p);
+        let out = locked_path(&source, &planted, &vec![true; source.len()], &p);
         for f in 1..54 {
             let step = (out[f] - out[f - 1]).length();
             assert!(step <= p.drag_m_per_frame + 1e-12, "frame {f}: planted foot moved {step} m");
@@ -471,7 +531,7 @@ mod tests {
             let source: Vec<DVec2> =
                 (0..40).map(|f| DVec2::new(0.0, if f < 10 { 0.0 } else { gap + 0.01 * (f as f64 - 10.0) })).collect();
             let planted: Vec<bool> = (0..40).map(|f| f < 11).collect();
-            let out = locked_path(&source, &planted, &params());
+            let out = locked_path(&source, &planted, &[true; 40], &params());
             assert!(out[..11].iter().all(|p| *p == DVec2::ZERO));
             (11..40).filter(|&f| out[f] != source[f]).count()
         };
@@ -483,7 +543,7 @@ mod tests {
     fn a_new_run_starts_where_the_released_foot_is_shown() {
         let source: Vec<DVec2> = (0..30).map(|f| DVec2::new(0.0, if f < 5 { 0.0 } else { 0.15 })).collect();
         let planted: Vec<bool> = (0..30).map(|f| !(8..11).contains(&f)).collect();
-        let out = locked_path(&source, &planted, &params());
+        let out = locked_path(&source, &planted, &[true; 30], &params());
         for f in 1..30 {
             assert!((out[f] - out[f - 1]).length() < 0.05, "frame {f}: {:?} → {:?}", out[f - 1], out[f]);
         }
@@ -496,7 +556,7 @@ mod tests {
         let source: Vec<DVec2> =
             (0..40).map(|f| DVec2::new(0.0, 0.1 * f.min(20) as f64 + if f >= 10 { 0.3 } else { 0.0 })).collect();
         let p = LockParams { max_step_m: 0.12, ..params() };
-        let out = locked_path(&source, &[false; 40], &p);
+        let out = locked_path(&source, &[false; 40], &[true; 40], &p);
         assert!(out.windows(2).all(|w| (w[1] - w[0]).length() <= 0.12 + 1e-12), "{out:?}");
         assert_eq!(&out[..10], &source[..10]);
         assert!(out[10] != source[10]);

@@ -30,7 +30,7 @@ use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::library::{CONTACT_LEFT, CONTACT_RIGHT};
 use mps_model::formats::plan::PlanFile;
-use mps_model::route::Route;
+use mps_model::route::{DVec2, Route};
 use mps_model::{Clip, DQuat, DVec3};
 
 /// Every knob of assembly.
@@ -246,6 +246,48 @@ fn source_foot_speed(graph: &GraphFile, sources: &[place::FrameSource]) -> f64 {
     }
 }
 
+/// Per leg, per output frame, how fast the contact point moves over the ground in the
+/// frame's own source clip (from the previous source frame; the next for a clip's first),
+/// m/s: where the captured foot itself settles, before the plan bends it onto the route
+/// or a junction moves it ([`footlock::SETTLE_SPEED_LEGS_PER_S`]).
+fn source_contact_speeds(
+    graph: &GraphFile,
+    sk: &mps_model::Skeleton,
+    sources: &[place::FrameSource],
+    contacts: &[usize],
+) -> Vec<Vec<f64>> {
+    let nj = sk.len();
+    let needed = mps_model::clip::with_ancestors(sk, contacts);
+    let (mut t, mut r, mut world) = (Vec::with_capacity(nj), Vec::with_capacity(nj), Vec::with_capacity(nj));
+    let mut ground = |clip: usize, frame: usize| -> Vec<DVec2> {
+        let c = &graph.clips[clip];
+        t.clear();
+        r.clear();
+        for (j, joint) in sk.joints().iter().enumerate() {
+            let p = c.translations[frame * nj + j];
+            let q = c.rotations[frame * nj + j];
+            t.push(if j == 0 || joint.has_position_channels() {
+                DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+            } else {
+                joint.offset
+            });
+            r.push(DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize());
+        }
+        mps_model::clip::forward_kinematics_of(sk, &t, &r, &needed, &mut world);
+        contacts.iter().map(|&k| DVec2::new(world[k].1.x, world[k].1.z)).collect()
+    };
+    let mut speeds = vec![Vec::with_capacity(sources.len()); contacts.len()];
+    for src in sources {
+        let frames = graph.clips[src.clip].frames as usize;
+        let other = if src.frame > 0 { src.frame - 1 } else { (src.frame + 1).min(frames.saturating_sub(1)) };
+        let (a, b) = (ground(src.clip, src.frame), ground(src.clip, other));
+        for (k, out) in speeds.iter_mut().enumerate() {
+            out.push((a[k] - b[k]).length() * graph.body.fps);
+        }
+    }
+    speeds
+}
+
 /// The output frames where a step starts and that are smoothed: all of them with the
 /// paper's smoothing, else only those that start a jump (a natural continuation is the
 /// source's own next frame, with nothing to hide).
@@ -360,10 +402,16 @@ pub fn assemble(
     smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &facing, &junctions, cfg);
     if cfg.foot_lock {
         if let Some(feet) = graph.body.feet {
+            let speeds = source_contact_speeds(graph, &sk, &sources, &[feet[0] as usize, feet[1] as usize]);
             let legs: Vec<_> = [(feet[0], CONTACT_LEFT), (feet[1], CONTACT_RIGHT)]
                 .iter()
-                .filter_map(|&(j, bit)| {
-                    footlock::leg_of(&sk, j as usize).map(|leg| (leg, contacts.iter().map(|c| c & bit != 0).collect()))
+                .zip(speeds)
+                .filter_map(|(&(j, bit), speed)| {
+                    footlock::leg_of(&sk, j as usize).map(|leg| footlock::LegTrack {
+                        leg,
+                        planted: contacts.iter().map(|c| c & bit != 0).collect(),
+                        source_speed_m_per_s: speed,
+                    })
                 })
                 .collect();
             let cap = FOOT_SPEED_MARGIN * source_foot_speed(graph, &sources);

@@ -1,4 +1,5 @@
-//! The whole pipeline through the real binary, on the project's fixture clips.
+//! The whole pipeline through the real binary, on the project's fixture clips (and on a real
+//! clip where the shared motion-capture folder is there).
 
 mod common;
 use common::*;
@@ -220,4 +221,30 @@ fn two_runs_filling_one_cache_at_once_both_succeed() {
         &["run", walks.to_str().unwrap(), "--route", "line:length=5", "-o", "m2.bvh", "--cache", "c", "--json"],
     ));
     assert_eq!(again["reused"], serde_json::json!(["library", "graph", "plan"]));
+}
+
+/// A heel strike whose toe comes down low while still gliding (Bandai's `walk_elderly`:
+/// 2.6 m/s for three frames) is held where the foot settles, not where it first dips:
+/// held from the first low frame, every stance stood 12–30 cm off the source and its
+/// release turned the knee 1.37× the clip's own largest step (docs/DECISIONS.md, "Foot
+/// lock: anchored where the foot settles").
+#[test]
+fn a_gliding_heel_strike_is_held_where_the_foot_settles() {
+    let Some(mocap) = mps_io::mocap_dir() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let clip = mocap.join("bandai_namco_2/dataset-2_walk_elderly_001.bvh");
+    let clip = clip.to_str().unwrap();
+    json_of(&mps(d, &["extract", clip, "-o", "lib.mpslib", "--json"]));
+    json_of(&mps(d, &["graph", "lib.mpslib", "-o", "g.mpsgraph", "--json"]));
+    json_of(&mps(d, &["plan", "g.mpsgraph", "--route", "line:length=20", "-o", "p.mpsplan", "--json"]));
+    json_of(&mps(d, &["assemble", "p.mpsplan", "--graph", "g.mpsgraph", "-o", "out.bvh", "--json"]));
+    let out = json_of(&mps(d, &["eval", "out.bvh", "--json"]));
+    let source = json_of(&mps(d, &["eval", clip, "--json"]));
+    let (jump, own) = (out["max_joint_jump_rad"].as_f64().unwrap(), source["max_joint_jump_rad"].as_f64().unwrap());
+    let (skate, own_skate) =
+        (out["foot_skate_m_per_s"].as_f64().unwrap(), source["foot_skate_m_per_s"].as_f64().unwrap());
+    eprintln!("largest joint jump {jump:.3} rad (source {own:.3}), skate {skate:.3} m/s (source {own_skate:.3})");
+    assert!(jump <= 1.1 * own, "largest joint jump {jump} rad against the source's {own}");
+    assert!(skate <= own_skate, "skate {skate} m/s against the source's {own_skate}");
 }
