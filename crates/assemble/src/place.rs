@@ -114,6 +114,34 @@ pub fn route_pose(route: &Route, s_m: f64) -> (DVec2, f64) {
     (p + DVec2::new(h.sin(), h.cos()) * beyond, h)
 }
 
+/// Half the stretch of route, metres, whose mean direction the body faces
+/// ([`facing_at`]).
+pub const FACING_HALF_WIDTH_M: f64 = 0.15;
+
+/// The heading the body faces at route position `s_m`: the direction of the chord from
+/// `s_m − FACING_HALF_WIDTH_M` to `s_m + FACING_HALF_WIDTH_M` (the mean of the route's
+/// tangent over that stretch; the route continued straight beyond its ends, as for
+/// placing). Inside a stretch of one curvature (a line, an arc, a fillet) that is the
+/// tangent at `s_m` itself; where the route's heading changes faster than a body can turn
+/// (a hand-drawn path's jitter: a 10 m line drawn with 4 cm zig-zags every 5 cm made the
+/// root turn 1.05 rad in one frame) the body faces the stretch's mean direction instead
+/// of swinging with every kink. The motion starts facing along the tangent at the route's
+/// first point (docs/CLI.md#routes) and eases into the chord's direction over the first
+/// two half-widths. Unwrapped like [`Route::heading_unwrapped_at`]; the hips still sit on
+/// the route itself.
+pub fn facing_at(route: &Route, s_m: f64) -> f64 {
+    let (_, tangent) = route_pose(route, s_m);
+    let chord = route_pose(route, s_m + FACING_HALF_WIDTH_M).0 - route_pose(route, s_m - FACING_HALF_WIDTH_M).0;
+    if chord.length() <= 1e-9 {
+        return tangent;
+    }
+    let pi = std::f64::consts::PI;
+    let mean = tangent + (chord.x.atan2(chord.y) - tangent + pi).rem_euclid(2.0 * pi) - pi;
+    let first = route.heading_unwrapped_at(0.0);
+    let x = (s_m / (2.0 * FACING_HALF_WIDTH_M)).clamp(0.0, 1.0);
+    first + (mean - first) * x * x * (3.0 - 2.0 * x)
+}
+
 /// Frames over which a jump in the sway at a junction is faded out.
 pub const SWAY_FADE_FRAMES: usize = 12;
 
@@ -166,14 +194,17 @@ fn fade_weight(since: usize) -> f64 {
 
 /// The rigid ground move (yaw about y, then a shift on the ground) that places a source
 /// frame with ground data `g` at route position `s_m`. `sway` is the (leftward offset m,
-/// yaw rad) to keep about the route, or `None` to pin the hips to it as the paper does.
+/// yaw rad) to keep about the route, the body facing [`facing_at`], or `None` to pin the
+/// hips to it and face its tangent as the paper does.
 pub fn ground_move(
     route: &Route,
     g: &mps_model::formats::library::GroundFrame,
     s_m: f64,
     sway: Option<(f64, f64)>,
 ) -> (f64, DVec3) {
-    let (p, theta) = route_pose(route, s_m);
+    let (p, tangent) = route_pose(route, s_m);
+    // The paper's placement faces the tangent itself.
+    let theta = if sway.is_some() { facing_at(route, s_m) } else { tangent };
     let (src_heading, target) = match sway {
         // The facing becomes tangent + sway yaw; the hips sit at the sway offset to the
         // left of the route point.
@@ -196,6 +227,34 @@ pub fn clip_locomotion(graph: &GraphFile) -> Vec<Locomotion> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_body_faces_the_tangent_on_an_arc_and_the_mean_direction_on_a_jittery_path() {
+        let circle = Route::parse_spec("circle:radius=3").unwrap();
+        assert_eq!(facing_at(&circle, 0.0), circle.heading_unwrapped_at(0.0));
+        for k in 0..180 {
+            let s = 0.3 + 0.1 * k as f64;
+            let d = facing_at(&circle, s) - circle.heading_unwrapped_at(s);
+            // (The route holds the circle as short pieces: chord and tangent differ by
+            // their rounding, 10⁻⁴ rad.)
+            assert!(d.abs() < 1e-3, "circle at {s} m: {d} rad off the tangent");
+        }
+        // A 10 m line drawn with 4 cm zig-zags every 5 cm: the tangent swings by about
+        // 1.3 rad from one kink to the next; the facing stays near the line's direction.
+        let points: Vec<String> = (0..200).map(|i| format!("{},{}", 0.05 * i as f64, 0.04 * (i % 2) as f64)).collect();
+        let saw = Route::parse_spec(&format!("polyline:{}", points.join(";"))).unwrap();
+        let along = saw.heading_unwrapped_at(saw.length_m() / 2.0);
+        let (mut last, mut widest_tangent) = (facing_at(&saw, 0.5), 0.0_f64);
+        for k in 1..200 {
+            let s = 0.5 + 0.04 * k as f64;
+            let f = facing_at(&saw, s);
+            assert!((f - last).abs() < 0.1, "at {s} m the facing turned {} rad", f - last);
+            assert!((f - std::f64::consts::FRAC_PI_2).abs() < 0.2, "at {s} m facing {f}, the line runs at π/2");
+            widest_tangent = widest_tangent.max((saw.heading_unwrapped_at(s) - along).abs());
+            last = f;
+        }
+        assert!(widest_tangent > 0.5, "the route itself zig-zags: {widest_tangent}");
+    }
 
     #[test]
     fn a_jump_in_sway_at_a_junction_fades_out_smoothly() {
