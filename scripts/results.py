@@ -61,7 +61,8 @@ METHODS = [
      "the paper as written (`--paper`): segmentation threshold 0.35 (the paper's primitive "
      "length), every pair scored and every successor kept (rows normalised over all N), no "
      "pruning, −lg P transition costs, loops of any length, 0.5 connectivity to clip "
-     "starts, adapted Dijkstra, pelvis pinned to the route, feet not locked"),
+     "starts, adapted Dijkstra, pelvis pinned to the route, feet not locked, the motion stopping where its "
+     "last primitive ends"),
     ("paper, our cut", "paper", "paper", False, False,
      "the paper's method on our segmentation (threshold 0.15: primitives half the paper's "
      "length) and our sparse graph (20 best successors, largest strongly connected "
@@ -88,6 +89,10 @@ GEN_METHODS = [m for m in METHODS if m[0] in ("paper", "everything")]
 # The methods assembled with the default smoothing; the others, the paper's method and its
 # one-change rows, with the paper's (`--paper-smoothing`).
 DEFAULT_SMOOTHING = {"+junction smoothing", "everything", "paper weights", "junction costs"}
+# The methods that end on the route's end (the default finish: the last clip played on or
+# trimmed, the strides scaled by at most 2 %); the others stop where their last primitive
+# ends, as the paper does (`--no-finish`).
+DEFAULT_FINISH = {"everything", "paper weights", "junction costs"}
 # The one-change rows (each the "paper, our cut" base with one change).
 ONE_CHANGE = [m for m in METHODS if m[0].startswith("+")]
 
@@ -227,6 +232,7 @@ class Study:
         back to the paper's search (recorded in the plan as `fallback`)."""
         label, variant, search, sway, lock, _ = method
         paper_smoothing = label not in DEFAULT_SMOOTHING
+        finish = label in DEFAULT_FINISH
         p = self.plan(lib, variant, search, route_name, route, budget)
         if not p["ok"] and search in ("optimal", "bounded") and "--max-expansions" in p["error"]:
             failed = p
@@ -234,28 +240,30 @@ class Study:
             p = self.plan(lib, variant, search, route_name, route, budget)
             p["fallback"] = failed["error"]
         pk = (lib, variant, search, route_name)
-        key = (pk, sway, lock, paper_smoothing)
+        key = (pk, sway, lock, paper_smoothing, finish)
         if key in self.motions:
             m = self.motions[key]
             if svg and p["ok"]:
-                self._assemble(p, lib, variant, sway, lock, paper_smoothing, [svg])
+                self._assemble(p, lib, variant, sway, lock, paper_smoothing, finish, [svg])
             return m
         if not p["ok"]:
             m = {"ok": False, "plan": p}
         else:
             stem = (f"{lib}-{variant}-{search}-{route_name}-{'sway' if sway else 'nosway'}-"
-                    f"{'lock' if lock else 'nolock'}{'-papersmooth' if paper_smoothing else ''}")
+                    f"{'lock' if lock else 'nolock'}{'-papersmooth' if paper_smoothing else ''}"
+                    f"{'' if finish else '-nofinish'}")
             bvh = self.out / f"{stem}.bvh"
             outs = [bvh] + ([svg] if svg else [])
-            self._assemble(p, lib, variant, sway, lock, paper_smoothing, outs)
+            self._assemble(p, lib, variant, sway, lock, paper_smoothing, finish, outs)
             _, ev, _ = self.r.json(["eval", bvh, "--route", route])
             m = {"ok": True, "plan": p, "eval": ev, "bvh": bvh}
         self.motions[key] = m
         return m
 
-    def _assemble(self, p, lib, variant, sway, lock, paper_smoothing, outs):
+    def _assemble(self, p, lib, variant, sway, lock, paper_smoothing, finish, outs):
         flags = (([] if sway else ["--no-sway"]) + ([] if lock else ["--no-foot-lock"])
-                 + (["--paper-smoothing"] if paper_smoothing else []))
+                 + (["--paper-smoothing"] if paper_smoothing else [])
+                 + ([] if finish else ["--no-finish"]))
         o = []
         for x in outs:
             o += ["-o", x]

@@ -54,8 +54,9 @@ pub struct Config {
     /// The fewest frames over which a released foot lock eases onto the source motion.
     pub lock_blend: usize,
     /// End at the route's end: play the last primitive's clip on, or trim it, to the frame
-    /// nearest the end ([`place::finish_at_end`]; off: stop where the plan's last primitive
-    /// ends, anywhere within the end tolerance, as in the paper).
+    /// nearest the end ([`place::finish_at_end`]), then scale the strides by at most 2 % to
+    /// land on it ([`place::stretch_to_end`]); off: stop where the plan's last primitive
+    /// ends, anywhere within the end tolerance, as in the paper.
     pub finish: bool,
 }
 
@@ -358,6 +359,7 @@ pub fn assemble(
     let (mut sources, mut replaced) = place::frame_sources(plan, graph, &locos);
     if cfg.finish {
         place::finish_at_end(&mut sources, &mut replaced, &locos, route.length_m());
+        place::stretch_to_end(&mut sources, route.length_m());
     }
     let hips = graph.body.hips as usize;
     let on_hips_path: Vec<bool> = (0..nj).map(|j| sk.is_in_subtree(hips, j)).collect();

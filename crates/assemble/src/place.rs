@@ -105,6 +105,27 @@ pub fn finish_at_end(
     }
 }
 
+/// The most [`stretch_to_end`] scales a motion's route positions, as a share.
+pub const MAX_STRETCH: f64 = 0.02;
+
+/// Scales every frame's route position so that the last lands on the route's end `end_m`,
+/// by at most [`MAX_STRETCH`] either way: each frame's ground step becomes its own times
+/// one factor. When its last clip has no frames left to play on ([`finish_at_end`]) a plan
+/// ends wherever its end tolerance let it, often a quarter metre short (the paper-analogue
+/// library's clips end where their loops jump back, and the cheapest plan ends on such a
+/// frame: circle r = 3 0.17 m short, coverage 0.991); spread over the whole motion that is
+/// under 1 % of each stride, which a held foot absorbs.
+pub fn stretch_to_end(out: &mut [FrameSource], end_m: f64) {
+    let Some(last) = out.last() else { return };
+    if !(last.s_m > 0.0 && end_m > 0.0) {
+        return;
+    }
+    let k = (end_m / last.s_m).clamp(1.0 - MAX_STRETCH, 1.0 + MAX_STRETCH);
+    for f in out.iter_mut() {
+        f.s_m *= k;
+    }
+}
+
 /// The route point and heading at `s`, continued straight beyond the ends.
 pub fn route_pose(route: &Route, s_m: f64) -> (DVec2, f64) {
     let len = route.length_m();
@@ -254,6 +275,23 @@ mod tests {
             last = f;
         }
         assert!(widest_tangent > 0.5, "the route itself zig-zags: {widest_tangent}");
+    }
+
+    #[test]
+    fn strides_are_scaled_to_land_on_the_end_by_at_most_the_cap() {
+        let frames = |last_m: f64| -> Vec<FrameSource> {
+            (0..=10).map(|f| FrameSource { clip: 0, frame: f, step: 0, s_m: last_m * f as f64 / 10.0 }).collect()
+        };
+        let mut short = frames(9.9);
+        stretch_to_end(&mut short, 10.0);
+        assert!((short[10].s_m - 10.0).abs() < 1e-12 && short[0].s_m == 0.0);
+        assert!((short[5].s_m - 5.0).abs() < 1e-12, "one factor for every step");
+        let mut far = frames(9.0);
+        stretch_to_end(&mut far, 10.0);
+        assert!((far[10].s_m - 9.0 * (1.0 + MAX_STRETCH)).abs() < 1e-12, "capped: {}", far[10].s_m);
+        let mut past = frames(10.1);
+        stretch_to_end(&mut past, 10.0);
+        assert!((past[10].s_m - 10.0).abs() < 1e-12);
     }
 
     #[test]
