@@ -15,6 +15,36 @@ const PARALLEL_PARENTS: usize = 256;
 /// Successors whose table cells [`paper_check`] asks for at once.
 const PREFETCH: usize = 16;
 
+/// The candidates of all `parts` into `out` in order of target, then floor, then parent:
+/// a counting sort on the target (`counts` has one zeroed counter per vertex and one
+/// more, and is left zeroed), then each target's few candidates sorted in place. On the
+/// 100k-primitive tiled graph's 40 m sine the check's 70 levels hold 3.35M candidates
+/// over 95k targets: joined into one vector and sorted by comparison on both cores they
+/// took 0.18 s, this 0.09 s.
+fn by_target(parts: &[Vec<Candidate>], counts: &mut [u32], out: &mut Vec<Candidate>) {
+    let candidates = || parts.iter().flatten();
+    for c in candidates() {
+        counts[c.0 as usize + 1] += 1;
+    }
+    let mut at = 0u32;
+    for k in counts.iter_mut() {
+        at += *k;
+        *k = at - *k;
+    }
+    // counts[t + 1] is now where target t's run starts; filling moves it to the run's end.
+    out.clear();
+    out.resize(parts.iter().map(Vec::len).sum(), (0, 0.0, 0, 0.0));
+    for &c in candidates() {
+        let slot = &mut counts[c.0 as usize + 1];
+        out[*slot as usize] = c;
+        *slot += 1;
+    }
+    counts.fill(0);
+    for run in out.chunk_by_mut(|a, b| a.0 == b.0) {
+        run.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)));
+    }
+}
+
 /// [`paper_below`] with a heuristic, level by level on all cores (A*'s check).
 ///
 /// The paper's search keeps, of every (level, primitive), the candidate with the least d,
@@ -39,6 +69,8 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
     let mut level: Vec<u32> = vec![0];
     let (mut best, mut expanded, mut told) = (None::<u32>, 0u64, 0u64);
     let goal_m = p.goal_m();
+    // The candidates by target, and the counting sort's counters (one per vertex).
+    let (mut sorted, mut counts) = (Vec::new(), vec![0u32; g.len() + 1]);
     while !level.is_empty() {
         // Goals end their paths; the rest below the bound and the best goal expand.
         let mut parents = Vec::with_capacity(level.len());
@@ -112,7 +144,6 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
             }
             (kept, last)
         };
-        let order = |a: &Candidate, b: &Candidate| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2));
         // (On all cores where a level is large: a small graph's levels cost less than
         // handing them to the thread pool.)
         let parallel = parents.len() >= PARALLEL_PARENTS;
@@ -123,18 +154,13 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
             }
             out
         };
-        let mut candidates: Vec<Candidate> = if parallel {
-            parents.par_chunks(PARALLEL_PARENTS / 4).map(of_all).collect::<Vec<_>>().concat()
+        let candidates: Vec<Vec<Candidate>> = if parallel {
+            parents.par_chunks(PARALLEL_PARENTS / 4).map(of_all).collect()
         } else {
-            of_all(&parents)
+            vec![of_all(&parents)]
         };
-        let groups: Vec<&[Candidate]> = if parallel {
-            candidates.par_sort_unstable_by(order);
-            candidates.chunk_by(|a, b| a.0 == b.0).collect()
-        } else {
-            candidates.sort_unstable_by(order);
-            candidates.chunk_by(|a, b| a.0 == b.0).collect()
-        };
+        by_target(&candidates, &mut counts, &mut sorted);
+        let groups: Vec<&[Candidate]> = sorted.chunk_by(|a, b| a.0 == b.0).collect();
         let priced: Vec<(Option<Node>, Option<Memo>)> =
             if parallel { groups.par_iter().map(survivor).collect() } else { groups.iter().map(survivor).collect() };
         let targets: Vec<usize> = groups.iter().map(|group| group[0].0 as usize).collect();
@@ -257,6 +283,28 @@ mod tests {
     use crate::fitness::HeadingTable;
     use crate::view::PlanGraph;
     use mps_model::route::Route;
+
+    #[test]
+    fn candidates_by_target_are_in_the_comparison_sorts_order() {
+        let mut uniform = crate::testing::uniform(7);
+        let (n, mut counts, mut out) = (50usize, vec![0u32; 51], Vec::new());
+        for round in 0..5 {
+            let candidates: Vec<Candidate> = (0..200 * round)
+                .map(|_| {
+                    let t = (uniform(0.0, n as f64) as u32).min(n as u32 - 1);
+                    // Repeated floors, so that the parent decides some ties.
+                    (t, uniform(0.0, 8.0).floor(), uniform(0.0, 1e4) as u32, uniform(0.0, 1.0))
+                })
+                .collect();
+            let parts: Vec<Vec<Candidate>> = candidates.chunks(77).map(<[Candidate]>::to_vec).collect();
+            by_target(&parts, &mut counts, &mut out);
+            let mut expected = candidates.clone();
+            expected.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+            let key = |c: &Candidate| (c.0, c.1.to_bits(), c.2);
+            assert_eq!(out.iter().map(key).collect::<Vec<_>>(), expected.iter().map(key).collect::<Vec<_>>());
+            assert!(counts.iter().all(|&c| c == 0), "the counters are left zeroed");
+        }
+    }
 
     /// A random graph: vertices of 4–15 frames walking forward with some turning, six
     /// random successors each (one of them the next vertex).
