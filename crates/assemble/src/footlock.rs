@@ -471,10 +471,9 @@ mod tests {
 
     #[test]
     fn a_run_that_begins_while_the_foot_glides_is_anchored_where_it_settles() {
-        // A heel strike: planted from frame 5 while the foot still moves 0.09, 0.06, 0.03
-        // m per frame, then it stands at 0.18 m; the swing before it is not planted.
-        let stops = [0.0, 0.03, 0.06, 0.09, 0.12, 0.15, 0.18];
-        let source: Vec<DVec2> = (0..20).map(|f: usize| DVec2::new(0.0, stops[f.min(6)] + 0.0)).collect();
+        // A heel strike: planted from frame 4 while the foot still moves 3 cm a frame; it
+        // stops at 0.18 m on frame 6.
+        let source: Vec<DVec2> = (0..20).map(|f: usize| DVec2::new(0.0, 0.03 * f.min(6) as f64)).collect();
         let planted: Vec<bool> = (0..20).map(|f| f >= 4).collect();
         let out = locked_path(&source, &planted, &settled_below(&source, 0.02), &params());
         assert_eq!(&out[..7], &source[..7], "follows the glide");
