@@ -19,8 +19,9 @@
 //!   cap at twice `hold`, instead of being let go at once;
 //! - when the run ends the foot is *released*: it moves as the source's foot does, and
 //!   the offset it had on its last planted frame fades out (cosine, as in
-//!   inertialization) over at least `blend` frames, more when it is larger, so its speed
-//!   relative to the source stays under a cap;
+//!   inertialization) over the whole swing, until the frame before the next contact, and
+//!   over at least `blend` frames, more when it is larger, so its speed relative to the
+//!   source stays under a cap;
 //! - a foot that is not held never moves faster than a cap (the fastest foot of the
 //!   source clips): a junction between ill-matched poses would otherwise flick it; held
 //!   back, it catches up with the source as soon as the source is slower than the cap.
@@ -201,6 +202,11 @@ pub fn locked_path(source: &[DVec2], planted: &[bool], settled: &[bool], p: &Loc
     let mut out: Vec<DVec2> = Vec::with_capacity(source.len());
     let mut anchor: Option<DVec2> = None;
     let mut release: Option<Release> = None;
+    // Per frame, the next frame (from it on) that is planted, or the motion's length.
+    let mut next_down = vec![source.len(); source.len() + 1];
+    for f in (0..source.len()).rev() {
+        next_down[f] = if planted[f] { f } else { next_down[f + 1] };
+    }
     for (f, ((&s, &down), &still)) in source.iter().zip(planted).zip(settled).enumerate() {
         if !down {
             if let Some(a) = anchor.take() {
@@ -208,7 +214,11 @@ pub fn locked_path(source: &[DVec2], planted: &[bool], settled: &[bool], p: &Loc
                 // offset it had on its last planted frame, which then fades out.
                 let offset = a - source[f - 1];
                 let far = offset.length() / p.release_m_per_frame.max(1e-9);
-                let frames = p.min_release_frames.max(far.ceil().min(1e6) as usize);
+                // Spread over the swing (a release of the shortest length added its
+                // speed where the knee already flexes fastest), ending on the source as
+                // the next contact begins.
+                let swing = next_down[f] - f;
+                let frames = p.min_release_frames.max(far.ceil().min(1e6) as usize).max(swing.saturating_sub(1));
                 release = Some(Release { offset, start: f, frames });
             }
         }
@@ -524,18 +534,27 @@ mod tests {
     }
 
     #[test]
-    fn release_takes_at_least_blend_frames_and_longer_from_further() {
-        // Frames after the run in which the foot is off the source.
-        let run = |gap: f64| {
+    fn release_lasts_the_swing_and_longer_from_further() {
+        // Frames of the swing (after the run that ends at frame 10, before the next
+        // contact at `next`) in which the foot is off the source, and the foot where the
+        // next contact begins.
+        let run = |gap: f64, next: usize| {
             let source: Vec<DVec2> =
                 (0..40).map(|f| DVec2::new(0.0, if f < 10 { 0.0 } else { gap + 0.01 * (f as f64 - 10.0) })).collect();
-            let planted: Vec<bool> = (0..40).map(|f| f < 11).collect();
+            let planted: Vec<bool> = (0..40).map(|f| f < 11 || f >= next).collect();
             let out = locked_path(&source, &planted, &[true; 40], &params());
             assert!(out[..11].iter().all(|p| *p == DVec2::ZERO));
-            (11..40).filter(|&f| out[f] != source[f]).count()
+            ((11..next).filter(|&f| out[f] != source[f]).count(), (out[next.min(39)] - source[next.min(39)]).length())
         };
-        assert_eq!(run(0.01), 3, "min_release_frames");
-        assert_eq!(run(0.15), 8, "15 cm at 2 cm per frame");
+        let (off, at_contact) = run(0.01, 20);
+        assert_eq!(off, 8, "faded over the swing's nine frames, on the source on its last");
+        assert!(at_contact < 1e-12, "the next contact is anchored on the source: {at_contact}");
+        assert_eq!(run(0.01, 40).0, 28, "the last release lasts to the motion's end");
+        // 19 cm at 2 cm per frame needs 10 frames: longer than this swing, so the next
+        // contact begins part-way through the release.
+        let (off, at_contact) = run(0.19, 20);
+        assert_eq!(off, 9);
+        assert!(at_contact > 0.0);
     }
 
     #[test]
