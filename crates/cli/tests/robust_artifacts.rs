@@ -359,9 +359,10 @@ fn the_previous_versions_still_read_with_the_same_results() {
     // The v2 graph and the plan made on it assemble to the BVH the previous build wrote
     // (fixtures/compat/v2/walk.bvh, written by commit f3ae697), byte for byte, given the
     // assembly changes made since on purpose switched off (e3db6a4: `--no-finish`; smoothing
-    // only jumps, centred: `--paper-smoothing`). Rewritten once, when a released foot lock
-    // began to fade over the whole swing (twelfth session; no switch: the legs' channels
-    // of swing frames 10–31 moved by up to 4.5°, nothing else).
+    // only jumps, centred: `--paper-smoothing`). Rewritten twice in the twelfth session,
+    // for changes with no switch: a released foot lock fading over the whole swing (the
+    // legs' channels of swing frames 10–31 moved by up to 4.5°), and the sway without the
+    // smoothing's cut inside a turn (the root's x by 1.8 mm, joints by 0.12° at most).
     let (p, g) = (previous(ArtifactKind::Plan), previous(ArtifactKind::Graph));
     let (ps, gs) = (p.to_str().unwrap(), g.to_str().unwrap());
     let o = mps(d, &["assemble", ps, "--graph", gs, "-o", "w.bvh", "-q", "--no-finish", "--paper-smoothing"]);

@@ -13,7 +13,8 @@
 //! - `lateral_m[f]`: the leftward part of that displacement;
 //! - `turn_rad[f]`: the change of travel heading (the clip's own turning);
 //! - `sway_rad[f]`, `sway_m[f]`: the facing's and the position's deviation from the
-//!   smoothed track at frame f (kept by `--sway`, dropped by the paper's method).
+//!   smoothed track at frame f (kept by `--sway`, dropped by the paper's method), less,
+//!   on a turn, the track's own cut inside the path (see [`locomotion`]).
 //!
 //! Frame 0's steps are zero. Both `mps plan` (route positions, fitness) and
 //! `mps assemble` (placement) use these same numbers, so a plan's route positions are
@@ -109,6 +110,32 @@ pub fn locomotion(ground: &[GroundFrame], fps: f64) -> Locomotion {
         loco.lateral_m[f] = dx * c2 - dz * s2;
         loco.turn_rad[f] = heading[f] - heading[f - 1];
     }
+    // On a turn the smoothed track cuts inside the path: the Gaussian mean (σ seconds) of
+    // a circle of radius R = v/ω walked at v turning at ω lies R·(1 − exp(−ω²σ²/2))
+    // towards its centre (v·ω·σ²/2 for gentle turns), so the hips read as swaying outwards
+    // by that much for the whole turn, and placed on a route they rode that far outside
+    // it. That share is the smoothing's, not the pelvis': it is given back where the
+    // smoothing is that mean, at least 3σ from the clip's ends, and eased in towards them
+    // (nearer, the fitted line leans on one side and the formula does not hold; cut off
+    // there instead, the hips stepped by the whole correction in one frame).
+    let sigma = HEADING_SMOOTHING_S;
+    let inside = |v: f64, w: f64| {
+        let x = 0.5 * (w * sigma).powi(2);
+        if x < 1e-8 {
+            v * w * sigma * sigma / 2.0
+        } else {
+            v / w * -(-x).exp_m1()
+        }
+    };
+    let speed: Vec<f64> = loco.forward_m.iter().map(|d| d * fps).collect();
+    let speed = smooth(&speed, HEADING_SMOOTHING_S * fps);
+    let rate: Vec<f64> = loco.turn_rad.iter().map(|d| d * fps).collect();
+    let rate = smooth(&rate, HEADING_SMOOTHING_S * fps);
+    let reach = (3.0 * HEADING_SMOOTHING_S * fps).ceil().max(1.0);
+    for f in 0..n {
+        let x = (f.min(n - 1 - f) as f64 / reach).min(1.0);
+        loco.sway_m[f] += inside(speed[f], rate[f]) * x * x * (3.0 - 2.0 * x);
+    }
     loco
 }
 
@@ -146,6 +173,16 @@ mod tests {
             assert!(h.abs() < bound, "frame {f}: {h}");
         }
         assert!(loco.sway_rad.iter().map(|s| s.abs()).fold(0.0, f64::max) > 0.07);
+    }
+
+    #[test]
+    fn an_arc_without_sway_reads_no_sway() {
+        let fps = 30.0;
+        for turn in [0.3, 0.6, -0.8] {
+            let loco = locomotion(&track(150, 1.2, turn, 0.0, fps), fps);
+            let worst = loco.sway_m[45..105].iter().map(|s| s.abs()).fold(0.0, f64::max);
+            assert!(worst < 0.003, "turning {turn} rad/s: sway reads {worst} m");
+        }
     }
 
     #[test]
