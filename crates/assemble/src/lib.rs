@@ -277,11 +277,15 @@ fn source_contact_speeds(
         mps_model::clip::forward_kinematics_of(sk, &t, &r, &needed, &mut world);
         contacts.iter().map(|&k| DVec2::new(world[k].1.x, world[k].1.z)).collect()
     };
+    // A source frame's contact points, once each: a natural continuation's frames are each
+    // other's neighbours.
+    let mut seen: std::collections::HashMap<(usize, usize), Vec<DVec2>> = std::collections::HashMap::new();
+    let mut at = |clip: usize, frame: usize| seen.entry((clip, frame)).or_insert_with(|| ground(clip, frame)).clone();
     let mut speeds = vec![Vec::with_capacity(sources.len()); contacts.len()];
     for src in sources {
         let frames = graph.clips[src.clip].frames as usize;
         let other = if src.frame > 0 { src.frame - 1 } else { (src.frame + 1).min(frames.saturating_sub(1)) };
-        let (a, b) = (ground(src.clip, src.frame), ground(src.clip, other));
+        let (a, b) = (at(src.clip, src.frame), at(src.clip, other));
         for (k, out) in speeds.iter_mut().enumerate() {
             out.push((a[k] - b[k]).length() * graph.body.fps);
         }
