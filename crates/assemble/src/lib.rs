@@ -28,7 +28,7 @@ pub mod svg;
 
 use mps_model::fingerprint::Fingerprint;
 use mps_model::formats::graph::GraphFile;
-use mps_model::formats::library::{CONTACT_LEFT, CONTACT_RIGHT};
+use mps_model::formats::library::{ClipFile, CONTACT_LEFT, CONTACT_RIGHT};
 use mps_model::formats::plan::PlanFile;
 use mps_model::route::{DVec2, Route};
 use mps_model::{Clip, DQuat, DVec3};
@@ -247,6 +247,15 @@ fn source_foot_speed(graph: &GraphFile, sources: &[place::FrameSource]) -> f64 {
     }
 }
 
+/// Joint j's stored local translation and rotation at `frame` of `clip` (`nj` joints).
+fn stored_local(clip: &ClipFile, nj: usize, frame: usize, j: usize) -> (DVec3, DQuat) {
+    let (t, q) = (clip.translations[frame * nj + j], clip.rotations[frame * nj + j]);
+    (
+        DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64),
+        DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize(),
+    )
+}
+
 /// Per leg, per output frame, how fast the contact point moves over the ground in the
 /// frame's own source clip (from the previous source frame; the next for a clip's first),
 /// m/s: where the captured foot itself settles, before the plan bends it onto the route
@@ -265,14 +274,9 @@ fn source_contact_speeds(
         t.clear();
         r.clear();
         for (j, joint) in sk.joints().iter().enumerate() {
-            let p = c.translations[frame * nj + j];
-            let q = c.rotations[frame * nj + j];
-            t.push(if j == 0 || joint.has_position_channels() {
-                DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
-            } else {
-                joint.offset
-            });
-            r.push(DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize());
+            let (p, q) = stored_local(c, nj, frame, j);
+            t.push(if j == 0 || joint.has_position_channels() { p } else { joint.offset });
+            r.push(q);
         }
         mps_model::clip::forward_kinematics_of(sk, &t, &r, &needed, &mut world);
         contacts.iter().map(|&k| DVec2::new(world[k].1.x, world[k].1.z)).collect()
@@ -383,14 +387,11 @@ pub fn assemble(
         facing.push(DVec3::new(heading.sin(), 0.0, heading.cos()));
         let height_scale = leg_scale[src.clip];
         for (j, &on_path) in on_hips_path.iter().enumerate() {
-            let t = clip.translations[src.frame * nj + j];
-            let q = clip.rotations[src.frame * nj + j];
-            let mut t = DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64);
+            let (mut t, mut q) = stored_local(clip, nj, src.frame, j);
             if on_path {
                 // Retarget the height: the reference's legs may be longer or shorter.
                 t.y *= height_scale;
             }
-            let mut q = DQuat::from_xyzw(q[0] as f64, q[1] as f64, q[2] as f64, q[3] as f64).normalize();
             let joint = &sk.joints()[j];
             if j == 0 {
                 t = turn * t + shift;

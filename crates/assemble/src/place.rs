@@ -17,6 +17,7 @@
 //! Past the route's end (a plan may end up to its tolerance beyond it) the route is
 //! continued straight along its final tangent.
 
+use mps_model::ease::smoothstep;
 use mps_model::formats::graph::GraphFile;
 use mps_model::formats::plan::PlanFile;
 use mps_model::locomotion::{locomotion, Locomotion};
@@ -160,7 +161,7 @@ pub fn facing_at(route: &Route, s_m: f64) -> f64 {
     let mean = tangent + (chord.x.atan2(chord.y) - tangent + pi).rem_euclid(2.0 * pi) - pi;
     let first = route.heading_unwrapped_at(0.0);
     let x = (s_m / (2.0 * FACING_HALF_WIDTH_M)).clamp(0.0, 1.0);
-    first + (mean - first) * x * x * (3.0 - 2.0 * x)
+    first + (mean - first) * smoothstep(x)
 }
 
 /// Frames over which a jump in the sway at a junction is faded out.
@@ -210,7 +211,7 @@ fn fade_weight(since: usize) -> f64 {
         return 0.0;
     }
     let x = since as f64 / SWAY_FADE_FRAMES as f64;
-    1.0 - x * x * (3.0 - 2.0 * x)
+    1.0 - smoothstep(x)
 }
 
 /// The rigid ground move (yaw about y, then a shift on the ground) that places a source

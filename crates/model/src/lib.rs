@@ -40,6 +40,7 @@ pub mod cache;
 pub mod clip;
 pub mod codec;
 pub mod contact;
+pub mod ease;
 pub mod fingerprint;
 pub mod formats;
 pub mod labels;

@@ -134,7 +134,7 @@ pub fn locomotion(ground: &[GroundFrame], fps: f64) -> Locomotion {
     let reach = (3.0 * HEADING_SMOOTHING_S * fps).ceil().max(1.0);
     for f in 0..n {
         let x = (f.min(n - 1 - f) as f64 / reach).min(1.0);
-        loco.sway_m[f] += inside(speed[f], rate[f]) * x * x * (3.0 - 2.0 * x);
+        loco.sway_m[f] += inside(speed[f], rate[f]) * crate::ease::smoothstep(x);
     }
     loco
 }

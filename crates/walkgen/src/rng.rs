@@ -79,11 +79,7 @@ pub(crate) fn value_noise(seed: u64, stream: Stream, salt: u64, x: f64) -> f64 {
     a + (b - a) * smoothstep(x - k)
 }
 
-/// `3x² − 2x³` on `[0, 1]`, clamped outside: an ease with zero slope at both ends.
-pub(crate) fn smoothstep(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
-}
+pub(crate) use mps_model::ease::smoothstep;
 
 /// The minimum-jerk ease `10x³ − 15x⁴ + 6x⁵` on `[0, 1]`, clamped outside: zero velocity
 /// and acceleration at both ends (Flash & Hogan 1985), the classic profile of a
