@@ -2,6 +2,7 @@
 //! (see that module's docs for what it bounds), `edges × levels` steps, each level's
 //! first pass over the vertices in parallel.
 
+use crate::heuristic::Floors;
 use crate::simd::with_avx2;
 use crate::view::PlanGraph;
 use rayon::prelude::*;
@@ -26,7 +27,7 @@ pub(crate) struct Levels {
 /// same computation made). `None` if `strict` and a level's relaxation does not settle.
 pub(crate) fn fill<'f>(
     g: &PlanGraph,
-    fit_at: &dyn Fn(usize) -> &'f [f32],
+    fit_at: &dyn Fn(usize) -> Floors<'f>,
     Levels { step_m, levels }: Levels,
     lambda: f64,
     x: &[f64],
@@ -113,7 +114,7 @@ pub(crate) fn fill<'f>(
                 } else {
                     row[w]
                 };
-                let total = reduced + fit[w] + first.min(second);
+                let total = reduced + fit.at(w) + first.min(second);
                 if total < best {
                     best = total;
                 }
@@ -146,7 +147,7 @@ pub(crate) fn fill<'f>(
                         Some(second) => first[w].min(second[w]),
                         None => first[w],
                     };
-                    out[w - from] = fit[w] + below;
+                    out[w - from] = fit.at(w) + below;
                 }
             }
         };

@@ -54,12 +54,13 @@
 //! curvature varies, one fitness bound per vertex and level.
 
 use crate::bounds::{
-    heading_lens, least_forced_yaw, least_forced_yaw_quick, least_forced_yaw_quick_stepped, least_forced_yaw_runs,
-    least_forced_yaw_stepped, reach_extent, vertex_bounds, vertex_reach, FrameRuns, HEADING_RUNS_FROM,
+    heading_lens, least_forced_yaw_quick, least_forced_yaw_quick_stepped, least_forced_yaw_runs,
+    least_forced_yaw_stepped, reach_extent, shape_forced_yaw, vertex_bounds, HEADING_RUNS_FROM,
 };
 use crate::fill::{fill, Levels};
-use crate::fitness::{HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
+use crate::fitness::{CurvatureIndex, HeadingTable, ONE_CURVATURE, TABLE_STEP_M};
 use crate::ratio::RatioBound;
+use crate::shapes::Shapes;
 use crate::view::PlanGraph;
 use mps_model::formats::graph::{LadderMeta, RatioLadder, StraightMeta, StraightTable};
 use rayon::prelude::*;
@@ -114,6 +115,35 @@ impl Table {
     }
 }
 
+/// The heuristic's lower bounds on the vertices' fitness costs.
+#[derive(Debug, Clone)]
+enum Fitness {
+    /// One per vertex: the route's curvature is constant.
+    One(Vec<f32>),
+    /// A row per level (`per_row` levels to a row) for a start in the level's window, of
+    /// `width` slots: vertex v's is `slot[v]`, near-alike vertices sharing one
+    /// ([`crate::shapes`]).
+    Levels { rows: Vec<f32>, slot: Vec<u32>, width: usize },
+}
+
+/// A row of lower bounds on the vertices' fitness costs ([`CostToGo::fitness_floors`]).
+#[derive(Clone, Copy)]
+pub struct Floors<'a> {
+    row: &'a [f32],
+    slot: Option<&'a [u32]>,
+}
+
+impl Floors<'_> {
+    /// Vertex v's bound.
+    #[inline]
+    pub fn at(&self, v: usize) -> f32 {
+        match self.slot {
+            Some(slot) => self.row[slot[v] as usize],
+            None => self.row[v],
+        }
+    }
+}
+
 /// λ and potentials for every stretch of one route (the windows of [`crate::window`]):
 /// from fitness bounds over the route's whole curvature range and the straight
 /// continuation beyond its ends, widened by `PER_METRE_MARGIN` (a window's table samples
@@ -164,9 +194,8 @@ pub struct CostToGo {
     lambda: f64,
     /// Potentials x per vertex.
     potential: Vec<f64>,
-    /// Fitness lower bounds: per vertex (`fitness.len() == n`, the route's curvature is
-    /// constant) or per level and vertex (`k·n + v`) for a start in the level's window.
-    fitness: Vec<f32>,
+    /// Fitness lower bounds, per vertex or per level.
+    fitness: Fitness,
     /// Levels per row of `fitness` (when per level).
     per_row: usize,
 }
@@ -197,7 +226,7 @@ pub fn straight_table(g: &PlanGraph, sigma_rad: f64) -> Option<StraightTable> {
     let ratio = RatioBound::new(g, &bounds);
     let (lambda, x) = (ratio.per_metre(), ratio.potentials().to_vec());
     let levels = Levels { step_m: MIN_STEP_M, levels: STRAIGHT_LEVELS };
-    let table = fill(g, &|_| &bounds, levels, lambda, &x, None, false)?;
+    let table = fill(g, &|_| Floors { row: &bounds, slot: None }, levels, lambda, &x, None, false)?;
     let meta = StraightMeta {
         code: mps_model::build::code_id(),
         fitness_scale_rad: sigma_rad,
@@ -356,131 +385,17 @@ impl CostToGo {
         // windows together. Not on the fine step: there most rows are shared by levels of
         // one curvature already, and the corners between need their levels' own.
         let per_row = if fine { 1 } else { ((row_m / step_m + 1e-9).floor() as usize).max(1) };
-        let per_level: Vec<f32> = if constant {
-            Vec::new()
+        let (per_level, slot, width): (Vec<f32>, Vec<u32>, usize) = if constant {
+            (Vec::new(), Vec::new(), 0)
         } else {
-            // Below, a "level" of the bounds is a row: `per_row` levels of the table.
-            let (step_m, levels) = (step_m * per_row as f64, levels / per_row);
-            let window = |k: usize| (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
-            // Where the curvature is one value over everything a level's vertices can
-            // reach, the bound is that curvature's, the same for every such level: those
-            // rows are computed once per value (most of a polyline is straight).
-            // (A circle's cells differ by rounding: its rows cover that spread.)
-            let level_kappa: Vec<Option<f64>> = (0..=levels)
-                .map(|k| {
-                    let (lo, hi) = window(k);
-                    curvature.one_curvature(lo + behind - TABLE_STEP_M, hi + ahead + TABLE_STEP_M)
-                })
-                .collect();
-            let spread = 2.0 * ONE_CURVATURE;
-            let reaches: Vec<(f64, f64)> = (0..n).map(|v| vertex_reach(g, v)).collect();
-            // The shortest stretch a vertex can reach from a level's window.
-            let shortest_reach = (0..n)
-                .filter(|&v| g.moves_forward(v))
-                .map(|v| step_m + reaches[v].1 - reaches[v].0 + 2.0 * TABLE_STEP_M)
-                .fold(f64::INFINITY, f64::min);
-            let longest_run = curvature.longest_run_m();
-            let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
-            for kappa in level_kappa.iter().flatten() {
-                if !rows.iter().any(|r| (r.0 - kappa).abs() <= ONE_CURVATURE) {
-                    rows.push((*kappa, bounds_for((kappa - spread, kappa + spread))));
-                }
-            }
-            let row_of = |kappa: f64| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE).map(|r| &r.1);
-            // Every stretch start the levels' frames ask for.
-            // (And the windows of the last group's levels past the table's, which the
-            // stepped bounds compute and never read.)
-            let first_m = goal_m - (levels + 1 + BOUND_LEVELS) as f64 * step_m + behind - 2.0 * TABLE_STEP_M;
-            // Δ in cells, if whole: the levels' windows then step back by it and a group's
-            // bounds take one tight loop (`least_forced_yaw_stepped`).
-            let step_cells = Some((step_m / TABLE_STEP_M).round())
-                .filter(|c| *c >= 1.0 && (c * TABLE_STEP_M - step_m).abs() <= 1e-9 * step_m)
-                .map(|c| c as usize);
-            let frames = FrameRuns::new(g, step_m);
-            let runs = curvature.runs(frames.lens.0..=frames.lens.1, first_m, goal_m + ahead);
-            let lens = HEADING_RUNS_FROM..=heading_lens(step_m);
-            let headings = curvature.heading_runs(lens, first_m, goal_m + ahead + step_m);
-            // A vertex's bound at level k where the curvature is one value over all that
-            // this vertex can reach there (not every vertex's reach): that curvature's, as
-            // in `rows`.
-            let one = |k: usize, w: usize| -> Option<f32> {
-                let (lo, hi) = window(k);
-                let (back, on) = reaches[w];
-                let kappa = curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M)?;
-                Some((least_forced_yaw(g, w, (kappa - spread, kappa + spread)) * scale + g.step_floor[w]) as f32)
-            };
-            let shared_row = |k: usize| level_kappa[k].and_then(row_of);
-            let width = n.max(1);
-            let mut per_level = crate::fill::zeroed_cells((levels + 1) * n);
-            // Into the table's own rows, each task a group of levels written in place: the
-            // levels' rows of one curvature copied, the others' bounds vertex by vertex with
-            // the tight loop over all of the group's levels at once (a vertex's frames read
-            // once a group; level by level over all vertices, the 100k-primitive graph's
-            // frames were streamed from memory once per level, most of the bounds' time).
-            per_level.par_chunks_mut(width * BOUND_LEVELS).enumerate().for_each(|(group, out)| {
-                let first = group * BOUND_LEVELS;
-                let count = out.len() / width;
-                let mut own = Vec::with_capacity(count);
-                for (i, row) in out.chunks_mut(width).enumerate() {
-                    match shared_row(first + i) {
-                        Some(shared) => row.copy_from_slice(&shared[..n]),
-                        None => own.push(i),
-                    }
-                }
-                if own.is_empty() {
-                    return;
-                }
-                // No vertex sees one curvature on these levels when every stretch it can
-                // reach lies inside the route and is longer than the route's longest run of
-                // one curvature (a sine's is a cell).
-                let inside = window(first + count - 1).0 + behind - TABLE_STEP_M >= 0.0
-                    && window(first).1 + ahead + TABLE_STEP_M <= curvature.length_m();
-                let none_one = inside && shortest_reach > longest_run + TABLE_STEP_M;
-                let mine: [bool; BOUND_LEVELS] = std::array::from_fn(|i| !none_one && own.contains(&i));
-                for w in (0..n).filter(|&w| g.moves_forward(w)) {
-                    let ones: [Option<f32>; BOUND_LEVELS] =
-                        std::array::from_fn(|i| if mine[i] { one(first + i, w) } else { None });
-                    // Elsewhere the tight loop's bound, for all the group's levels at once
-                    // (the windows past its last level are never read), or where that has
-                    // none the quick bound.
-                    let needed = own.iter().filter(|&&i| ones[i].is_none()).count();
-                    let tight: [Option<f64>; BOUND_LEVELS] = match step_cells {
-                        Some(step) if needed >= GROUP_LEVELS => {
-                            least_forced_yaw_stepped(g, &frames, &runs, w, window(first), step)
-                        }
-                        _ => std::array::from_fn(|i| {
-                            (mine[i] && ones[i].is_none())
-                                .then(|| least_forced_yaw_runs(g, &frames, &runs, w, window(first + i)))
-                                .flatten()
-                        }),
-                    };
-                    // Near a corner the quick bound, for all the group's levels at once where
-                    // the levels step by whole cells.
-                    let near_corner =
-                        own.iter().filter(|&&i| ones[i].is_none() && tight[i].is_none()).count() >= GROUP_LEVELS;
-                    let quick: Option<[f64; BOUND_LEVELS]> = match step_cells {
-                        Some(step) if near_corner => {
-                            least_forced_yaw_quick_stepped(g, &runs, &headings, w, window(first), step)
-                        }
-                        _ => None,
-                    };
-                    for &i in &own {
-                        out[i * width + w] = ones[i].unwrap_or_else(|| {
-                            let yaw = tight[i].or(quick.map(|q| q[i])).unwrap_or_else(|| {
-                                least_forced_yaw_quick(g, curvature, Some((&runs, &headings)), w, window(first + i))
-                            });
-                            (yaw * scale + g.step_floor[w]) as f32
-                        });
-                    }
-                }
-            });
-            per_level
+            let grid = Grid { goal_m, step_m, levels, per_row, reach: (behind, ahead), scale };
+            level_bounds(g, curvature, grid)
         };
-        let fit_at = |k: usize| -> &[f32] {
+        let fit_at = |k: usize| -> Floors {
             if constant {
-                &whole
+                Floors { row: &whole, slot: None }
             } else {
-                &per_level[(k / per_row) * n..(k / per_row + 1) * n]
+                Floors { row: &per_level[(k / per_row) * width..(k / per_row + 1) * width], slot: Some(&slot) }
             }
         };
         // A straight route's table is the graph's stored one as far as that goes
@@ -496,7 +411,7 @@ impl CostToGo {
                     .expect("a non-strict build always finishes");
                 Table::Built(h)
             };
-            return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: whole, per_row };
+            return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: Fitness::One(whole), per_row };
         }
         // λ and the potentials given (a window's), or on a route whose curvature varies
         // those of the graph's stored rung covering it (the whole route's curvature and
@@ -512,7 +427,7 @@ impl CostToGo {
         if let Some((lambda, x)) = given {
             let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
                 .expect("a non-strict build always finishes");
-            let fitness = if constant { whole } else { per_level };
+            let fitness = if constant { Fitness::One(whole) } else { Fitness::Levels { rows: per_level, slot, width } };
             return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row };
         }
         // The rounding-free part: the least cost per metre λ and potentials x
@@ -531,24 +446,26 @@ impl CostToGo {
         };
         let (h, lambda, x) =
             build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
-        let fitness = if constant { whole } else { per_level };
+        let fitness = if constant { Fitness::One(whole) } else { Fitness::Levels { rows: per_level, slot, width } };
         CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row }
     }
 
     /// Whether rows of per-level fitness bounds are shared by several levels (`row_m`).
     pub fn shares_rows(&self) -> bool {
-        self.per_row > 1 && self.fitness.len() != self.n
+        self.per_row > 1 && matches!(self.fitness, Fitness::Levels { .. })
     }
 
     /// Lower bounds on every vertex's fitness cost when its first frame lies `remaining_m`
     /// metres before the goal (the bounds the table used for that start), by vertex.
-    pub fn fitness_floors(&self, remaining_m: f64) -> &[f32] {
-        if self.fitness.len() == self.n {
-            return &self.fitness;
+    pub fn fitness_floors(&self, remaining_m: f64) -> Floors<'_> {
+        match &self.fitness {
+            Fitness::One(row) => Floors { row, slot: None },
+            Fitness::Levels { rows, slot, width } => {
+                // Starts beyond the goal are never expanded; level 0's window is the nearest.
+                let row = ((remaining_m.max(0.0) / self.step_m) as usize).min(self.levels) / self.per_row;
+                Floors { row: &rows[row * width..(row + 1) * width], slot: Some(slot) }
+            }
         }
-        // Starts beyond the goal are never expanded; level 0's window is the nearest.
-        let row = ((remaining_m.max(0.0) / self.step_m) as usize).min(self.levels) / self.per_row;
-        &self.fitness[row * self.n..(row + 1) * self.n]
     }
 
     /// Asks the processor to start loading the table cell that [`CostToGo::at`] reads for
@@ -586,6 +503,141 @@ impl CostToGo {
         let k = ((remaining_m / self.step_m) as usize).min(self.levels);
         k * self.n + v
     }
+}
+
+/// Where the per-level fitness bounds are wanted: the goal, the table's step and highest
+/// level, levels per row, the vertices' reach behind and ahead ([`reach_extent`]), and the
+/// fitness scale (per radian).
+#[derive(Clone, Copy)]
+struct Grid {
+    goal_m: f64,
+    step_m: f64,
+    levels: usize,
+    per_row: usize,
+    reach: (f64, f64),
+    scale: f64,
+}
+
+/// The per-level fitness bounds of [`CostToGo::with_per_metre`] on a route whose
+/// curvature varies: a row per `per_row` levels, of a slot per shape (near-alike vertices
+/// merged into one, [`crate::shapes`]); the rows, each vertex's slot and the rows' width.
+fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f32>, Vec<u32>, usize) {
+    let Grid { goal_m, step_m, levels, per_row, reach: (behind, ahead), scale } = grid;
+    let bounds_for = |kappa: (f64, f64)| vertex_bounds(g, kappa, scale);
+    // Below, a "level" of the bounds is a row: `per_row` levels of the table.
+    let (step_m, levels) = (step_m * per_row as f64, levels / per_row);
+    let window = |k: usize| (goal_m - (k + 1) as f64 * step_m, goal_m - k as f64 * step_m);
+    // Where the curvature is one value over everything a level's vertices can
+    // reach, the bound is that curvature's, the same for every such level: those
+    // rows are computed once per value (most of a polyline is straight).
+    // (A circle's cells differ by rounding: its rows cover that spread.)
+    let level_kappa: Vec<Option<f64>> = (0..=levels)
+        .map(|k| {
+            let (lo, hi) = window(k);
+            curvature.one_curvature(lo + behind - TABLE_STEP_M, hi + ahead + TABLE_STEP_M)
+        })
+        .collect();
+    let spread = 2.0 * ONE_CURVATURE;
+    // The vertices as shapes, near-alike vertices sharing one (crate::shapes): a
+    // row holds a bound per shape.
+    let shapes = Shapes::new(g, step_m, true);
+    let width = shapes.width();
+    let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
+    for kappa in level_kappa.iter().flatten() {
+        if !rows.iter().any(|r| (r.0 - kappa).abs() <= ONE_CURVATURE) {
+            rows.push((*kappa, shapes.compact(&bounds_for((kappa - spread, kappa + spread)))));
+        }
+    }
+    let row_of = |kappa: f64| rows.iter().find(|r| (r.0 - kappa).abs() <= ONE_CURVATURE).map(|r| &r.1);
+    // The shortest stretch a shape can reach from a level's window.
+    let shortest_reach =
+        shapes.reach.iter().map(|r| step_m + r.1 - r.0 + 2.0 * TABLE_STEP_M).fold(f64::INFINITY, f64::min);
+    let longest_run = curvature.longest_run_m();
+    // Every stretch start the levels' frames ask for.
+    // (And the windows of the last group's levels past the table's, which the
+    // stepped bounds compute and never read.)
+    let first_m = goal_m - (levels + 1 + BOUND_LEVELS) as f64 * step_m + behind - 2.0 * TABLE_STEP_M;
+    // Δ in cells, if whole: the levels' windows then step back by it and a group's
+    // bounds take one tight loop (`least_forced_yaw_stepped`).
+    let step_cells = Some((step_m / TABLE_STEP_M).round())
+        .filter(|c| *c >= 1.0 && (c * TABLE_STEP_M - step_m).abs() <= 1e-9 * step_m)
+        .map(|c| c as usize);
+    let runs = curvature.runs(shapes.lens.0..=shapes.lens.1, first_m, goal_m + ahead);
+    let lens = HEADING_RUNS_FROM..=heading_lens(step_m);
+    let headings = curvature.heading_runs(lens, first_m, goal_m + ahead + step_m);
+    // A shape's bound at level k where the curvature is one value over all that
+    // its members can reach there (not every vertex's reach): that curvature's, as
+    // in `rows`.
+    let one = |k: usize, c: usize| -> Option<f32> {
+        let (lo, hi) = window(k);
+        let (back, on) = shapes.reach[c];
+        let kappa = curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M)?;
+        Some((shape_forced_yaw(&shapes, c, (kappa - spread, kappa + spread)) * scale + shapes.floor[c]) as f32)
+    };
+    let shared_row = |k: usize| level_kappa[k].and_then(row_of);
+    let mut per_level = crate::fill::zeroed_cells((levels + 1) * width);
+    // Into the table's own rows, each task a group of levels written in place: the
+    // levels' rows of one curvature copied, the others' bounds shape by shape with
+    // the tight loop over all of the group's levels at once (a shape's frames read
+    // once a group; level by level over all vertices, the 100k-primitive graph's
+    // frames were streamed from memory once per level, most of the bounds' time).
+    per_level.par_chunks_mut(width * BOUND_LEVELS).enumerate().for_each(|(group, out)| {
+        let first = group * BOUND_LEVELS;
+        let count = out.len() / width;
+        let mut own = Vec::with_capacity(count);
+        for (i, row) in out.chunks_mut(width).enumerate() {
+            match shared_row(first + i) {
+                Some(shared) => row.copy_from_slice(shared),
+                None => own.push(i),
+            }
+        }
+        if own.is_empty() {
+            return;
+        }
+        // No shape sees one curvature on these levels when every stretch it can
+        // reach lies inside the route and is longer than the route's longest run of
+        // one curvature (a sine's is a cell).
+        let inside = window(first + count - 1).0 + behind - TABLE_STEP_M >= 0.0
+            && window(first).1 + ahead + TABLE_STEP_M <= curvature.length_m();
+        let none_one = inside && shortest_reach > longest_run + TABLE_STEP_M;
+        let mine: [bool; BOUND_LEVELS] = std::array::from_fn(|i| !none_one && own.contains(&i));
+        for c in 0..shapes.len() {
+            let ones: [Option<f32>; BOUND_LEVELS] =
+                std::array::from_fn(|i| if mine[i] { one(first + i, c) } else { None });
+            // Elsewhere the tight loop's bound, for all the group's levels at once
+            // (the windows past its last level are never read), or where that has
+            // none the quick bound.
+            let needed = own.iter().filter(|&&i| ones[i].is_none()).count();
+            let tight: [Option<f64>; BOUND_LEVELS] = match step_cells {
+                Some(step) if needed >= GROUP_LEVELS => {
+                    least_forced_yaw_stepped(&shapes, &runs, c, window(first), step)
+                }
+                _ => std::array::from_fn(|i| {
+                    (mine[i] && ones[i].is_none())
+                        .then(|| least_forced_yaw_runs(&shapes, &runs, c, window(first + i)))
+                        .flatten()
+                }),
+            };
+            // Near a corner the quick bound, for all the group's levels at once where
+            // the levels step by whole cells.
+            let near_corner = own.iter().filter(|&&i| ones[i].is_none() && tight[i].is_none()).count() >= GROUP_LEVELS;
+            let quick: Option<[f64; BOUND_LEVELS]> = match step_cells {
+                Some(step) if near_corner => {
+                    least_forced_yaw_quick_stepped(&shapes, &runs, &headings, c, window(first), step)
+                }
+                _ => None,
+            };
+            for &i in &own {
+                out[i * width + c] = ones[i].unwrap_or_else(|| {
+                    let yaw = tight[i].or(quick.map(|q| q[i])).unwrap_or_else(|| {
+                        least_forced_yaw_quick(&shapes, curvature, Some((&runs, &headings)), c, window(first + i))
+                    });
+                    (yaw * scale + shapes.floor[c]) as f32
+                });
+            }
+        }
+    });
+    (per_level, shapes.slot, width)
 }
 
 #[cfg(test)]
@@ -662,8 +714,8 @@ mod tests {
                 for w in (0..g.len()).filter(|&w| g.moves_forward(w)) {
                     let (offsets, turns) = g.offsets(w);
                     let exact = fitness_cost(forced_yaw_at(&table, goal - r, offsets, turns), sigma);
-                    assert!(b[w] as f64 <= exact + 1e-5, "{spec}: {w} at {r}: {} > {exact}", b[w]);
-                    looser += usize::from(b[w] < a[w]);
+                    assert!(b.at(w) as f64 <= exact + 1e-5, "{spec}: {w} at {r}: {} > {exact}", b.at(w));
+                    looser += usize::from(b.at(w) < a.at(w));
                 }
             }
             assert!(looser > 0, "{spec}: the rows are the levels' bounds");
@@ -700,7 +752,7 @@ mod tests {
                         .map(|(w, c)| {
                             let reduced = (c - h.lambda * g.advance_m[w] + h.potential[w] - h.potential[v]) as f32;
                             let j = k as i64 - covers[w];
-                            reduced + fit[w] + cell(j, w).min(cell(j + 1, w))
+                            reduced + fit.at(w) + cell(j, w).min(cell(j + 1, w))
                         })
                         .fold(f32::INFINITY, f32::min);
                     let got = cells[k * n + v];
@@ -783,7 +835,7 @@ mod tests {
                 let fit = h.fitness_floors(k as f64 * h.step_m);
                 for v in (0..g.len()).filter(|&v| g.moves_forward(v)) {
                     for (w, c) in g.successors(v).filter(|&(w, _)| g.moves_forward(w)) {
-                        let reduced = c + fit[w] as f64 - lambda * g.advance_m[w] + x[w] - x[v];
+                        let reduced = c + fit.at(w) as f64 - lambda * g.advance_m[w] + x[w] - x[v];
                         assert!(reduced >= -1e-5, "{spec}: level {k}, {v} → {w}: {reduced}");
                     }
                 }

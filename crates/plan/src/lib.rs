@@ -28,6 +28,7 @@ pub mod heuristic;
 mod paper;
 pub mod ratio;
 pub mod search;
+mod shapes;
 mod simd;
 pub mod view;
 pub mod window;

@@ -115,7 +115,7 @@ pub fn paper_check(p: &Problem, start: usize, bound: f64, cost_to_go: &CostToGo)
                 for (&t, &ct) in g.targets[run.clone()].iter().zip(&g.cost[run]) {
                     let t = t as usize;
                     let p_end = vc.s_end + g.advance_m[t];
-                    let least = vc.g + ct + floors[t] as f64;
+                    let least = vc.g + ct + floors.at(t) as f64;
                     if !p.overshoots(p_end) && least + cost_to_go.at(t, goal_m - p_end) < bound {
                         out.push((t as u32, least, i, ct));
                     }
@@ -242,7 +242,7 @@ pub fn paper_below(
             // With the heuristic, first the cheap test: below the bound even with the
             // fitness at its lower bound, and cheaper than what (level, t) holds.
             if let (Some(h), Some(floors)) = (cost_to_go, floors) {
-                let least = vc.g + ct + floors[t] as f64;
+                let least = vc.g + ct + floors.at(t) as f64;
                 let held = index.get(&(level, t as u32)).is_some_and(|&i| nodes[i as usize].g <= least + 1e-12);
                 if held || least + h.at(t, p.goal_m() - p_end) >= bound {
                     continue;

@@ -655,7 +655,7 @@ pub fn astar(
             if p.overshoots(s_end) {
                 continue;
             }
-            if states.covers(t as u32, bin(s_end), cur.g + ct + floors[t] as f64) {
+            if states.covers(t as u32, bin(s_end), cur.g + ct + floors.at(t) as f64) {
                 continue;
             }
             let cf = fitness.cost(t, cur.s_end);
@@ -746,7 +746,7 @@ pub fn sweep(p: &Problem, cost_to_go: &CostToGo, starts: &[usize], position_step
             for (k, &(cost, advance, t)) in edges[from..to].iter().enumerate() {
                 let s_end = cur.s_end + advance;
                 let i = bin(s_end.min(limit)) * n + t;
-                let bound = cur.g + cost + floors[t] as f64;
+                let bound = cur.g + cost + floors.at(t) as f64;
                 passed[count] = k as u32;
                 count += usize::from(s_end <= limit && !covered(&best_g, i, bound));
             }

@@ -12,12 +12,17 @@ use mps_plan::{plan, Config, Search};
 use proptest::prelude::*;
 
 /// A random graph: clips of random speed and turning cut into primitives of random
-/// lengths, each vertex followed by its natural successor (cost 0) and by a random set of
-/// other vertices at random costs.
+/// lengths, and near-copies of each (repeated takes, whose primitives the heuristic's
+/// bounds merge into classes), each vertex followed by its natural successor (cost 0) and
+/// by a random set of other vertices at random costs.
 #[derive(Debug, Clone)]
 struct Spec {
     /// Per clip: speed m/s, turn rad/s and primitive lengths in frames.
     clips: Vec<(f64, f64, Vec<u32>)>,
+    /// Near-copies of every clip, and how far each copy's speed (relative) and turning
+    /// (rad/s) are off the clip's, times its number.
+    copies: usize,
+    wobble: f64,
     /// Per vertex (in clip order, truncated or cycled to the vertex count): its jumps, as
     /// (target index modulo the vertex count, cost).
     jumps: Vec<Vec<(usize, f64)>>,
@@ -26,16 +31,23 @@ struct Spec {
 fn spec_strategy() -> impl Strategy<Value = Spec> {
     let clip = (0.6f64..1.8, -0.9f64..0.9, prop::collection::vec(6u32..16, 3..8));
     let jumps = prop::collection::vec(prop::collection::vec((0usize..64, 0.05f64..3.0), 1..5), 1..40);
-    (prop::collection::vec(clip, 2..5), jumps).prop_map(|(clips, jumps)| Spec { clips, jumps })
+    (prop::collection::vec(clip, 2..5), jumps, 0usize..3, 1e-4f64..3e-3)
+        .prop_map(|(clips, jumps, copies, wobble)| Spec { clips, copies, wobble, jumps })
 }
 
 fn graph(spec: &Spec) -> GraphFile {
     let mut clips = Vec::new();
     let mut vertices = Vec::new();
     let mut natural = Vec::new();
-    for (c, (speed, turn, lengths)) in spec.clips.iter().enumerate() {
+    let takes = spec.clips.iter().flat_map(|(speed, turn, lengths)| {
+        (0..=spec.copies).map(move |k| {
+            let off = spec.wobble * k as f64;
+            (speed * (1.0 + off), turn + off, lengths)
+        })
+    });
+    for (c, (speed, turn, lengths)) in takes.enumerate() {
         let frames: u32 = lengths.iter().sum::<u32>() + 1;
-        clips.push(clip(&format!("clip{c}"), frames, *speed, *turn));
+        clips.push(clip(&format!("clip{c}"), frames, speed, turn));
         let mut start = 0;
         for (k, len) in lengths.iter().enumerate() {
             let v = vertices.len() as u32;
@@ -58,7 +70,7 @@ fn graph(spec: &Spec) -> GraphFile {
             }
         }
         // Every vertex also reaches a clip start, so that no vertex is a dead end.
-        let first = ((v + 1) % spec.clips.len()) as u32;
+        let first = ((v + 1) % clips.len()) as u32;
         let first = vertices.iter().position(|x| x.clip == first && x.start == 0).unwrap_or(0) as u32;
         if !row.iter().any(|r| r.0 == first) {
             row.push((first, 1.0));
@@ -177,6 +189,8 @@ proptest! {
 fn long_routes_are_planned_in_windows() {
     let spec = Spec {
         clips: vec![(1.2, 0.0, vec![8, 10, 12, 9]), (1.4, 0.5, vec![10, 11, 9]), (1.0, -0.5, vec![9, 12, 10])],
+        copies: 0,
+        wobble: 0.0,
         jumps: vec![vec![(3, 0.4), (7, 0.6)], vec![(1, 0.3), (5, 0.5)], vec![(8, 0.2)], vec![(0, 0.7), (4, 0.4)]],
     };
     let g = graph(&spec);
