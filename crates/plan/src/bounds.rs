@@ -1,13 +1,16 @@
 //! Lower bounds on a primitive's fitness cost wherever on a stretch of the route it may
 //! be placed: the bounds the heuristic ([`crate::heuristic`]) adds to every edge, per
-//! vertex for one curvature range (a line, a circle, the whole route) or per vertex and
-//! table level for a start within the level's window.
+//! vertex for one curvature range (a line, a circle, the whole route) or per shape (a
+//! vertex, or a class of near-alike vertices: [`crate::shapes`]) and table level for a
+//! start within the level's window.
 //!
 //! A frame of w with forward step `d_f` and own turning `Δh_f` is forced through
 //! `|Δθ_route − Δh_f|`, and the route turns on that step by `d_f·κ` for a curvature κ in
 //! the range of the route's curvature over the stretch the frame can cover (the heading
 //! table is piecewise linear, so this holds exactly for it); near a corner the route's
-//! headings bound a run of frames together ([`least_forced_yaw_quick`]).
+//! headings bound a run of frames together ([`least_forced_yaw_quick`]). A shape's frames
+//! are intervals over its members (step, turning, where the frame starts and ends), and
+//! each bound is taken over the whole interval, so it holds for every member.
 
 use crate::fitness::TABLE_STEP_M;
 use crate::fitness::{least, most, CellRuns, CurvatureIndex};
@@ -389,7 +392,7 @@ mod tests {
         let (mut tight, mut loops, mut stepped, mut quick_stepped) = (0usize, 0usize, 0usize, 0usize);
         let mut shared = 0usize;
         for (g, merge) in [(&alone, false), (&copies, true)] {
-            let s = Shapes::new(g, 0.1, merge);
+            let s = Shapes::new(g, merge);
             for c in 0..s.len() {
                 shared += usize::from(s.members(c).len() > 1);
             }
@@ -398,7 +401,8 @@ mod tests {
                 let table = HeadingTable::new(&route);
                 let index = table.curvature_index();
                 let length = route.length_m();
-                let runs = index.runs(s.lens.0..=s.lens.1, -0.15 - 1.0, length + 0.2 + 1.5);
+                let lens = s.lens(0.1);
+                let runs = index.runs(lens.0..=lens.1, -0.15 - 1.0, length + 0.2 + 1.5);
                 let headings =
                     index.heading_runs(HEADING_RUNS_FROM..=heading_lens(0.1), -0.15 - 1.0, length + 0.2 + 1.5);
                 // The least forced yaw of any member of shape c placed from `start` to

@@ -156,6 +156,10 @@ impl Floors<'_> {
 pub struct RoutePerMetre {
     lambda: f64,
     potential: Vec<f64>,
+    /// The graph's shapes ([`crate::shapes`]), made by the first window that needs them
+    /// (with the address of the graph they were made for) and shared by the rest: on the
+    /// 100k-primitive graph they take a pass over 3M frames.
+    shapes: std::sync::OnceLock<(usize, std::sync::Arc<Shapes>)>,
 }
 
 /// How far [`RoutePerMetre`] widens the route's curvature range, per metre.
@@ -167,12 +171,12 @@ impl RoutePerMetre {
     pub fn new(g: &PlanGraph, table: &HeadingTable, sigma_rad: f64) -> RoutePerMetre {
         let (lo, hi) = route_curvature(table);
         if let Some((lambda, x)) = ladder_rung(g, sigma_rad, (lo, hi)) {
-            return RoutePerMetre { lambda, potential: x.to_vec() };
+            return RoutePerMetre { lambda, potential: x.to_vec(), shapes: Default::default() };
         }
         let kappa = (lo.min(0.0) - PER_METRE_MARGIN, hi.max(0.0) + PER_METRE_MARGIN);
         let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
         let ratio = RatioBound::new(g, &vertex_bounds(g, kappa, scale));
-        RoutePerMetre { lambda: ratio.per_metre(), potential: ratio.potentials().to_vec() }
+        RoutePerMetre { lambda: ratio.per_metre(), potential: ratio.potentials().to_vec(), shapes: Default::default() }
     }
 }
 
@@ -389,7 +393,14 @@ impl CostToGo {
             (Vec::new(), Vec::new(), 0)
         } else {
             let grid = Grid { goal_m, step_m, levels, per_row, reach: (behind, ahead), scale };
-            level_bounds(g, curvature, grid)
+            // The graph's shapes: a window's route shares them, else made here.
+            let address = g as *const PlanGraph as usize;
+            let made = per_metre.map(|r| r.shapes.get_or_init(|| (address, std::sync::Arc::new(Shapes::new(g, true)))));
+            let shapes = match made {
+                Some((at, shapes)) if *at == address && shapes.slot.len() == g.len() => shapes.clone(),
+                _ => std::sync::Arc::new(Shapes::new(g, true)),
+            };
+            level_bounds(g, curvature, grid, &shapes)
         };
         let fit_at = |k: usize| -> Floors {
             if constant {
@@ -519,9 +530,10 @@ struct Grid {
 }
 
 /// The per-level fitness bounds of [`CostToGo::with_per_metre`] on a route whose
-/// curvature varies: a row per `per_row` levels, of a slot per shape (near-alike vertices
-/// merged into one, [`crate::shapes`]); the rows, each vertex's slot and the rows' width.
-fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f32>, Vec<u32>, usize) {
+/// curvature varies: a row per `per_row` levels, of a slot per shape of `shapes` (near-alike
+/// vertices merged into one, [`crate::shapes`]); the rows, each vertex's slot and the
+/// rows' width.
+fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid, shapes: &Shapes) -> (Vec<f32>, Vec<u32>, usize) {
     let Grid { goal_m, step_m, levels, per_row, reach: (behind, ahead), scale } = grid;
     let bounds_for = |kappa: (f64, f64)| vertex_bounds(g, kappa, scale);
     // Below, a "level" of the bounds is a row: `per_row` levels of the table.
@@ -540,7 +552,6 @@ fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f
     let spread = 2.0 * ONE_CURVATURE;
     // The vertices as shapes, near-alike vertices sharing one (crate::shapes): a
     // row holds a bound per shape.
-    let shapes = Shapes::new(g, step_m, true);
     let width = shapes.width();
     let mut rows: Vec<(f64, Vec<f32>)> = Vec::new();
     for kappa in level_kappa.iter().flatten() {
@@ -562,7 +573,8 @@ fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f
     let step_cells = Some((step_m / TABLE_STEP_M).round())
         .filter(|c| *c >= 1.0 && (c * TABLE_STEP_M - step_m).abs() <= 1e-9 * step_m)
         .map(|c| c as usize);
-    let runs = curvature.runs(shapes.lens.0..=shapes.lens.1, first_m, goal_m + ahead);
+    let lens = shapes.lens(step_m);
+    let runs = curvature.runs(lens.0..=lens.1, first_m, goal_m + ahead);
     let lens = HEADING_RUNS_FROM..=heading_lens(step_m);
     let headings = curvature.heading_runs(lens, first_m, goal_m + ahead + step_m);
     // A shape's bound at level k where the curvature is one value over all that
@@ -572,7 +584,7 @@ fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f
         let (lo, hi) = window(k);
         let (back, on) = shapes.reach[c];
         let kappa = curvature.one_curvature(lo + back - TABLE_STEP_M, hi + on + TABLE_STEP_M)?;
-        Some((shape_forced_yaw(&shapes, c, (kappa - spread, kappa + spread)) * scale + shapes.floor[c]) as f32)
+        Some((shape_forced_yaw(shapes, c, (kappa - spread, kappa + spread)) * scale + shapes.floor[c]) as f32)
     };
     let shared_row = |k: usize| level_kappa[k].and_then(row_of);
     let mut per_level = crate::fill::zeroed_cells((levels + 1) * width);
@@ -609,12 +621,10 @@ fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f
             // none the quick bound.
             let needed = own.iter().filter(|&&i| ones[i].is_none()).count();
             let tight: [Option<f64>; BOUND_LEVELS] = match step_cells {
-                Some(step) if needed >= GROUP_LEVELS => {
-                    least_forced_yaw_stepped(&shapes, &runs, c, window(first), step)
-                }
+                Some(step) if needed >= GROUP_LEVELS => least_forced_yaw_stepped(shapes, &runs, c, window(first), step),
                 _ => std::array::from_fn(|i| {
                     (mine[i] && ones[i].is_none())
-                        .then(|| least_forced_yaw_runs(&shapes, &runs, c, window(first + i)))
+                        .then(|| least_forced_yaw_runs(shapes, &runs, c, window(first + i)))
                         .flatten()
                 }),
             };
@@ -623,21 +633,21 @@ fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid) -> (Vec<f
             let near_corner = own.iter().filter(|&&i| ones[i].is_none() && tight[i].is_none()).count() >= GROUP_LEVELS;
             let quick: Option<[f64; BOUND_LEVELS]> = match step_cells {
                 Some(step) if near_corner => {
-                    least_forced_yaw_quick_stepped(&shapes, &runs, &headings, c, window(first), step)
+                    least_forced_yaw_quick_stepped(shapes, &runs, &headings, c, window(first), step)
                 }
                 _ => None,
             };
             for &i in &own {
                 out[i * width + c] = ones[i].unwrap_or_else(|| {
                     let yaw = tight[i].or(quick.map(|q| q[i])).unwrap_or_else(|| {
-                        least_forced_yaw_quick(&shapes, curvature, Some((&runs, &headings)), c, window(first + i))
+                        least_forced_yaw_quick(shapes, curvature, Some((&runs, &headings)), c, window(first + i))
                     });
                     (yaw * scale + shapes.floor[c]) as f32
                 });
             }
         }
     });
-    (per_level, shapes.slot, width)
+    (per_level, shapes.slot.clone(), width)
 }
 
 #[cfg(test)]

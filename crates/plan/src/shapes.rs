@@ -29,6 +29,7 @@ const KEY_TURN_RAD: f64 = 0.002;
 const MAX_RUN_CELLS: usize = 64;
 
 /// A graph's vertices that move forward, as shapes.
+#[derive(Debug)]
 pub(crate) struct Shapes {
     /// Members of shape c: `member[start[c]..start[c + 1]]`, ascending.
     start: Vec<u32>,
@@ -50,16 +51,15 @@ pub(crate) struct Shapes {
     /// Each vertex's slot in a row of bounds: its shape's, or for a vertex that does not
     /// move forward the last ([`Shapes::len`]), whose bound stays 0.
     pub(crate) slot: Vec<u32>,
-    /// Least and greatest number of cells a frame's stretch widened by a window of the
-    /// given length and a cell either side can span (the run lengths of
-    /// [`crate::fitness::CellRuns`] to build), at most [`MAX_RUN_CELLS`].
-    pub(crate) lens: (usize, usize),
+    /// The shortest and longest stretch of any frame (from the least of its ends to the
+    /// greatest, [`Shapes::stretch`]), metres.
+    spans: (f64, f64),
 }
 
 impl Shapes {
     /// `g`'s moving vertices as shapes, near-alike vertices merged into classes if `merge`
-    /// (else one shape per vertex), for windows of `window_m`.
-    pub(crate) fn new(g: &PlanGraph, window_m: f64, merge: bool) -> Shapes {
+    /// (else one shape per vertex).
+    pub(crate) fn new(g: &PlanGraph, merge: bool) -> Shapes {
         let mut index: HashMap<Vec<i64>, u32> = HashMap::new();
         let mut of: Vec<Vec<u32>> = Vec::new();
         for v in (0..g.len()).filter(|&v| g.moves_forward(v)) {
@@ -82,7 +82,7 @@ impl Shapes {
             reach: Vec::with_capacity(of.len()),
             floor: Vec::with_capacity(of.len()),
             slot: vec![of.len() as u32; g.len()],
-            lens: (usize::MAX, 0),
+            spans: (f64::INFINITY, 0.0),
         };
         let widen = |x: &mut [f64; 2], v: f64| *x = [least(x[0], v), most(x[1], v)];
         let mut first = 0;
@@ -107,11 +107,8 @@ impl Shapes {
             }
             let count = g.steps(members[0] as usize).count();
             for f in first..first + count {
-                // [lo + a − step, lo + window + b + step] spans ⌈l⌉ or ⌈l⌉ + 1 cells, l its
-                // length in cells (one more either way for rounding).
                 let (a, b) = s.stretch(f);
-                let cells = ((window_m + (b - a) + 2.0 * TABLE_STEP_M) / TABLE_STEP_M).ceil() as usize;
-                s.lens = (s.lens.0.min(cells.saturating_sub(1).max(1)), s.lens.1.max(cells + 2));
+                s.spans = (s.spans.0.min(b - a), s.spans.1.max(b - a));
             }
             first += count;
             s.member.extend_from_slice(members);
@@ -120,9 +117,21 @@ impl Shapes {
             s.reach.push(reach);
             s.floor.push(floor);
         }
-        let most_len = s.lens.1.min(MAX_RUN_CELLS);
-        s.lens = (s.lens.0.min(most_len), most_len);
         s
+    }
+
+    /// Least and greatest number of cells a frame's stretch widened by a window of
+    /// `window_m` and a cell either side can span (the run lengths of
+    /// [`crate::fitness::CellRuns`] to build), at most [`MAX_RUN_CELLS`].
+    pub(crate) fn lens(&self, window_m: f64) -> (usize, usize) {
+        // [lo + a − step, lo + window + b + step] spans ⌈l⌉ or ⌈l⌉ + 1 cells, l its length
+        // in cells (one more either way for rounding).
+        let cells = |span: f64| ((window_m + span + 2.0 * TABLE_STEP_M) / TABLE_STEP_M).ceil() as usize;
+        if self.spans.0 > self.spans.1 {
+            return (1, 1);
+        }
+        let most = (cells(self.spans.1) + 2).min(MAX_RUN_CELLS);
+        (cells(self.spans.0).saturating_sub(1).max(1).min(most), most)
     }
 
     /// How many shapes.
@@ -195,7 +204,7 @@ mod tests {
         let other: Vec<(f64, f64)> = base.iter().map(|&(d, t)| (d * 1.5, -t)).collect();
         let still = vec![(0.0, 0.0); 5];
         let g = crate::testing::plan_graph(&[base.clone(), copy, other, still], &[]);
-        let s = Shapes::new(&g, 0.1, true);
+        let s = Shapes::new(&g, true);
         assert_eq!(s.len(), 2);
         assert_eq!(s.members(0), &[0, 1]);
         assert_eq!(s.members(1), &[2]);
@@ -209,7 +218,7 @@ mod tests {
                 assert!(s.next[i][0] <= at && at <= s.next[i][1]);
             }
         }
-        let alone = Shapes::new(&g, 0.1, false);
+        let alone = Shapes::new(&g, false);
         assert_eq!(alone.len(), 3);
         assert_eq!(alone.slot, vec![0, 1, 2, 3]);
         assert_eq!(alone.compact(&[1.0, 2.0, 3.0, 0.0]), vec![1.0, 2.0, 3.0, 0.0]);
