@@ -64,6 +64,7 @@ use crate::shapes::Shapes;
 use crate::view::PlanGraph;
 use mps_model::formats::graph::{LadderMeta, RatioLadder, StraightMeta, StraightTable};
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Finest distance step of the table, metres.
 pub const MIN_STEP_M: f64 = 0.1;
@@ -103,7 +104,7 @@ const BOUND_LEVELS: usize = 16;
 #[derive(Debug, Clone)]
 enum Table {
     Built(Vec<f32>),
-    Stored(std::sync::Arc<StraightTable>),
+    Stored(Arc<StraightTable>),
 }
 
 impl Table {
@@ -121,9 +122,9 @@ enum Fitness {
     /// One per vertex: the route's curvature is constant.
     One(Vec<f32>),
     /// A row per level (`per_row` levels to a row) for a start in the level's window, of
-    /// `width` slots: vertex v's is `slot[v]`, near-alike vertices sharing one
+    /// a slot per shape: vertex v's is `shapes.slot[v]`, near-alike vertices sharing one
     /// ([`crate::shapes`]).
-    Levels { rows: Vec<f32>, slot: Vec<u32>, width: usize },
+    Levels { rows: Vec<f32>, shapes: Arc<Shapes> },
 }
 
 /// A row of lower bounds on the vertices' fitness costs ([`CostToGo::fitness_floors`]).
@@ -159,7 +160,7 @@ pub struct RoutePerMetre {
     /// The graph's shapes ([`crate::shapes`]), made by the first window that needs them
     /// (with the address of the graph they were made for) and shared by the rest: on the
     /// 100k-primitive graph they take a pass over 3M frames.
-    shapes: std::sync::OnceLock<(usize, std::sync::Arc<Shapes>)>,
+    shapes: std::sync::OnceLock<(usize, Arc<Shapes>)>,
 }
 
 /// How far [`RoutePerMetre`] widens the route's curvature range, per metre.
@@ -177,6 +178,17 @@ impl RoutePerMetre {
         let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
         let ratio = RatioBound::new(g, &vertex_bounds(g, kappa, scale));
         RoutePerMetre { lambda: ratio.per_metre(), potential: ratio.potentials().to_vec(), shapes: Default::default() }
+    }
+}
+
+/// `g`'s shapes ([`crate::shapes`]): those `per_metre` keeps for the graph it was made on
+/// (made there on first use), else new ones.
+fn shapes_of(g: &PlanGraph, per_metre: Option<&RoutePerMetre>) -> Arc<Shapes> {
+    let address = g as *const PlanGraph as usize;
+    let kept = per_metre.map(|r| r.shapes.get_or_init(|| (address, Arc::new(Shapes::new(g, true)))));
+    match kept {
+        Some((at, shapes)) if *at == address && shapes.slot.len() == g.len() => shapes.clone(),
+        _ => Arc::new(Shapes::new(g, true)),
     }
 }
 
@@ -304,7 +316,7 @@ fn ladder_rung(g: &PlanGraph, sigma_rad: f64, kappa: (f64, f64)) -> Option<(f64,
 /// The graph's stored straight-route table if it holds for this view and these knobs:
 /// made by this code, for this σ and step, on a view of its cost basis without style
 /// filters or control floors (which change the bounds).
-fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&std::sync::Arc<StraightTable>> {
+fn stored(g: &PlanGraph, sigma_rad: f64, step_m: f64) -> Option<&Arc<StraightTable>> {
     let t = g.straight.as_ref()?;
     let m = &t.meta;
     let same = holds(g, &m.code, m.fitness_scale_rad, m.per_metre, sigma_rad) && m.step_m == step_m;
@@ -389,24 +401,20 @@ impl CostToGo {
         // windows together. Not on the fine step: there most rows are shared by levels of
         // one curvature already, and the corners between need their levels' own.
         let per_row = if fine { 1 } else { ((row_m / step_m + 1e-9).floor() as usize).max(1) };
-        let (per_level, slot, width): (Vec<f32>, Vec<u32>, usize) = if constant {
-            (Vec::new(), Vec::new(), 0)
-        } else {
+        // (On such a route, the bounds per level and shape; a window's route keeps the
+        // graph's shapes for all its windows.)
+        let per_level: Option<(Vec<f32>, Arc<Shapes>)> = (!constant).then(|| {
             let grid = Grid { goal_m, step_m, levels, per_row, reach: (behind, ahead), scale };
-            // The graph's shapes: a window's route shares them, else made here.
-            let address = g as *const PlanGraph as usize;
-            let made = per_metre.map(|r| r.shapes.get_or_init(|| (address, std::sync::Arc::new(Shapes::new(g, true)))));
-            let shapes = match made {
-                Some((at, shapes)) if *at == address && shapes.slot.len() == g.len() => shapes.clone(),
-                _ => std::sync::Arc::new(Shapes::new(g, true)),
-            };
-            level_bounds(g, curvature, grid, &shapes)
-        };
+            let shapes = shapes_of(g, per_metre);
+            (level_bounds(g, curvature, grid, &shapes), shapes)
+        });
         let fit_at = |k: usize| -> Floors {
-            if constant {
-                Floors { row: &whole, slot: None }
-            } else {
-                Floors { row: &per_level[(k / per_row) * width..(k / per_row + 1) * width], slot: Some(&slot) }
+            match &per_level {
+                None => Floors { row: &whole, slot: None },
+                Some((rows, shapes)) => {
+                    let width = shapes.width();
+                    Floors { row: &rows[(k / per_row) * width..(k / per_row + 1) * width], slot: Some(&shapes.slot) }
+                }
             }
         };
         // A straight route's table is the graph's stored one as far as that goes
@@ -438,7 +446,10 @@ impl CostToGo {
         if let Some((lambda, x)) = given {
             let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
                 .expect("a non-strict build always finishes");
-            let fitness = if constant { Fitness::One(whole) } else { Fitness::Levels { rows: per_level, slot, width } };
+            let fitness = match per_level {
+                None => Fitness::One(whole),
+                Some((rows, shapes)) => Fitness::Levels { rows, shapes },
+            };
             return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row };
         }
         // The rounding-free part: the least cost per metre λ and potentials x
@@ -457,7 +468,10 @@ impl CostToGo {
         };
         let (h, lambda, x) =
             build(&inside, true).or_else(|| build(&whole, false)).expect("a non-strict build always finishes");
-        let fitness = if constant { Fitness::One(whole) } else { Fitness::Levels { rows: per_level, slot, width } };
+        let fitness = match per_level {
+            None => Fitness::One(whole),
+            Some((rows, shapes)) => Fitness::Levels { rows, shapes },
+        };
         CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row }
     }
 
@@ -471,10 +485,11 @@ impl CostToGo {
     pub fn fitness_floors(&self, remaining_m: f64) -> Floors<'_> {
         match &self.fitness {
             Fitness::One(row) => Floors { row, slot: None },
-            Fitness::Levels { rows, slot, width } => {
+            Fitness::Levels { rows, shapes } => {
                 // Starts beyond the goal are never expanded; level 0's window is the nearest.
                 let row = ((remaining_m.max(0.0) / self.step_m) as usize).min(self.levels) / self.per_row;
-                Floors { row: &rows[row * width..(row + 1) * width], slot: Some(slot) }
+                let width = shapes.width();
+                Floors { row: &rows[row * width..(row + 1) * width], slot: Some(&shapes.slot) }
             }
         }
     }
@@ -531,9 +546,8 @@ struct Grid {
 
 /// The per-level fitness bounds of [`CostToGo::with_per_metre`] on a route whose
 /// curvature varies: a row per `per_row` levels, of a slot per shape of `shapes` (near-alike
-/// vertices merged into one, [`crate::shapes`]); the rows, each vertex's slot and the
-/// rows' width.
-fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid, shapes: &Shapes) -> (Vec<f32>, Vec<u32>, usize) {
+/// vertices merged into one, [`crate::shapes`]; vertex v's slot `shapes.slot[v]`).
+fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid, shapes: &Shapes) -> Vec<f32> {
     let Grid { goal_m, step_m, levels, per_row, reach: (behind, ahead), scale } = grid;
     let bounds_for = |kappa: (f64, f64)| vertex_bounds(g, kappa, scale);
     // Below, a "level" of the bounds is a row: `per_row` levels of the table.
@@ -647,7 +661,7 @@ fn level_bounds(g: &PlanGraph, curvature: &CurvatureIndex, grid: Grid, shapes: &
             }
         }
     });
-    (per_level, shapes.slot.clone(), width)
+    per_level
 }
 
 #[cfg(test)]
