@@ -99,12 +99,14 @@ const GROUP_LEVELS: usize = 4;
 /// Levels per task of the per-level fitness bounds.
 const BOUND_LEVELS: usize = 16;
 
-/// J's rows, level-major: built for the route, or the graph's stored straight-route rows
-/// when they cover every level (shared, not copied; rows past the route's levels unread).
+/// J's rows, level-major: built for the route, the graph's stored straight-route rows
+/// when they cover every level, or straight rows a windowed route's first straight window
+/// built for the rest (both shared, not copied; rows past the route's levels unread).
 #[derive(Debug, Clone)]
 enum Table {
     Built(Vec<f32>),
     Stored(Arc<StraightTable>),
+    Shared(Arc<Vec<f32>>),
 }
 
 impl Table {
@@ -112,6 +114,7 @@ impl Table {
         match self {
             Table::Built(cells) => cells,
             Table::Stored(t) => &t.table,
+            Table::Shared(cells) => cells,
         }
     }
 }
@@ -153,7 +156,7 @@ impl Floors<'_> {
 /// reduced costs stay ≥ 0. Each window then skips policy iteration. Where the graph's
 /// stored ladder holds, its least rung covering that range is taken instead
 /// ([`ratio_ladder`]; the same widening), and the plan runs no policy iteration at all.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct RoutePerMetre {
     lambda: f64,
     potential: Vec<f64>,
@@ -161,6 +164,22 @@ pub struct RoutePerMetre {
     /// (with the address of the graph they were made for) and shared by the rest: on the
     /// 100k-primitive graph they take a pass over 3M frames.
     shapes: std::sync::OnceLock<(usize, Arc<Shapes>)>,
+    /// The rows of the route's straight windows ([`StraightRows`]), made by the first that
+    /// needs them and extended by a longer one: on a straight stretch the rows count
+    /// distance back from the window's goal, so every straight window of the route has the
+    /// same (a 1 km line: 27 windows).
+    straight: std::sync::Mutex<Option<StraightRows>>,
+}
+
+/// J's rows on straight windows of one route ([`RoutePerMetre`]): for the graph at an
+/// address, the table's step, λ and the windows' one curvature (bits), and whether λ and
+/// the potentials are the graph's stored ones or the route's; as many rows as the longest
+/// window so far needed.
+#[derive(Debug)]
+struct StraightRows {
+    key: (usize, u64, u64, u64, bool),
+    rows: usize,
+    cells: Arc<Vec<f32>>,
 }
 
 /// How far [`RoutePerMetre`] widens the route's curvature range, per metre.
@@ -172,13 +191,50 @@ impl RoutePerMetre {
     pub fn new(g: &PlanGraph, table: &HeadingTable, sigma_rad: f64) -> RoutePerMetre {
         let (lo, hi) = route_curvature(table);
         if let Some((lambda, x)) = ladder_rung(g, sigma_rad, (lo, hi)) {
-            return RoutePerMetre { lambda, potential: x.to_vec(), shapes: Default::default() };
+            return RoutePerMetre {
+                lambda,
+                potential: x.to_vec(),
+                shapes: Default::default(),
+                straight: Default::default(),
+            };
         }
         let kappa = (lo.min(0.0) - PER_METRE_MARGIN, hi.max(0.0) + PER_METRE_MARGIN);
         let scale = 1.0 / (sigma_rad * std::f64::consts::LN_10);
         let ratio = RatioBound::new(g, &vertex_bounds(g, kappa, scale));
-        RoutePerMetre { lambda: ratio.per_metre(), potential: ratio.potentials().to_vec(), shapes: Default::default() }
+        RoutePerMetre {
+            lambda: ratio.per_metre(),
+            potential: ratio.potentials().to_vec(),
+            shapes: Default::default(),
+            straight: Default::default(),
+        }
     }
+}
+
+/// The table of a straight window (one curvature `kappa` throughout, λ `lambda` and
+/// potentials the graph's stored ones if `stored` else `per_metre`'s, step `step_m`,
+/// `levels` levels) on `g`: the rows the route's earlier straight windows made
+/// (`per_metre`) if they reach that far, else `build`'s, given those rows as a prefix, and
+/// kept for the next. Without `per_metre` (a whole route) just `build`'s.
+fn straight_rows(
+    g: &PlanGraph,
+    per_metre: Option<&RoutePerMetre>,
+    (step_m, lambda, kappa, stored, levels): (f64, f64, f64, bool, usize),
+    build: impl FnOnce(Option<(&[f32], usize)>) -> Vec<f32>,
+) -> Table {
+    let Some(kept) = per_metre.and_then(|r| r.straight.lock().ok()) else {
+        return Table::Built(build(None));
+    };
+    let mut kept = kept;
+    let key = (g as *const PlanGraph as usize, step_m.to_bits(), lambda.to_bits(), kappa.to_bits(), stored);
+    let n = g.len();
+    let prefix = match kept.as_ref().filter(|k| k.key == key && k.cells.len() >= k.rows * n) {
+        Some(k) if k.rows > levels => return Table::Shared(k.cells.clone()),
+        Some(k) => Some(k.cells.clone()),
+        None => None,
+    };
+    let cells = Arc::new(build(prefix.as_deref().map(|c| (&c[..], c.len() / n.max(1) - 1))));
+    *kept = Some(StraightRows { key, rows: levels + 1, cells: cells.clone() });
+    Table::Shared(cells)
 }
 
 /// `g`'s shapes ([`crate::shapes`]): those `per_metre` keeps for the graph it was made on
@@ -425,10 +481,11 @@ impl CostToGo {
             let table = if t.rows() > levels {
                 Table::Stored(t.clone())
             } else {
-                let prefix = Some((&t.table[..], t.rows() - 1));
-                let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, prefix, false)
-                    .expect("a non-strict build always finishes");
-                Table::Built(h)
+                straight_rows(g, per_metre, (step_m, lambda, whole_kappa.0, true, levels), |kept| {
+                    let prefix = kept.or(Some((&t.table[..], t.rows() - 1)));
+                    fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, prefix, false)
+                        .expect("a non-strict build always finishes")
+                })
             };
             return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness: Fitness::One(whole), per_row };
         }
@@ -444,13 +501,21 @@ impl CostToGo {
             None => None,
         };
         if let Some((lambda, x)) = given {
-            let h = fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, None, false)
-                .expect("a non-strict build always finishes");
+            let build = |prefix: Option<(&[f32], usize)>| {
+                fill(g, &fit_at, Levels { step_m, levels }, lambda, &x, prefix, false)
+                    .expect("a non-strict build always finishes")
+            };
+            // (A straight window's rows are those of every straight window of its route.)
+            let table = if constant && straight {
+                straight_rows(g, per_metre, (step_m, lambda, whole_kappa.0, false, levels), build)
+            } else {
+                Table::Built(build(None))
+            };
             let fitness = match per_level {
                 None => Fitness::One(whole),
                 Some((rows, shapes)) => Fitness::Levels { rows, shapes },
             };
-            return CostToGo { step_m, levels, n, table: Table::Built(h), lambda, potential: x, fitness, per_row };
+            return CostToGo { step_m, levels, n, table, lambda, potential: x, fitness, per_row };
         }
         // The rounding-free part: the least cost per metre λ and potentials x
         // (crate::ratio). First with the fitness bounds of the route's own stretch (on a
@@ -708,6 +773,42 @@ mod tests {
             && a.potential == b.potential
             && bits(&a.table.cells()[..(a.levels + 1) * a.n]) == bits(&b.table.cells()[..(b.levels + 1) * b.n])
             && (a.step_m, a.levels) == (b.step_m, b.levels)
+    }
+
+    /// The straight windows of one route share their rows (`RoutePerMetre`), grown by a
+    /// longer window: each window's table is bit for bit the one it would build alone,
+    /// with the graph's stored rows and without, and a curved window shares nothing.
+    #[test]
+    fn straight_windows_share_rows_that_are_what_each_would_build() {
+        use crate::window::ROW_M;
+        let sigma = 0.35;
+        for seed in [5u64, 91] {
+            let plain = random_graph(0x51ed_2701_aa3c_9b11 ^ seed, 60);
+            let mut stored = plain.clone();
+            stored.straight = straight_table(&plain, sigma).map(Arc::new);
+            for g in [&plain, &stored] {
+                let long = Route::parse("line:length=80").unwrap();
+                let shared = RoutePerMetre::new(g, &HeadingTable::new(&long), sigma);
+                for length in [14.0, 25.0, 9.0, 25.0, 31.0] {
+                    let route = Route::parse(&format!("line:length={length}")).unwrap();
+                    let table = HeadingTable::new(&route);
+                    let alone = RoutePerMetre::new(g, &HeadingTable::new(&long), sigma);
+                    let a = CostToGo::with_per_metre(g, &table, length - 0.25, sigma, Some(&alone), ROW_M);
+                    let b = CostToGo::with_per_metre(g, &table, length - 0.25, sigma, Some(&shared), ROW_M);
+                    assert!(same(&a, &b), "seed {seed}, {length} m, stored rows {}", g.straight.is_some());
+                    let rows = ((length - 0.25) / MIN_STEP_M).ceil() as usize + 1;
+                    if g.straight.as_ref().is_none_or(|t| t.rows() < rows) {
+                        let kept = shared.straight.lock().unwrap().as_ref().map_or(0, |k| k.rows);
+                        assert!(kept >= rows, "seed {seed}, {length} m: {kept} rows kept, {rows} needed");
+                    }
+                }
+                let circle = Route::parse("circle:radius=2").unwrap();
+                let before = shared.straight.lock().unwrap().as_ref().map(|k| k.rows);
+                let c = CostToGo::with_per_metre(g, &HeadingTable::new(&circle), 12.0, sigma, Some(&shared), ROW_M);
+                assert!(matches!(c.table, Table::Built(_)), "a curved window builds its own");
+                assert_eq!(before, shared.straight.lock().unwrap().as_ref().map(|k| k.rows));
+            }
+        }
     }
 
     /// Rows of bounds shared by several levels (`row_m`) are still lower bounds on every
