@@ -30,6 +30,7 @@ pub mod ratio;
 pub mod search;
 mod shapes;
 mod simd;
+mod stored;
 pub mod view;
 pub mod window;
 
