@@ -188,10 +188,18 @@ fn leg_scales(graph: &GraphFile, sk: &mps_model::Skeleton) -> Vec<f64> {
 ///
 /// Some skeletons (Bandai Namco's) put a static `joint_Root` above the travelling hips.
 /// Moving the body rigidly onto the route moves that root wherever the source's origin
-/// lands, which jumps at every junction. Where the joint below the root (towards the hips)
-/// has position channels, the root is instead put under the body — at the hips' ground
-/// point, turned to the body's facing — and that joint's local transform is recomputed so
-/// every world position stays as it was.
+/// lands, which jumps at every junction. So the body's placement goes to the *carrier*,
+/// the lowest joint on the way from the root to the hips that can hold any transform (all
+/// three position and all three rotation channels; usually the hips themselves), whose
+/// local transform is recomputed so that its world transform, and so every joint below
+/// it, stays as placed. The joints above it are put at rest (their offset, no rotation),
+/// so that nothing of a source's own origin is left in them (a static root two levels up,
+/// `Reference` → `joint_Root` → `Hips`, otherwise kept each clip's origin in the middle
+/// joint, and smoothing a junction blended two of them: the body jumped 1.4 m for a
+/// frame), except the root itself, which follows the body at the hips' ground point,
+/// turned to its facing, where its channels can hold that (position, and rotation or a
+/// yaw); a root without them (`CHANNELS 0`) stays where the skeleton puts it, and the
+/// carrier takes the whole placement. Without a carrier the placement stays on the root.
 fn carry_ground_motion_on_root(
     sk: &mps_model::Skeleton,
     hips: usize,
@@ -199,33 +207,43 @@ fn carry_ground_motion_on_root(
     rotations: &mut [DQuat],
     facing: &[DVec3],
 ) {
-    if hips == 0 {
+    use mps_model::{rotation::Axis, Channel};
+    let has = |j: usize, c: Channel| sk.joints()[j].channels.contains(&c);
+    let all = |j: usize, c: fn(Axis) -> Channel| [Axis::X, Axis::Y, Axis::Z].into_iter().all(|a| has(j, c(a)));
+    let free = |j: usize| all(j, Channel::Position) && all(j, Channel::Rotation);
+    // The path root → hips.
+    let mut path = vec![hips];
+    while let Some(p) = path.last().and_then(|&j| sk.joints()[j].parent) {
+        path.push(p);
+    }
+    path.reverse();
+    let Some(k) = (1..path.len()).rev().find(|&i| free(path[i])) else {
         return;
-    }
-    // The root's child on the way down to the hips.
-    let mut below = hips;
-    while sk.joints()[below].parent != Some(0) {
-        match sk.joints()[below].parent {
-            Some(p) => below = p,
-            None => return,
-        }
-    }
-    if !sk.joints()[below].has_position_channels() {
-        return;
-    }
+    };
+    let carrier = path[k];
+    let root_follows = all(0, Channel::Position) && (all(0, Channel::Rotation) || has(0, Channel::Rotation(Axis::Y)));
     let nj = sk.len();
     let mut world = Vec::with_capacity(nj);
     for (f, fwd) in facing.iter().enumerate() {
         let (t, r) = (&mut translations[f * nj..(f + 1) * nj], &mut rotations[f * nj..(f + 1) * nj]);
         mps_model::clip::forward_kinematics(sk, t, r, &mut world);
         let hips_p = world[hips].1;
-        let (below_q, below_p) = world[below];
-        let root_q = DQuat::from_rotation_y(fwd.x.atan2(fwd.z));
-        let root_p = DVec3::new(hips_p.x, 0.0, hips_p.z);
-        t[0] = root_p;
-        r[0] = root_q;
-        t[below] = root_q.inverse() * (below_p - root_p);
-        r[below] = (root_q.inverse() * below_q).normalize();
+        let (carrier_q, carrier_p) = world[carrier];
+        let (mut above_q, mut above_p) = if root_follows {
+            (DQuat::from_rotation_y(fwd.x.atan2(fwd.z)), DVec3::new(hips_p.x, 0.0, hips_p.z))
+        } else {
+            (DQuat::IDENTITY, sk.joints()[0].offset)
+        };
+        t[0] = above_p;
+        r[0] = above_q;
+        for &j in &path[1..k] {
+            t[j] = sk.joints()[j].offset;
+            r[j] = DQuat::IDENTITY;
+            above_p += above_q * t[j];
+            above_q *= r[j];
+        }
+        t[carrier] = above_q.inverse() * (carrier_p - above_p);
+        r[carrier] = (above_q.inverse() * carrier_q).normalize();
     }
 }
 

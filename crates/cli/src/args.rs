@@ -58,6 +58,10 @@ pub struct ConvertArgs {
     /// Metres per input unit (or `auto`); given, a BVH output is written in metres.
     #[arg(long, value_parser = parse_scale)]
     pub scale: Option<Scale>,
+    /// Up axis of the input: auto, y or z. A GLB is written y up (glTF's convention), a
+    /// z-up input turned; a BVH keeps the input's axes.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub up: UpArg,
 }
 
 /// `mps eval`.
@@ -71,6 +75,9 @@ pub struct EvalArgs {
     /// Metres per file unit, or `auto` to detect it from the standing height.
     #[arg(long, value_parser = parse_scale, default_value = "auto")]
     pub scale: Scale,
+    /// Up axis of the motion: auto, y or z (a z-up motion is turned to y up, with a note).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub up: UpArg,
     /// The left and right foot joints, `LEFT,RIGHT` (default: found by name).
     #[arg(long)]
     pub feet: Option<String>,

@@ -57,6 +57,9 @@ pub use mps_model::units::Scale;
 pub struct EvalConfig {
     /// Metres per unit of the clip (default: detected).
     pub scale: Scale,
+    /// Which way is up in the clip (default: detected, [`mps_model::units::is_z_up`]); a
+    /// z-up clip is turned to y up before it is measured, with a note.
+    pub up: mps_model::units::Up,
     /// The left and right foot joints by name, instead of finding them (`--feet L,R`).
     pub feet: Option<(String, String)>,
     /// A foot is low while less than this above its ground level (docs/CLI.md#metrics: 2 cm).
@@ -75,6 +78,7 @@ impl Default for EvalConfig {
     fn default() -> EvalConfig {
         EvalConfig {
             scale: Scale::Auto,
+            up: mps_model::units::Up::Auto,
             feet: None,
             contact_height_m: 0.02,
             skate_speed_threshold_m_per_s: 0.5,
@@ -128,6 +132,13 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
         return Err(EvalError::TooFewFrames { name: clip.name.clone(), frames: clip.frames() });
     }
     let mut notes = Vec::new();
+    let turned = mps_model::units::is_z_up(clip, cfg.up).then(|| {
+        let mut c = clip.clone();
+        mps_model::units::turn_z_up_to_y_up(&mut c);
+        notes.push("z-up clip: turned to y up before measuring (`--up y` to keep it)".to_string());
+        c
+    });
+    let clip = turned.as_ref().unwrap_or(clip);
     let (work, skipped) = trim_rest_frames(clip, cfg, &mut notes);
     let work = work.as_ref();
     let feet = choose_feet(work, cfg, &mut notes)?;
@@ -142,7 +153,14 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
             clip.skeleton.joints()[0].name
         ));
     }
-    let root = metrics::root_metrics(&tracks.root_pos, &tracks.root_rot);
+    let mut root = metrics::root_metrics(&tracks.root_pos, &tracks.root_rot);
+    // A teleport of the body shows in the pelvis' step even where the root that follows it
+    // (a ground point under the hips) is smooth.
+    if let Some((step, frame)) = tracks.pelvis_pos.as_deref().map(metrics::max_step) {
+        if step > root.max_step_m {
+            (root.max_step_m, root.max_step_frame) = (step, frame);
+        }
+    }
     let jump = metrics::max_joint_jump(work);
     let foot = tracks.feet_pos.as_ref().map(|f| measure_feet(f, work.frame_time_s, cfg, &mut notes));
     let ground: Vec<_> = tracks.root_pos.iter().map(|p| metrics::ground(*p)).collect();

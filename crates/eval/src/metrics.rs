@@ -59,6 +59,18 @@ pub fn root_metrics(root_m: &[DVec3], root_rot: &[DQuat]) -> RootMetrics {
     m
 }
 
+/// The largest 3-D displacement over one step of a track, and the later frame of it.
+pub fn max_step(track: &[DVec3]) -> (f64, usize) {
+    track.windows(2).enumerate().fold((0.0, 1), |best, (f, w)| {
+        let d = w[1].distance(w[0]);
+        if d > best.0 {
+            (d, f + 1)
+        } else {
+            best
+        }
+    })
+}
+
 /// The largest change of any joint's local rotation over one step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointJump {

@@ -33,7 +33,9 @@ pub struct Report {
     pub mean_speed_m_per_s: f64,
     /// Total signed heading change of the root (left turns positive).
     pub heading_change_rad: f64,
-    /// Largest per-frame 3-D root displacement (a teleport shows here).
+    /// Largest per-frame 3-D root displacement (a teleport shows here), or the pelvis' where
+    /// the root is a joint above it (such as a ground point that follows it) and the
+    /// pelvis' step is the larger.
     pub max_root_step_m: f64,
     /// The frame that makes that step (from the frame before).
     pub max_root_step_frame: usize,

@@ -42,6 +42,8 @@ pub(crate) struct Tracks {
     pub root_rot: Vec<DQuat>,
     /// The feet's world positions, left then right, when both feet are known.
     pub feet_pos: Option<[Vec<DVec3>; 2]>,
+    /// The pelvis' world positions (the root chain's last joint) when it is not the root.
+    pub pelvis_pos: Option<Vec<DVec3>>,
 }
 
 impl Tracks {
@@ -51,6 +53,9 @@ impl Tracks {
         scale_all(&mut self.root_pos);
         if let Some(feet) = self.feet_pos.as_mut() {
             feet.iter_mut().for_each(scale_all);
+        }
+        if let Some(pelvis) = self.pelvis_pos.as_mut() {
+            scale_all(pelvis);
         }
         self
     }
@@ -92,11 +97,14 @@ pub(crate) fn sample(clip: &Clip, feet: Option<[usize; 2]>) -> Tracks {
     }
     let threshold = ROOT_MOVES_SHARE * clip.skeleton.rest_height();
     let k = pick_root(&chain_pos, threshold);
+    let last = chain.len() - 1;
+    let pelvis_pos = (k != last).then(|| std::mem::take(&mut chain_pos[last]));
     Tracks {
         root: chain[k],
         root_pos: std::mem::take(&mut chain_pos[k]),
         root_rot: std::mem::take(&mut chain_rot[k]),
         feet_pos,
+        pelvis_pos,
     }
 }
 

@@ -8,20 +8,9 @@
 
 use mps_model::rotation::angle_between;
 use mps_model::units;
-use mps_model::{Clip, DQuat};
+use mps_model::Clip;
 
-/// Which way is up in the source.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Up {
-    /// Decide from the body's extent: z if the figure is clearly taller along z than y.
-    Auto,
-    /// +y is up (BVH and glTF convention).
-    Y,
-    /// +z is up (some exporters).
-    Z,
-}
-
-pub use mps_model::units::Scale;
+pub use mps_model::units::{Scale, Up};
 
 /// How to canonicalise.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,22 +89,9 @@ pub fn canonicalize(clip: &Clip, cfg: &CanonConfig) -> Result<Canonical, String>
         return Err(format!("has {} frames; after skipping {skipped} fewer than 2 remain", clip.frames()));
     }
     let mut c = clip.sub_clip(skipped, clip.frames());
-    let z_up = match cfg.up {
-        Up::Y => false,
-        Up::Z => true,
-        Up::Auto => {
-            let e = units::body_extent(&c);
-            e.z > 1.3 * e.y
-        }
-    };
+    let z_up = units::is_z_up(&c, cfg.up);
     if z_up {
-        // Rx(−90°) maps +z to +y: applied to the root, it turns the whole body.
-        let fix = DQuat::from_rotation_x(-std::f64::consts::FRAC_PI_2);
-        for f in 0..c.frames() {
-            let (t, r) = c.frame_mut(f);
-            t[0] = fix * t[0];
-            r[0] = fix * r[0];
-        }
+        units::turn_z_up_to_y_up(&mut c);
     }
     let metres_per_unit = match cfg.scale {
         Scale::MetresPerUnit(s) => s,
@@ -182,7 +158,7 @@ mod tests {
     use super::*;
     use mps_model::rotation::Axis;
     use mps_model::skeleton::{Channel, Joint, Skeleton};
-    use mps_model::DVec3;
+    use mps_model::{DQuat, DVec3};
 
     fn clip_with(angles: &[f64], frame_time_s: f64) -> Clip {
         let sk = Skeleton::new(vec![

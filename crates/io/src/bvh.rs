@@ -777,13 +777,12 @@ fn write_hierarchy(sk: &Skeleton, order: &[usize], out: &mut Vec<u8>) {
             push_num(out, joint.offset[c]);
         }
         out.push(b'\n');
-        if !joint.channels.is_empty() {
-            let _ = write!(out, "{indent}\tCHANNELS {}", joint.channels.len());
-            for ch in &joint.channels {
-                let _ = write!(out, " {}", ch.name());
-            }
-            out.push(b'\n');
+        // (`CHANNELS 0` for a joint without any: readers such as three.js's expect the line.)
+        let _ = write!(out, "{indent}\tCHANNELS {}", joint.channels.len());
+        for ch in &joint.channels {
+            let _ = write!(out, " {}", ch.name());
         }
+        out.push(b'\n');
         if let Some(e) = joint.end_site {
             let _ = writeln!(out, "{indent}\tEnd Site\n{indent}\t{{");
             let _ = write!(out, "{indent}\t\tOFFSET");

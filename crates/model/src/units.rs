@@ -24,6 +24,42 @@ pub fn standing_height(clip: &Clip) -> f64 {
     body_extent(clip).max_element()
 }
 
+/// Which way is up in a source clip.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Up {
+    /// Decide from the body's extent: z if the figure is clearly taller along z than y.
+    #[default]
+    Auto,
+    /// +y is up (BVH and glTF convention).
+    Y,
+    /// +z is up (some exporters).
+    Z,
+}
+
+/// Whether `clip` is z-up by `up`: with [`Up::Auto`], whether its body ([`body_extent`])
+/// is more than 1.3 times as tall along z as along y.
+pub fn is_z_up(clip: &Clip, up: Up) -> bool {
+    match up {
+        Up::Y => false,
+        Up::Z => true,
+        Up::Auto => {
+            let e = body_extent(clip);
+            e.z > 1.3 * e.y
+        }
+    }
+}
+
+/// Turns a z-up clip to y up: Rx(−90°), which maps +z to +y, applied to the root joint
+/// turns the whole body (the hierarchy and channel layout stay as they were).
+pub fn turn_z_up_to_y_up(clip: &mut Clip) {
+    let fix = glam::DQuat::from_rotation_x(-std::f64::consts::FRAC_PI_2);
+    for f in 0..clip.frames() {
+        let (t, r) = clip.frame_mut(f);
+        t[0] = fix * t[0];
+        r[0] = fix * r[0];
+    }
+}
+
 /// The extent of the body along x, y and z in the clip's own units: per axis, the median
 /// over up to 64 evenly spaced frames of the bounding box of the hips and every joint and
 /// end site below them.

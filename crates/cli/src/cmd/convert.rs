@@ -1,6 +1,8 @@
 //! `mps convert`: one clip to another format. Only the format changes: every frame (a
 //! synthetic T-pose frame included), every joint and every name stays. BVH output keeps
-//! the input's units unless `--scale` is given (then it is in metres); GLB is in metres.
+//! the input's units unless `--scale` is given (then it is in metres) and the input's
+//! axes; GLB is in metres and y up (glTF's convention): a z-up input (detected, or `--up
+//! z`) is turned at its root joint.
 
 use crate::args::{ConvertArgs, Scale};
 use crate::cmd::Output;
@@ -27,7 +29,13 @@ pub fn run(a: &ConvertArgs, out: &Output) -> Result<()> {
             let clip = if factor == 1.0 { clip.clone() } else { clip.scaled(factor) };
             mps_io::bvh::write_bvh_string(&clip).into_bytes()
         }
-        _ => mps_io::gltf::write_glb(&clip, metres_per_unit),
+        _ => {
+            let mut clip = clip.clone();
+            if units::is_z_up(&clip, a.up.into()) {
+                units::turn_z_up_to_y_up(&mut clip);
+            }
+            mps_io::gltf::write_glb(&clip, metres_per_unit)
+        }
     };
     mps_model::artifact::write_atomic(&a.output, &bytes)
         .map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;

@@ -10,7 +10,7 @@ pub fn run(a: &EvalArgs, out: &Output) -> Result<()> {
     let route = a.route.as_deref().map(Route::parse).transpose().map_err(|e| bad(format!("--route: {e}")))?;
     let feet = a.feet.as_deref().map(crate::args::parse_feet).transpose().map_err(bad)?;
     let clip = mps_io::read_clip(&a.motion).map_err(bad)?;
-    let cfg = mps_eval::EvalConfig { scale: a.scale, feet, ..Default::default() };
+    let cfg = mps_eval::EvalConfig { scale: a.scale, up: a.up.into(), feet, ..Default::default() };
     let report =
         mps_eval::evaluate(&clip, route.as_ref(), &cfg).map_err(|e| bad(format!("{}: {e}", a.motion.display())))?;
     let json = serde_json::to_value(&report).map_err(bad)?;

@@ -39,6 +39,24 @@ pub struct Output {
 }
 
 impl Output {
+    /// Prints `warning: MESSAGE` on stderr, unless quiet.
+    pub fn warn(&self, message: &str) {
+        if !self.quiet {
+            eprintln!("warning: {message}");
+        }
+    }
+
+    /// Warns when a library's skeleton has no feet (none found by name, no `--feet`): its
+    /// motion is made without foot locking or contact phases.
+    pub fn warn_if_footless(&self, body: &mps_model::formats::skeleton::BodyFile) {
+        if body.feet.is_none() {
+            self.warn(
+                "no foot joints found by name (Foot, Toe, Ankle, …) in the clips' skeleton: foot \
+                 locking and contact costs are off; give them with --feet LEFT,RIGHT",
+            );
+        }
+    }
+
     /// Prints the JSON object (when `--json`), else the human text (unless quiet).
     pub fn emit(&self, json: &serde_json::Value, human: &str) -> Result<()> {
         let mut out = std::io::stdout().lock();

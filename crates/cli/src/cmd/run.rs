@@ -121,6 +121,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         || mps_extract::extract(&files, &extract_cfg, &bar).map_err(bad),
         |lib, p, fp| lib.save(p, fp),
     )?;
+    out.warn_if_footless(&library.body);
 
     // Graph.
     let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.body.fps));
