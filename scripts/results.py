@@ -187,9 +187,14 @@ class Study:
             self.libs[name] = {"error": err.strip(), "clips": clips}
             return False
         _, ins, _ = self.r.json(["inspect", path])
+        # The sources measured at the library's frame rate, as extract resamples them:
+        # per-frame figures (joint jump, root step, contact runs) depend on the rate, and a
+        # synthesized motion is at the library's.
         floor = []
         for c in clips:
-            _, ev, _ = self.r.json(["eval", c])
+            _, ev, _ = self.r.json(["eval", c, "--fps", str(ins["fps"])])
+            _, own, _ = self.r.json(["eval", c])
+            ev["recorded_fps"] = own["fps"]
             floor.append(ev)
         self.libs[name] = {"path": path, "inspect": ins, "clips": clips, "floor": floor}
         return True
@@ -345,7 +350,7 @@ PLAN_COLS = ["plan cost", "expanded", "plan time s †", "prims / distinct / lon
 def floor_rows(lib):
     rows = []
     for c, e in zip(lib["clips"], lib["floor"]):
-        rows.append([f"source `{Path(c).stem}` ({e['fps']:.0f} fps)"] + ["–"] * 5 +
+        rows.append([f"source `{Path(c).stem}`"] + ["–"] * 5 +
                     [fmt(e[k], k) for k in METRICS[5:]] + ["", "", "", ""])
     return rows
 
@@ -355,9 +360,12 @@ def floor_summary(lib):
     def rng(k):
         vals = [e[k] for e in f]
         return f"{fmt(min(vals), k)}–{fmt(max(vals), k)}"
-    fps = sorted({round(e["fps"]) for e in f})
+    fps = sorted({round(e.get("recorded_fps", e["fps"])) for e in f})
+    at = sorted({round(e["fps"]) for e in f})
     worst = max(f, key=lambda e: e["max_joint_jump_rad"])
-    return (f"{len(f)} clips at {'/'.join(str(x) for x in fps)} fps; their own skate "
+    rate = "/".join(str(x) for x in fps)
+    measured = "" if fps == at else f", measured at {'/'.join(str(x) for x in at)} fps"
+    return (f"{len(f)} clips at {rate} fps{measured}; their own skate "
             f"{rng('foot_skate_m_per_s')} m/s, skate ratio {rng('foot_skate_ratio')}, "
             f"max root step {rng('max_root_step_m')} m, max joint jump "
             f"{rng('max_joint_jump_rad')} rad (largest: `{worst['name']}`, "

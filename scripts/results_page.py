@@ -306,8 +306,9 @@ def comparison_section(st, w, cmp_lib):
     w(table(["method", "what it is"], [[f"**{m[0]}**", m[5]] for m in METHODS]))
     w("")
     w("Each `+` row is **paper, our cut** with that one change. The source rows are the clips' own "
-      "figures (`mps eval clip.bvh --json`): the floor a synthesized motion is judged "
-      "against. † plan time is machine-dependent. The last column counts the plan's "
+      "figures (`mps eval clip.bvh --fps 30 --json`, at the library's frame rate as extract "
+      "resamples them, since per-frame figures depend on the rate): the floor a synthesized "
+      "motion is judged against. † plan time is machine-dependent. The last column counts the plan's "
       "primitives, how many distinct ones it uses, and the longest run of one short cycle "
       "(1–4 primitives) repeated back to back.")
     w("")

@@ -78,6 +78,10 @@ pub struct EvalArgs {
     /// Up axis of the motion: auto, y or z (a z-up motion is turned to y up, with a note).
     #[arg(long, value_enum, default_value = "auto")]
     pub up: UpArg,
+    /// Resample the motion to this frame rate before measuring (as extract does), so that a
+    /// source clip's per-frame figures compare with a synthesized motion's.
+    #[arg(long)]
+    pub fps: Option<f64>,
     /// The left and right foot joints, `LEFT,RIGHT` (default: found by name).
     #[arg(long)]
     pub feet: Option<String>,

@@ -111,6 +111,15 @@ fn input_at_120_fps() {
     let e = pipeline(d, &["fast.bvh"], &["--fps", "120"], "line:length=4", &[]);
     assert_eq!(num(&e, "fps").round(), 120.0, "{e}");
     assert!(num(&e, "route_coverage") > 0.9, "{e}");
+    // eval measures a source at another rate when asked (as extract resamples it): the
+    // same walk, a quarter of the frames, each frame's rotation change three to four times.
+    let own = json_of(&mps(d, &["eval", "fast.bvh", "--json"]));
+    let at30 = json_of(&mps(d, &["eval", "fast.bvh", "--fps", "30", "--json"]));
+    assert_eq!((num(&at30, "fps").round(), num(&at30, "frames")), (30.0, (num(&own, "frames") / 4.0).ceil()), "{at30}");
+    assert!((num(&at30, "mean_speed_m_per_s") - num(&own, "mean_speed_m_per_s")).abs() < 0.02, "{at30} {own}");
+    let ratio = num(&at30, "max_joint_jump_rad") / num(&own, "max_joint_jump_rad");
+    assert!((2.5..5.0).contains(&ratio), "joint jump at 30 fps {ratio}× that at 120");
+    assert_bad_input(&mps(d, &["eval", "fast.bvh", "--fps", "0"]), "--fps must be in (0, 1000]");
     // A real 120 fps CMU clip, when the shared mocap folder is there.
     if let Some(m) = mps_io::mocap_dir() {
         let cmu = m.join("cmu_cgspeed_max/131_01.bvh");
