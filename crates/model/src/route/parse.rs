@@ -180,7 +180,7 @@ impl<'a> Keys<'a> {
         }
         if v.abs() > MAX_EXTENT_M {
             return Err(invalid(format!(
-                "{} route needs {key} of at most {MAX_EXTENT_M} in size, got {v}",
+                "{} route needs a {key} of at most {MAX_EXTENT_M} m either way, got {v}",
                 self.shape
             )));
         }
