@@ -129,6 +129,12 @@ fn a_z_up_clip_is_measured_and_converted_as_the_y_up_one() {
     assert!(z["notes"].to_string().contains("z-up"), "{z}");
     let kept = eval("zup.bvh", &["--up", "y"]);
     assert!(num(&kept, "root_displacement_m") < 0.5 * num(&y, "root_displacement_m"), "--up y keeps z up: {kept}");
+    // Extract turns it; forced to y up, it warns that the motion would lie on its side.
+    let auto = mps(dir, &["extract", "zup.bvh", "-o", "z.mpslib"]);
+    assert_eq!((auto.status.code(), stderr(&auto)), (Some(0), String::new()));
+    let forced = mps(dir, &["extract", "zup.bvh", "--up", "y", "-o", "z.mpslib"]);
+    assert_eq!(forced.status.code(), Some(0));
+    assert!(stderr(&forced).starts_with("warning: --up y, but zup.bvh's body stands along z"), "{}", stderr(&forced));
     // A GLB is y up whatever the input's axes.
     json_of(&mps(dir, &["convert", &plain, "-o", "y.glb", "--json"]));
     json_of(&mps(dir, &["convert", "zup.bvh", "-o", "z.glb", "--json"]));

@@ -39,6 +39,7 @@ pub fn run(a: &ExtractArgs, out: &Output) -> Result<()> {
     let (lib, fp) = mps_extract::extract(&files, &cfg, &bar).map_err(bad)?;
     lib.save(&a.output, &fp).map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;
     out.warn_if_footless(&lib.body);
+    out.warn_if_up_contradicts(&files, cfg.canon.up);
     let frames: u64 = lib.clips.iter().map(|c| c.frames as u64).sum();
     let n = lib.primitives.len().max(1) as f64;
     let mean_len = lib.primitives.iter().map(|p| (p.end - p.start) as f64).sum::<f64>() / n;

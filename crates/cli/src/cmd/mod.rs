@@ -57,6 +57,25 @@ impl Output {
         }
     }
 
+    /// Warns when `--up` forces an axis that the first clip's body contradicts (it stands
+    /// clearly taller along the other one): its motion would be made lying down.
+    pub fn warn_if_up_contradicts(&self, files: &[std::path::PathBuf], up: mps_model::units::Up) {
+        use mps_model::units::{is_z_up, Up};
+        let Some(first) = files.first().filter(|_| up != Up::Auto) else {
+            return;
+        };
+        let Ok(clip) = mps_io::read_clip(first) else {
+            return;
+        };
+        if is_z_up(&clip, Up::Auto) != is_z_up(&clip, up) {
+            let (forced, looks) = if is_z_up(&clip, up) { ("z", "y") } else { ("y", "z") };
+            self.warn(&format!(
+                "--up {forced}, but {}'s body stands along {looks}: the motion will lie on its side (--up auto detects it)",
+                first.display()
+            ));
+        }
+    }
+
     /// Prints the JSON object (when `--json`), else the human text (unless quiet).
     pub fn emit(&self, json: &serde_json::Value, human: &str) -> Result<()> {
         let mut out = std::io::stdout().lock();

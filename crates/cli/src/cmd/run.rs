@@ -122,6 +122,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
         |lib, p, fp| lib.save(p, fp),
     )?;
     out.warn_if_footless(&library.body);
+    out.warn_if_up_contradicts(&files, extract_cfg.canon.up);
 
     // Graph.
     let graph_fp = mps_graph_build::fingerprint(&lib_fp, &mps_graph_build::params(&graph_cfg, library.body.fps));
