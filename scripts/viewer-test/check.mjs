@@ -10,6 +10,9 @@
 // - a screenshot (saved to --screenshot PATH) is not blank: many colours, and a good
 //   share of pixels that are not the background.
 //
+// It prints a JSON summary on stdout, with the joint the viewer follows (`hips`) and the
+// number of bones it draws (`bones`).
+//
 // Usage: node check.mjs PAGE.html [--expect EXPECTED.json] [--screenshot OUT.png]
 //        [--tolerance-m 0.001]
 // EXPECTED.json: {"frames": [f, …], "joints": [{"Name": [x, y, z], …}, …]} (one map per
@@ -63,6 +66,7 @@ try {
   if (!state.ready) throw new Error('the viewer did not start: ' + state.error);
   summary.frames = state.frames;
   summary.fps = state.fps;
+  Object.assign(summary, await page.evaluate(() => mpsViewer.body()));
   for (const f of expected.frames) {
     if (!(f >= 0 && f < state.frames)) errors.push(`frame ${f} is outside the page's ${state.frames} frames`);
   }

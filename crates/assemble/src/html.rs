@@ -86,7 +86,7 @@ pub fn render_html(input: &HtmlInput) -> String {
     out
 }
 
-/// The page's JSON: title, fps, frames, route, hips' path, footprints, contacts, feet.
+/// The page's JSON: title, fps, frames, route, hips' path, footprints, contacts, feet, hips.
 fn page_data(input: &HtmlInput) -> String {
     let motion = input.motion;
     let (hips, prints) = ground_marks(motion, input.feet, input.contacts);
@@ -109,7 +109,9 @@ fn page_data(input: &HtmlInput) -> String {
         let names = feet.map(|j| json_string(&motion.skeleton.joints()[j].name));
         let _ = write!(s, "{},{}", names[0], names[1]);
     }
-    s.push_str("]}");
+    // The body's root for the viewer: joints above it (a ground root, a static root) are
+    // not drawn, and the follow camera tracks it.
+    let _ = write!(s, r#"],"hips":{}}}"#, json_string(&motion.skeleton.joints()[motion.skeleton.hips()].name));
     s
 }
 

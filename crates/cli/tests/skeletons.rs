@@ -15,27 +15,6 @@ const SIX: &str = "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation 
 /// what every frame line starts with.
 type Variant = (&'static str, Vec<(&'static str, &'static str)>, &'static str);
 
-/// A fixture walk with `roots` (each a joint name and its channel line) put above its root,
-/// outermost first, every frame line starting with `prefix` (the new channels' values).
-fn wrapped(walk: &str, roots: &[(&str, &str)], prefix: &str) -> String {
-    let text = std::fs::read_to_string(fixture(&format!("walks/{walk}"))).unwrap();
-    let at = text.find("MOTION").unwrap();
-    let mut hierarchy = text[..at].strip_prefix("HIERARCHY\n").unwrap().to_string();
-    if !roots.is_empty() {
-        hierarchy = hierarchy.replacen("ROOT ", "JOINT ", 1);
-    }
-    let mut head = String::from("HIERARCHY\n");
-    for (i, (name, channels)) in roots.iter().enumerate() {
-        let kw = if i == 0 { "ROOT" } else { "JOINT" };
-        head += &format!("{kw} {name}\n{{\n\tOFFSET 0 0 0\n\t{channels}\n");
-    }
-    let tail = "}\n".repeat(roots.len());
-    let lines: Vec<&str> = text[at..].lines().collect();
-    let frames: Vec<String> =
-        lines[3..].iter().filter(|l| !l.trim().is_empty()).map(|l| format!("{prefix}{l}")).collect();
-    format!("{head}{hierarchy}{tail}{}\n{}\n{}\n{}\n", lines[0], lines[1], lines[2], frames.join("\n"))
-}
-
 fn json_of(o: &std::process::Output) -> Value {
     assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(o));
     serde_json::from_slice(&o.stdout).unwrap()

@@ -53,9 +53,34 @@ fn a_bad_output_extension_writes_nothing() {
 fn in_chromium_the_page_shows_the_bvh_forward_kinematics() {
     let Some(script) = viewer_check() else { return };
     let tmp = tempfile::tempdir().unwrap();
-    let d = tmp.path();
     let walks = repo().join("fixtures/walks");
-    let o = mps(d, &["run", walks.to_str().unwrap(), "--route", "circle:radius=3", "-o", "c.bvh", "-o", "c.html"]);
+    let summary = check_page(&script, tmp.path(), walks.to_str().unwrap(), "circle:radius=3");
+    assert_eq!(summary["hips"], "Hips", "{summary}");
+    eprintln!("viewer check: {summary}");
+}
+
+/// Joints above the hips (a static root, as Bandai's `joint_Root`) are no bones, and the
+/// camera follows the hips: the page draws what it draws of the plain skeleton.
+#[test]
+fn in_chromium_a_static_root_above_the_hips_is_no_bone() {
+    let Some(script) = viewer_check() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    const SIX: &str = "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation";
+    for (name, roots, prefix) in [("plain", vec![], ""), ("rooted", vec![("Reference", SIX)], "0 0 0 0 0 0 ")] {
+        std::fs::create_dir(d.join(name)).unwrap();
+        std::fs::write(d.join(name).join("walk.bvh"), wrapped("walk_normal.bvh", &roots, prefix)).unwrap();
+    }
+    let plain = check_page(&script, &d.join("plain"), "walk.bvh", "line:length=4");
+    let rooted = check_page(&script, &d.join("rooted"), "walk.bvh", "line:length=4");
+    assert_eq!((&rooted["hips"], &rooted["bones"]), (&plain["hips"], &plain["bones"]), "{rooted} against {plain}");
+    assert_eq!(rooted["hips"], "Hips");
+}
+
+/// `mps run` of `clips` (in `d`) along `route` to a BVH and a page, then the browser check
+/// of the page against the BVH's forward kinematics at three frames: its JSON summary.
+fn check_page(script: &Path, d: &Path, clips: &str, route: &str) -> serde_json::Value {
+    let o = mps(d, &["run", clips, "--route", route, "-o", "c.bvh", "-o", "c.html"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let clip = mps_io::bvh::read_bvh(&d.join("c.bvh")).unwrap_or_else(|e| panic!("{e}"));
     let n = clip.frames();
@@ -65,7 +90,7 @@ fn in_chromium_the_page_shows_the_bvh_forward_kinematics() {
     std::fs::write(d.join("expect.json"), expect.to_string()).unwrap();
     let shot = d.join("c.png");
     let out = Command::new("node")
-        .arg(&script)
+        .arg(script)
         .arg(d.join("c.html"))
         .arg("--expect")
         .arg(d.join("expect.json"))
@@ -82,7 +107,7 @@ fn in_chromium_the_page_shows_the_bvh_forward_kinematics() {
     assert_eq!(summary["checked"].as_array().unwrap().len(), 3, "{summary}");
     assert!(summary["max_error_m"].as_f64().unwrap() <= 0.001, "{summary}");
     assert!(std::fs::metadata(&shot).unwrap().len() > 10_000, "screenshot");
-    eprintln!("viewer check: {summary}");
+    summary
 }
 
 /// `{name: [x, y, z]}` of every joint and end site (named `<joint>_end`, as in the GLB)

@@ -2,20 +2,21 @@
 // three.min.js). It reads the motion from the GLB embedded in the page (base64, in
 // <script id="mps-glb">) and the ground marks from <script id="mps-data"> (JSON: title,
 // fps, frames, route [[x, z]…], hips path, footprints [[x, z, heading, left]…], per-frame
-// contact digits, foot joint names), then draws the skeleton's bones, the route and the
-// footprints, and plays the motion. Nothing is fetched: the page works from file://.
+// contact digits, foot joint names, the hips joint's name), then draws the body's bones
+// (from the hips down), the route and the footprints, and plays the motion. Nothing is fetched: the page works from file://.
 //
 // Pose at frame f: every animation channel of the GLB sampled at its own f-th key time,
 // written into the nodes' position/quaternion; world positions are three's matrixWorld,
 // so the page shows exactly what the GLB holds.
 //
 // For tests, window.mpsViewer = {ready, frames, fps, seek(frame) → Promise,
-// joints() → {name: [x, y, z]}} (world positions in metres, y up), plus error (a message
-// once loading failed).
+// joints() → {name: [x, y, z]}} (world positions in metres, y up), body() → {hips, bones}
+// (the joint the camera follows, the bones drawn), plus error (a message once loading
+// failed).
 (function () {
   'use strict';
   const T = window.MPS_THREE;
-  const viewer = { ready: false, frames: 0, fps: 0, error: null, seek: seek, joints: joints };
+  const viewer = { ready: false, frames: 0, fps: 0, error: null, seek: seek, joints: joints, body: body };
   window.mpsViewer = viewer;
 
   const data = JSON.parse(document.getElementById('mps-data').textContent);
@@ -55,6 +56,7 @@
   let bones = [];        // {mesh, a, b} a cylinder from node a to node b
   let spheres = [];      // {mesh, node}
   let feet = [-1, -1];   // node indices of the left and right foot
+  let hips = 0;          // node index of the hips (the body's root; the camera follows it)
   let frame = 0, clock = 0, playing = true, last = null, renderWaiters = [];
   const hipsPos = new T.Vector3(), prevHips = new T.Vector3();
 
@@ -89,6 +91,7 @@
     viewer.frames = keyTimes.length;
     viewer.fps = data.fps;
     feet = (data.feet || []).map((name) => nodes.findIndex((n) => n.name === name));
+    hips = Math.max(0, nodes.findIndex((n) => n.name === data.hips));
     buildSkeleton();
     buildControls();
     pose(0);
@@ -99,14 +102,20 @@
     viewer.ready = true;
   }
 
-  // ---- The skeleton: a sphere at every joint, a cylinder along every bone.
+  // ---- The skeleton: a sphere at every joint of the body (the hips and the joints below
+  // them: a ground or static root above the hips is no bone), a cylinder along every bone.
   function buildSkeleton() {
+    const body = nodes.map((_, i) => {
+      for (let k = i; k >= 0; k = nodes[k].parent) if (k === hips) return true;
+      return false;
+    });
     const boneGeometry = new T.CylinderGeometry(BONE_RADIUS_M, BONE_RADIUS_M, 1, 10);
     boneGeometry.translate(0, 0.5, 0);
     const boneMaterial = new T.MeshStandardMaterial({ color: COLOURS.bone, roughness: 0.6 });
     const sphereGeometry = new T.SphereGeometry(1, 16, 12);
     nodes.forEach((n, i) => {
-      if (n.parent >= 0) {
+      if (!body[i]) return;
+      if (n.parent >= 0 && body[n.parent]) {
         const mesh = new T.Mesh(boneGeometry, boneMaterial);
         scene.add(mesh);
         bones.push({ mesh: mesh, a: n.parent, b: i });
@@ -114,7 +123,7 @@
       if (!n.endSite) {
         const material = new T.MeshStandardMaterial({ color: COLOURS.joint, roughness: 0.5 });
         const mesh = new T.Mesh(sphereGeometry, material);
-        mesh.scale.setScalar(i === 0 ? JOINT_RADIUS_M * 1.4 : JOINT_RADIUS_M);
+        mesh.scale.setScalar(i === hips ? JOINT_RADIUS_M * 1.4 : JOINT_RADIUS_M);
         scene.add(mesh);
         spheres.push({ mesh: mesh, node: i });
       }
@@ -212,7 +221,7 @@
     for (const c of channels) c.apply(t);
     scene.updateMatrixWorld(true);
     updateSkeleton();
-    nodes[0].object.getWorldPosition(hipsPos);
+    nodes[hips].object.getWorldPosition(hipsPos);
     if (el('follow').checked) {
       dir.subVectors(hipsPos, prevHips).setY(0);
       camera.position.add(dir);
@@ -258,6 +267,10 @@
   }
 
   // The world position of every joint and end site at the shown frame, metres.
+  function body() {
+    return { hips: nodes.length ? nodes[hips].name : null, bones: bones.length };
+  }
+
   function joints() {
     const out = {};
     const p = new T.Vector3();
@@ -288,7 +301,7 @@
 
   // Follow: to the side of the walker, about 4 m away, looking at the hips.
   function placeCamera() {
-    nodes[0].object.getWorldPosition(hipsPos);
+    nodes[hips].object.getWorldPosition(hipsPos);
     prevHips.copy(hipsPos);
     controls.target.set(hipsPos.x, Math.max(hipsPos.y * 0.8, 0.5), hipsPos.z);
     camera.position.set(hipsPos.x + 2.5, hipsPos.y + 1.5, hipsPos.z + 2.9);
