@@ -38,22 +38,18 @@ pub struct RootMetrics {
 /// are set up; the total is the sum of the wrapped yaw changes of the steps, so turning
 /// twice around counts 4π.
 pub fn root_metrics(root_m: &[DVec3], root_rot: &[DQuat]) -> RootMetrics {
+    let (max_step_m, max_step_frame) = max_step(root_m);
     let mut m = RootMetrics {
         path_m: 0.0,
         displacement_m: ground(root_m[root_m.len() - 1]).distance(ground(root_m[0])),
-        max_step_m: 0.0,
-        max_step_frame: 1,
+        max_step_m,
+        max_step_frame,
         heading_change_rad: 0.0,
     };
     let q0_inv = root_rot[0].inverse();
     let yaw = |q: DQuat| yaw_of(q * q0_inv);
     for f in 0..root_m.len() - 1 {
-        let (a, b) = (root_m[f], root_m[f + 1]);
-        m.path_m += ground(b).distance(ground(a));
-        if b.distance(a) > m.max_step_m {
-            m.max_step_m = b.distance(a);
-            m.max_step_frame = f + 1;
-        }
+        m.path_m += ground(root_m[f + 1]).distance(ground(root_m[f]));
         m.heading_change_rad += wrap_angle(yaw(root_rot[f + 1]) - yaw(root_rot[f]));
     }
     m

@@ -223,18 +223,16 @@ fn straight_rows(
     (step_m, lambda, kappa, stored, levels): (f64, f64, f64, bool, usize),
     build: impl FnOnce(Option<(&[f32], usize)>) -> Vec<f32>,
 ) -> Table {
-    let Some(kept) = per_metre.and_then(|r| r.straight.lock().ok()) else {
+    let Some(mut kept) = per_metre.and_then(|r| r.straight.lock().ok()) else {
         return Table::Built(build(None));
     };
-    let mut kept = kept;
     let key = (g as *const PlanGraph as usize, step_m.to_bits(), lambda.to_bits(), kappa.to_bits(), stored);
-    let n = g.len();
-    let prefix = match kept.as_ref().filter(|k| k.key == key && k.cells.len() >= k.rows * n) {
+    let prefix = match kept.as_ref().filter(|k| k.key == key) {
         Some(k) if k.rows > levels => return Table::Shared(k.cells.clone()),
-        Some(k) => Some(k.cells.clone()),
+        Some(k) => Some((k.cells.clone(), k.rows - 1)),
         None => None,
     };
-    let cells = Arc::new(build(prefix.as_deref().map(|c| (&c[..], c.len() / n.max(1) - 1))));
+    let cells = Arc::new(build(prefix.as_ref().map(|(c, last)| (&c[..], *last))));
     *kept = Some(StraightRows { key, rows: levels + 1, cells: cells.clone() });
     Table::Shared(cells)
 }

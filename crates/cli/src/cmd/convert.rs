@@ -29,13 +29,12 @@ pub fn run(a: &ConvertArgs, out: &Output) -> Result<()> {
             let clip = if factor == 1.0 { clip.clone() } else { clip.scaled(factor) };
             mps_io::bvh::write_bvh_string(&clip).into_bytes()
         }
-        _ => {
+        _ if units::is_z_up(&clip, a.up.into()) => {
             let mut clip = clip.clone();
-            if units::is_z_up(&clip, a.up.into()) {
-                units::turn_z_up_to_y_up(&mut clip);
-            }
+            units::turn_z_up_to_y_up(&mut clip);
             mps_io::gltf::write_glb(&clip, metres_per_unit)
         }
+        _ => mps_io::gltf::write_glb(&clip, metres_per_unit),
     };
     mps_model::artifact::write_atomic(&a.output, &bytes)
         .map_err(|e| bad(format!("{}: cannot write: {e}", a.output.display())))?;

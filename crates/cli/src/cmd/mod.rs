@@ -67,8 +67,9 @@ impl Output {
         let Ok(clip) = mps_io::read_clip(first) else {
             return;
         };
-        if is_z_up(&clip, Up::Auto) != is_z_up(&clip, up) {
-            let (forced, looks) = if is_z_up(&clip, up) { ("z", "y") } else { ("y", "z") };
+        let forced_z = up == Up::Z;
+        if is_z_up(&clip, Up::Auto) != forced_z {
+            let (forced, looks) = if forced_z { ("z", "y") } else { ("y", "z") };
             self.warn(&format!(
                 "--up {forced}, but {}'s body stands along {looks}: the motion will lie on its side (--up auto detects it)",
                 first.display()
