@@ -104,10 +104,10 @@ COST_METHODS = [
 ]
 COST_LIBS = ["paper", "bandai-walks", "cmu-walks", "fixture"]
 
-METRICS = ["route_mean_m", "route_p95_m", "route_max_m", "route_end_m", "route_coverage",
+METRICS = ["route_mean_m", "pelvis_route_mean_m", "route_p95_m", "route_max_m", "route_end_m", "route_coverage",
            "foot_skate_m_per_s", "foot_skate_ratio", "max_root_step_m",
            "max_joint_jump_rad", "frames"]
-SHORT = {"route_mean_m": "route mean m", "route_p95_m": "route p95 m",
+SHORT = {"route_mean_m": "route mean m", "pelvis_route_mean_m": "pelvis mean m", "route_p95_m": "route p95 m",
          "route_max_m": "route max m", "route_end_m": "route end m",
          "route_coverage": "coverage", "foot_skate_m_per_s": "skate m/s",
          "foot_skate_ratio": "skate ratio", "max_root_step_m": "max root step m",
@@ -350,8 +350,9 @@ PLAN_COLS = ["plan cost", "expanded", "plan time s †", "prims / distinct / lon
 def floor_rows(lib):
     rows = []
     for c, e in zip(lib["clips"], lib["floor"]):
-        rows.append([f"source `{Path(c).stem}`"] + ["–"] * 5 +
-                    [fmt(e[k], k) for k in METRICS[5:]] + ["", "", "", ""])
+        on_route = METRICS.index("route_coverage") + 1
+        rows.append([f"source `{Path(c).stem}`"] + ["–"] * on_route +
+                    [fmt(e[k], k) for k in METRICS[on_route:]] + ["", "", "", ""])
     return rows
 
 

@@ -185,7 +185,7 @@ def cost_section(st, w):
             for m in COST_METHODS:
                 r = st["costs"].get((lib, rn, m[0]))
                 if not r or not r.get("ok"):
-                    rows.append([f"{rn}, **{m[0]}**"] + ["–"] * 9)
+                    rows.append([f"{rn}, **{m[0]}**"] + ["–"] * 10)
                     continue
                 e, ins = r["eval"], r["plan"]["inspect"]
                 fl = used_floor(st["libs"][lib], ins)
@@ -195,13 +195,15 @@ def cost_section(st, w):
                 rows.append([label, share(ins), ins["clip_switches"], ins["clips_used"],
                              f"{fmt(sk)} ({sk / fl['skate']:.2f}×)" if fl else fmt(sk),
                              f"{fmt(jj)} ({jj / fl['jump']:.2f}×)" if fl else fmt(jj),
-                             fmt(e["route_mean_m"], "route_mean_m"), fmt(e["route_end_m"], "route_end_m"),
+                             fmt(e["route_mean_m"], "route_mean_m"),
+                             fmt(e["pelvis_route_mean_m"], "pelvis_route_mean_m"),
+                             fmt(e["route_end_m"], "route_end_m"),
                              fmt(e["route_coverage"], "route_coverage"), fmt(ins["cost"])])
         w(f"### {lib}")
         w("")
         w(table(["route, costs", "natural", "clip switches", "clips used",
                  "skate m/s (× sources used)", "max joint jump rad (× sources used)",
-                 "route mean m", "route end m", "coverage", "plan cost"], rows))
+                 "route mean m", "pelvis mean m", "route end m", "coverage", "plan cost"], rows))
         w("")
 
 
@@ -401,9 +403,12 @@ def findings(st, w, lib):
           f"step paper {fmt(p['eval']['max_root_step_m'])} m, everything "
           f"{fmt(e['eval']['max_root_step_m'])} m.")
         w(f"- **Route fit, {rn}.** The paper pins the pelvis to the route (mean distance "
-          f"{fmt(p['eval']['route_mean_m'])} m); keeping the sway moves it off by "
-          f"{fmt(e['eval']['route_mean_m'])} m on average, {fmt(e['eval']['route_max_m'])} m "
-          f"at most — deliberate, the body's own side-to-side motion. Both end "
+          f"{fmt(p['eval']['pelvis_route_mean_m'])} m); keeping the sway, the root joint "
+          f"stays on the route ({fmt(e['eval']['route_mean_m'])} m on average, "
+          f"{fmt(e['eval']['route_max_m'])} m at most, where the skeleton has a root above "
+          f"the hips) and the pelvis sways about it by "
+          f"{fmt(e['eval']['pelvis_route_mean_m'])} m on average — deliberate, the body's "
+          f"own side-to-side motion. Both end "
           f"{fmt(p['eval']['route_end_m'])} / {fmt(e['eval']['route_end_m'])} m from the "
           f"route's end (tolerance 0.25 m).")
     # What the sway and graph rules alone did.
@@ -421,7 +426,7 @@ def findings(st, w, lib):
 
 # ---------------------------------------------------------------------------------------
 
-GEN_COLS = ["route_mean_m", "route_max_m", "route_end_m", "route_coverage",
+GEN_COLS = ["route_mean_m", "pelvis_route_mean_m", "route_max_m", "route_end_m", "route_coverage",
             "foot_skate_m_per_s", "foot_skate_ratio", "max_root_step_m",
             "max_joint_jump_rad", "frames", "mean_speed_m_per_s"]
 

@@ -196,16 +196,20 @@ fn leg_scales(graph: &GraphFile, sk: &mps_model::Skeleton) -> Vec<f64> {
 /// so that nothing of a source's own origin is left in them (a static root two levels up,
 /// `Reference` → `joint_Root` → `Hips`, otherwise kept each clip's origin in the middle
 /// joint, and smoothing a junction blended two of them: the body jumped 1.4 m for a
-/// frame), except the root itself, which follows the body at the hips' ground point,
-/// turned to its facing, where its channels can hold that (position, and rotation or a
-/// yaw); a root without them (`CHANNELS 0`) stays where the skeleton puts it, and the
-/// carrier takes the whole placement. Without a carrier the placement stays on the root.
+/// frame), except the root itself, which goes on the route where its channels can hold
+/// that (position, and rotation or a yaw): at each frame's `track` pose, the route point
+/// PS and the heading the body's track faces there ([`place::track_pose`]). So the root
+/// is the character's trajectory, as a game engine's root motion (or Holden's simulation
+/// bone) is, and the hips sway about it as they swayed about their smoothed track in the
+/// source; with the paper's placement the two coincide at the hips' ground point. A root
+/// without such channels (`CHANNELS 0`) stays where the skeleton puts it, and the carrier
+/// takes the whole placement. Without a carrier the placement stays on the root.
 fn carry_ground_motion_on_root(
     sk: &mps_model::Skeleton,
     hips: usize,
     translations: &mut [DVec3],
     rotations: &mut [DQuat],
-    facing: &[DVec3],
+    track: &[(DVec2, f64)],
 ) {
     use mps_model::{rotation::Axis, Channel};
     let has = |j: usize, c: Channel| sk.joints()[j].channels.contains(&c);
@@ -224,13 +228,12 @@ fn carry_ground_motion_on_root(
     let root_follows = all(0, Channel::Position) && (all(0, Channel::Rotation) || has(0, Channel::Rotation(Axis::Y)));
     let nj = sk.len();
     let mut world = Vec::with_capacity(nj);
-    for (f, fwd) in facing.iter().enumerate() {
+    for (f, &(point, heading)) in track.iter().enumerate() {
         let (t, r) = (&mut translations[f * nj..(f + 1) * nj], &mut rotations[f * nj..(f + 1) * nj]);
         mps_model::clip::forward_kinematics(sk, t, r, &mut world);
-        let hips_p = world[hips].1;
         let (carrier_q, carrier_p) = world[carrier];
         let (mut above_q, mut above_p) = if root_follows {
-            (DQuat::from_rotation_y(fwd.x.atan2(fwd.z)), DVec3::new(hips_p.x, 0.0, hips_p.z))
+            (DQuat::from_rotation_y(heading), DVec3::new(point.x, 0.0, point.y))
         } else {
             (DQuat::IDENTITY, sk.joints()[0].offset)
         };
@@ -333,17 +336,17 @@ fn junctions_to_smooth(sources: &[place::FrameSource], plan: &PlanFile, paper: b
 /// holds the source clip's own world heading, which differs from clip to clip, so blending
 /// it across a junction mixes two unrelated headings (measured: 1.6 rad hips jumps on a
 /// library of 31 Bandai walks). Afterwards every joint below the root is in the body's
-/// frame on both sides, and the root itself holds the placed facing.
+/// frame on both sides, and the root itself holds the route's pose.
 fn smooth_in_body_frame(
     sk: &mps_model::Skeleton,
     hips: usize,
     translations: &mut [DVec3],
     rotations: &mut [DQuat],
-    facing: &[DVec3],
+    track: &[(DVec2, f64)],
     junctions: &[usize],
     cfg: &Config,
 ) {
-    carry_ground_motion_on_root(sk, hips, translations, rotations, facing);
+    carry_ground_motion_on_root(sk, hips, translations, rotations, track);
     let height_joints: Vec<usize> = (0..=hips).filter(|&j| sk.is_in_subtree(hips, j)).collect();
     smooth::smooth_junctions(
         rotations,
@@ -395,6 +398,7 @@ pub fn assemble(
     let mut rotations = Vec::with_capacity(sources.len() * nj);
     let mut contacts = Vec::with_capacity(sources.len());
     let mut facing = Vec::with_capacity(sources.len());
+    let mut track = Vec::with_capacity(sources.len());
     for (src, sway) in sources.iter().zip(&sway) {
         let clip = &graph.clips[src.clip];
         let g = &clip.ground[src.frame];
@@ -403,6 +407,7 @@ pub fn assemble(
         let turn = DQuat::from_rotation_y(yaw);
         let heading = g.heading_rad as f64 + yaw;
         facing.push(DVec3::new(heading.sin(), 0.0, heading.cos()));
+        track.push(place::track_pose(&route, src.s_m, cfg.sway));
         let height_scale = leg_scale[src.clip];
         for (j, &on_path) in on_hips_path.iter().enumerate() {
             let (mut t, mut q) = stored_local(clip, nj, src.frame, j);
@@ -424,7 +429,7 @@ pub fn assemble(
         contacts.push(clip.contacts[src.frame]);
     }
     let junctions = junctions_to_smooth(&sources, plan, cfg.paper_smoothing);
-    smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &facing, &junctions, cfg);
+    smooth_in_body_frame(&sk, hips, &mut translations, &mut rotations, &track, &junctions, cfg);
     if cfg.foot_lock {
         if let Some(feet) = graph.body.feet {
             let speeds = source_contact_speeds(graph, &sk, &sources, &[feet[0] as usize, feet[1] as usize]);
@@ -532,16 +537,16 @@ mod tests {
         // Two clips whose hips face +z and +x in their own worlds, each placed (the root
         // turned) so the body faces +z: the same world pose on both sides of the junction.
         let sk = static_root_skeleton();
-        let (mut t, mut r, mut facing) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut t, mut r, mut track) = (Vec::new(), Vec::new(), Vec::new());
         for f in 0..20 {
             let own_heading = if f < 10 { 0.0 } else { std::f64::consts::FRAC_PI_2 };
             let turn = DQuat::from_rotation_y(-own_heading);
             let hips_p = DVec3::new(0.0, 0.9, 0.05 * f as f64);
             t.extend([DVec3::ZERO, turn.inverse() * hips_p, sk.joints()[2].offset]);
             r.extend([turn, DQuat::from_rotation_y(own_heading), DQuat::IDENTITY]);
-            facing.push(DVec3::Z);
+            track.push((DVec2::new(0.0, 0.05 * f as f64), 0.0));
         }
-        smooth_in_body_frame(&sk, 1, &mut t, &mut r, &facing, &[10], &Config::default());
+        smooth_in_body_frame(&sk, 1, &mut t, &mut r, &track, &[10], &Config::default());
         let mut world = Vec::new();
         for f in 0..20 {
             mps_model::clip::forward_kinematics(&sk, &t[f * 3..f * 3 + 3], &r[f * 3..f * 3 + 3], &mut world);

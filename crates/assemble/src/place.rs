@@ -214,6 +214,14 @@ fn fade_weight(since: usize) -> f64 {
     1.0 - smoothstep(x)
 }
 
+/// Where the body's track goes at route position `s_m`: the route point, and the heading
+/// the track faces there: [`facing_at`] when the sway is kept, the route's tangent itself
+/// as in the paper's placement.
+pub fn track_pose(route: &Route, s_m: f64, sway: bool) -> (DVec2, f64) {
+    let (p, tangent) = route_pose(route, s_m);
+    (p, if sway { facing_at(route, s_m) } else { tangent })
+}
+
 /// The rigid ground move (yaw about y, then a shift on the ground) that places a source
 /// frame with ground data `g` at route position `s_m`. `sway` is the (leftward offset m,
 /// yaw rad) to keep about the route, the body facing [`facing_at`], or `None` to pin the
@@ -224,9 +232,7 @@ pub fn ground_move(
     s_m: f64,
     sway: Option<(f64, f64)>,
 ) -> (f64, DVec3) {
-    let (p, tangent) = route_pose(route, s_m);
-    // The paper's placement faces the tangent itself.
-    let theta = if sway.is_some() { facing_at(route, s_m) } else { tangent };
+    let (p, theta) = track_pose(route, s_m, sway.is_some());
     let (src_heading, target) = match sway {
         // The facing becomes tangent + sway yaw; the hips sit at the sway offset to the
         // left of the route point.

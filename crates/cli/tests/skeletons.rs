@@ -66,7 +66,15 @@ fn roots_above_the_hips_walk_as_the_plain_skeleton_does() {
         let (plain, _) = run(dir, "plain", route);
         for (name, ..) in &variants[1..] {
             let (e, bvh) = run(dir, name, route);
-            for key in ["route_mean_m", "route_coverage", "route_end_m", "foot_skate_m_per_s", "max_root_step_m"] {
+            // The plain skeleton's root is its pelvis; a root above it that can move is
+            // put on the route, and the pelvis sways about it as the plain one does.
+            let mut keys = vec!["pelvis_route_mean_m", "route_coverage", "foot_skate_m_per_s", "max_root_step_m"];
+            if *name == "two-roots" {
+                assert!(num(&e, "route_mean_m") < 1e-3, "{name}, {route}: the root is off the route: {e}");
+            } else {
+                keys.extend(["route_mean_m", "route_end_m"]);
+            }
+            for key in keys {
                 assert!((num(&e, key) - num(&plain, key)).abs() < 2e-3, "{name}, {route}, {key}: {e} against {plain}");
             }
             assert!(num(&e, "max_joint_jump_rad") <= num(&plain, "max_joint_jump_rad") + 0.02, "{name}, {route}");

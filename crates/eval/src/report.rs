@@ -59,7 +59,11 @@ pub struct Report {
     pub route_length_m: Option<f64>,
     /// Mean distance from the root's ground point to the route.
     pub route_mean_m: Option<f64>,
-    /// 95th percentile of that distance.
+    /// Mean distance from the pelvis' ground point to the route: `route_mean_m` where the
+    /// root is the pelvis; where the root is a joint above it that follows the route (a
+    /// trajectory, as `mps assemble` writes one), this shows the pelvis' own sway about it.
+    pub pelvis_route_mean_m: Option<f64>,
+    /// 95th percentile of the root's distance to the route.
     pub route_p95_m: Option<f64>,
     /// Maximum of that distance.
     pub route_max_m: Option<f64>,
@@ -113,6 +117,7 @@ impl Report {
                 ("route", route.clone(), ""),
                 ("route length", opt(self.route_length_m), "m"),
                 ("route mean", opt(self.route_mean_m), "m"),
+                ("pelvis route mean", opt(self.pelvis_route_mean_m), "m"),
                 ("route p95", opt(self.route_p95_m), "m"),
                 ("route max", opt(self.route_max_m), "m"),
                 ("route end", opt(self.route_end_m), "m"),

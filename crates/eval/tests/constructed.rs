@@ -193,6 +193,26 @@ fn offset_paths_measure_their_offset() {
 }
 
 #[test]
+fn a_root_on_the_route_with_swaying_hips_reports_both() {
+    // A ground-level trajectory joint above the biped, on the line; the hips 0.1 m and
+    // 0.3 m to its side on alternate frames.
+    let mut joints = vec![joint("Trajectory", None, [0.0, 0.0, 0.0])];
+    for j in biped().joints() {
+        joints.push(Joint { parent: Some(j.parent.map_or(0, |p| p + 1)), ..j.clone() });
+    }
+    let sk = Skeleton::new(joints).unwrap();
+    let root: Vec<DVec3> = straight(1.0, 31).iter().map(|p| DVec3::new(0.0, 0.0, p.z)).collect();
+    let c = clip_with(sk, &root, |f, t, _| t[1] = DVec3::new(if f % 2 == 0 { 0.1 } else { 0.3 }, 0.9, 0.0));
+    let r = eval(&c, Some("line:length=1"));
+    assert_eq!(r.root_joint, "Trajectory");
+    assert!(r.route_mean_m.unwrap() < 1e-12, "{r:?}");
+    assert!(near(r.pelvis_route_mean_m.unwrap(), (16.0 * 0.1 + 15.0 * 0.3) / 31.0, 1e-9), "{r:?}");
+    // Where the root is the pelvis, the two are one figure.
+    let plain = eval(&clip(&straight(1.0, 31)), Some("line:length=1"));
+    assert_eq!(plain.pelvis_route_mean_m, plain.route_mean_m);
+}
+
+#[test]
 fn rotation_changes() {
     // The root turns left a quarter turn over 31 frames; one frame the head snaps 0.5 rad.
     let c = clip_with(biped(), &straight(1.0, 31), |f, _, r| {
