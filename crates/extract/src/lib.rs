@@ -378,16 +378,45 @@ fn clip_file(
     }
 }
 
+/// The settings as `mps inspect` shows them, in the command line's words.
 fn params(cfg: &Config) -> Vec<(String, String)> {
     let kv = |k: &str, v: String| (k.to_string(), v);
+    let auto_or = |v: Option<String>| v.unwrap_or_else(|| "auto".into());
     vec![
         kv("fps", cfg.canon.fps.to_string()),
-        kv("scale", format!("{:?}", cfg.canon.scale)),
-        kv("up", format!("{:?}", cfg.canon.up)),
-        kv("skip_frames", format!("{:?}", cfg.canon.skip_frames)),
-        kv("components", format!("{:?}", cfg.components)),
+        kv(
+            "scale",
+            auto_or(match cfg.canon.scale {
+                Scale::Auto => None,
+                Scale::MetresPerUnit(m) => Some(format!("{m} m per unit")),
+            }),
+        ),
+        kv(
+            "up",
+            match cfg.canon.up {
+                Up::Auto => "auto",
+                Up::Y => "y",
+                Up::Z => "z",
+            }
+            .into(),
+        ),
+        kv("skip_frames", auto_or(cfg.canon.skip_frames.map(|n| n.to_string()))),
+        kv(
+            "components",
+            match cfg.components {
+                Components::Count(n) => n.to_string(),
+                Components::Variance(v) => format!("explaining {v} of the variance"),
+            },
+        ),
         kv("tmin", cfg.t_min.to_string()),
         kv("threshold", cfg.threshold.to_string()),
-        kv("svd", format!("{:?}", cfg.backend)),
+        kv(
+            "svd",
+            match cfg.backend {
+                Backend::Nalgebra => "nalgebra",
+                Backend::Lapack => "lapack",
+            }
+            .into(),
+        ),
     ]
 }

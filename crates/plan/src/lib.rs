@@ -436,7 +436,13 @@ fn params(cfg: &Config) -> Vec<(String, String)> {
     let kv = |k: &str, v: String| (k.to_string(), v);
     vec![
         kv("search", cfg.search.name().into()),
-        kv("start", format!("{:?}", cfg.start)),
+        kv(
+            "start",
+            match cfg.start {
+                Start::Auto => "auto".into(),
+                Start::Vertex(v) => format!("vertex {v}"),
+            },
+        ),
         kv("end_tolerance_m", cfg.end_tolerance_m.to_string()),
         kv("fitness_scale_rad", cfg.fitness_scale_rad.to_string()),
         kv("epsilon", cfg.epsilon.to_string()),
@@ -445,6 +451,13 @@ fn params(cfg: &Config) -> Vec<(String, String)> {
         kv("max_expansions", cfg.max_expansions.to_string()),
         kv("style", cfg.style.clone().unwrap_or_else(|| "-".into())),
         kv("speed_m_per_s", cfg.speed_m_per_s.map_or("-".into(), |v| v.to_string())),
-        kv("cost_basis", format!("{:?}", cfg.cost_basis)),
+        kv(
+            "cost_basis",
+            match cfg.cost_basis {
+                view::CostBasis::PerMetre => "per metre of route",
+                view::CostBasis::PerPrimitive => "per primitive (the paper's)",
+            }
+            .into(),
+        ),
     ]
 }
