@@ -22,15 +22,13 @@
 //! rotation, within 1e-6 rad) in it; see [`leading_rest_frames`].
 
 use mps_model::clip::forward_kinematics;
-use mps_model::rotation::angle_between;
 use mps_model::{Clip, DQuat, DVec3, Skeleton};
 
 /// A joint "moves" once it strays this share of the rest height from its first-frame
 /// position (1/170: 1 cm on a 1.7 m figure).
 pub const ROOT_MOVES_SHARE: f64 = 1.0 / 170.0;
 
-/// Share of the animated joints at rest that makes a leading frame a rest-pose frame.
-pub const REST_SHARE: f64 = 2.0 / 3.0;
+pub use mps_model::clip::{leading_rest_frames, REST_SHARE};
 
 /// World trajectories, one entry per frame.
 pub(crate) struct Tracks {
@@ -116,27 +114,6 @@ fn pick_root(chain_pos: &[Vec<DVec3>], threshold: f64) -> usize {
         track.iter().any(|p| p.distance(first) > threshold)
     };
     chain_pos.iter().position(moves).unwrap_or(chain_pos.len() - 1)
-}
-
-/// How many leading frames are rest-pose frames (module docs); always leaves at least
-/// two frames.
-pub fn leading_rest_frames(clip: &Clip) -> usize {
-    let at_rest = |q: &DQuat| angle_between(*q, DQuat::IDENTITY) < 1e-6;
-    let middle = clip.rotations(clip.frames() / 2);
-    let animated: Vec<usize> = (0..middle.len()).filter(|&j| !at_rest(&middle[j])).collect();
-    if animated.len() < 3 {
-        return 0;
-    }
-    let is_rest = |f: usize| {
-        let r = clip.rotations(f);
-        let resting = animated.iter().filter(|&&j| at_rest(&r[j])).count();
-        resting as f64 >= REST_SHARE * animated.len() as f64
-    };
-    let mut k = 0;
-    while k + 2 < clip.frames() && is_rest(k) {
-        k += 1;
-    }
-    k
 }
 
 #[cfg(test)]

@@ -83,7 +83,11 @@ pub fn synthetic_leading_frames(clip: &Clip) -> usize {
 pub fn canonicalize(clip: &Clip, cfg: &CanonConfig) -> Result<Canonical, String> {
     let skipped = match cfg.skip_frames {
         Some(n) => n,
-        None => synthetic_leading_frames(clip),
+        // The jump outlier finds a T-pose whose jump stands out from the capture's; the
+        // rest-pose rule one whose rotations are exactly at rest, which a CMU clip's own
+        // frame-to-frame motion at 30 fps can hide from the first (07_01 every fourth
+        // frame: 74° into the capture on one channel, 9–25° between its next frames).
+        None => synthetic_leading_frames(clip).max(mps_model::clip::leading_rest_frames(clip)),
     };
     if clip.frames() < skipped + 2 {
         return Err(format!("has {} frames; after skipping {skipped} fewer than 2 remain", clip.frames()));

@@ -95,6 +95,22 @@ fn every_mocap_folder_extracts_and_cmu_tposes_are_dropped() {
 }
 
 #[test]
+fn cmu_tposes_are_dropped_at_30_and_24_fps_too() {
+    // At a quarter of its rate a clip's own motion between frames is four times larger,
+    // and the T-pose's jump into the capture no longer stands out; it is still exactly
+    // the rest pose.
+    let Some(dir) = mps_io::mocap_dir() else { return };
+    for name in ["02_01", "02_03", "07_01", "08_01", "09_01"] {
+        let clip = mps_io::read_clip(&dir.join("cmu_cgspeed_mb").join(format!("{name}.bvh"))).unwrap();
+        for fps in [30.0, 24.0] {
+            let slow = mps_extract::canon::resample(&clip, fps);
+            let c = mps_extract::canon::canonicalize(&slow, &mps_extract::CanonConfig::default()).unwrap();
+            assert_eq!(c.skipped, 1, "{name} at {fps} fps");
+        }
+    }
+}
+
+#[test]
 fn mixed_hierarchies_are_refused_naming_both_clips() {
     let Some(dir) = mps_io::mocap_dir() else { return };
     let files = vec![dir.join("cmu_cgspeed_mb/02_01.bvh"), dir.join("bandai_namco_1/dataset-1_walk_normal_001.bvh")];

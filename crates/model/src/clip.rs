@@ -255,6 +255,33 @@ pub fn with_ancestors(skeleton: &Skeleton, of: &[usize]) -> Vec<bool> {
     needed
 }
 
+/// Share of the animated joints at rest that makes a leading frame a rest-pose frame.
+pub const REST_SHARE: f64 = 2.0 / 3.0;
+
+/// How many leading frames are rest-pose frames, which converters put before the
+/// capture (CMU's files begin with a T-pose): frames in which at least [`REST_SHARE`] of
+/// the joints animated in the clip's middle frame (rotation not the identity) are exactly
+/// at rest (the identity, within 10⁻⁶ rad). Always leaves at least two frames. Extract
+/// drops them and eval leaves them out, by this one rule.
+pub fn leading_rest_frames(clip: &Clip) -> usize {
+    let at_rest = |q: &DQuat| crate::rotation::angle_between(*q, DQuat::IDENTITY) < 1e-6;
+    let middle = clip.rotations(clip.frames() / 2);
+    let animated: Vec<usize> = (0..middle.len()).filter(|&j| !at_rest(&middle[j])).collect();
+    if animated.len() < 3 {
+        return 0;
+    }
+    let is_rest = |f: usize| {
+        let r = clip.rotations(f);
+        let resting = animated.iter().filter(|&&j| at_rest(&r[j])).count();
+        resting as f64 >= REST_SHARE * animated.len() as f64
+    };
+    let mut k = 0;
+    while k + 2 < clip.frames() && is_rest(k) {
+        k += 1;
+    }
+    k
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
