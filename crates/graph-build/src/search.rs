@@ -200,11 +200,17 @@ impl<'a> Rows<'a> {
 
     /// True if i → j jumps back within i's clip and replays less than the shortest loop;
     /// looping a whole clip (its last primitive back to its first, as with a one-cycle
-    /// walk clip) is always allowed.
+    /// walk clip) is allowed when it replays at least half that, about a step: a clip of a
+    /// few frames looped on itself is one pose sliding along the route (a 2-frame cut of a
+    /// walk: 157 repeats, every contact frame skating).
     fn short_loop(&self, i: usize, j: u32, natural: Option<u32>) -> bool {
         let (from, to) = (&self.primitives[i], &self.primitives[j as usize]);
-        let whole_clip = natural.is_none() && to.start == 0;
-        to.clip == from.clip && to.start <= from.end && from.end - to.start < self.min_loop_frames && !whole_clip
+        if to.clip != from.clip || to.start > from.end {
+            return false;
+        }
+        let replayed = from.end - to.start;
+        let whole_clip = natural.is_none() && to.start == 0 && 2 * replayed >= self.min_loop_frames;
+        replayed < self.min_loop_frames && !whole_clip
     }
 
     /// Joins every vertex outside the largest strongly connected component of `rows` to
