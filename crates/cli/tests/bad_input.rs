@@ -98,3 +98,26 @@ fn an_output_in_a_missing_folder_is_named_not_its_temporary() {
     assert_bad_input(&o, "nowhere/w.glb: cannot write: the folder nowhere does not exist");
     assert!(!stderr(&o).contains(".mps-tmp"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_clip_too_short_to_loop_is_not_slid_along_the_route() {
+    // The first 8 frames (0.27 s) of a walk: its one primitive looped on itself would be
+    // one pose gliding along the route.
+    let tmp = tempfile::tempdir().unwrap();
+    let walk = std::fs::read_to_string(fixture("walks/walk_normal.bvh")).unwrap();
+    let (head, motion) = walk.split_once("MOTION\n").unwrap();
+    let frames: Vec<&str> = motion.lines().skip(2).take(8).collect();
+    let cut = format!("{head}MOTION\nFrames: 8\nFrame Time: 0.0333333\n{}\n", frames.join("\n"));
+    std::fs::write(tmp.path().join("cut.bvh"), cut).unwrap();
+    let o = mps(tmp.path(), &["run", "cut.bvh", "--route", "line:length=5", "-o", "out.bvh"]);
+    assert_bad_input(&o, "no vertex survives pruning");
+    assert!(!tmp.path().join("out.bvh").exists());
+}
+
+#[test]
+fn a_route_too_long_to_plan_is_refused_before_the_search() {
+    let tmp = small_graph_dir();
+    let o = mps(tmp.path(), &["plan", "g.mpsgraph", "--route", "polyline:0,0;0,1e6", "-o", "p.mpsplan"]);
+    assert_bad_input(&o, "the route is 1000000 m long; routes of at most 20000 m are planned");
+    assert!(!tmp.path().join("p.mpsplan").exists());
+}

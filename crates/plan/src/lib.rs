@@ -170,6 +170,11 @@ pub struct Planned {
     pub fingerprint: Fingerprint,
 }
 
+/// Longest route planned, metres: about four and a half hours of walking. A plan's
+/// memory grows with its length (about 21 MB per km, its frames and the windows' search
+/// state), so a route of the 1,000 km that a route may span needed 21 GB.
+pub const MAX_ROUTE_M: f64 = 20_000.0;
+
 /// Shortest window `--horizon` accepts, metres: a window's plan commits 90 % of it
 /// (`window::COMMIT_SHARE`), and a shorter one would commit less than a few primitives.
 pub const MIN_WINDOW_M: f64 = 5.0;
@@ -261,7 +266,8 @@ pub fn straight_rows(route: &Route, cfg: &Config) -> StraightRows {
         && cfg.style.is_none()
         && cfg.speed_m_per_s.is_none()
         && route.segments().is_empty();
-    if !plain {
+    // A route too long to plan is refused by the plan itself, without a table first.
+    if !plain || route.length_m() > MAX_ROUTE_M {
         return StraightRows::None;
     }
     let table = fitness::HeadingTable::new(route);
@@ -317,6 +323,12 @@ pub fn plan_on_with(
     progress: &dyn Progress,
 ) -> Result<Planned, PlanError> {
     debug_assert_eq!(pg.len(), graph.vertices.len(), "the PlanGraph is not derived from this graph");
+    if route.length_m() > MAX_ROUTE_M {
+        return Err(PlanError::Config(format!(
+            "the route is {:.0} m long; routes of at most {MAX_ROUTE_M:.0} m are planned (split a longer one)",
+            route.length_m()
+        )));
+    }
     let w = cfg.control;
     let control = control::Control::new(graph, pg, route, cfg.style.as_deref(), cfg.speed_m_per_s, w)
         .map_err(PlanError::Control)?;
