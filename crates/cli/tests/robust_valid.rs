@@ -67,9 +67,14 @@ fn a_one_primitive_clip_and_a_clip_shorter_than_t_min() {
         let lib = json_of(&mps(d, &["extract", clip, "-o", "x.mpslib", "--json"]));
         assert_eq!(lib["primitives"], 1, "{clip}: {lib}");
     }
-    // Each alone makes a one-vertex graph that still plans and assembles.
-    let e = pipeline(d, &[&four], &[], "line:length=2", &[]);
-    assert!(num(&e, "frames") > 10.0, "{e}");
+    // Alone, each is one primitive that could only loop on itself: one pose slid along the
+    // route. The graph is refused (no vertex lies on a cycle), not planned.
+    json_of(&mps(d, &["extract", &four, "-o", "four.mpslib", "--json"]));
+    assert_refused_leaving_nothing(
+        &["graph", &repo_rel(d, "four.mpslib"), "-o", &repo_rel(d, "four.mpsgraph")],
+        "no vertex survives pruning",
+    );
+    assert!(!d.join("four.mpsgraph").exists());
     // Beside a walk, in one library.
     let e = pipeline(d, &[&walk("walk_normal.bvh"), &eight, &four], &[], "line:length=4", &[]);
     assert!(num(&e, "route_coverage") > 0.9, "{e}");

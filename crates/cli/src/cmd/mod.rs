@@ -91,3 +91,13 @@ impl Output {
         Ok(())
     }
 }
+
+/// A route's spec for a line of text: in full up to 60 characters, else its start and
+/// its length (a route drawn as points is thousands of characters).
+pub(crate) fn short_spec(route: &mps_model::route::Route) -> String {
+    let spec = route.spec();
+    match spec.char_indices().nth(48) {
+        Some((cut, _)) if spec.chars().count() > 60 => format!("{}… ({:.2} m)", &spec[..cut], route.length_m()),
+        _ => spec.to_string(),
+    }
+}

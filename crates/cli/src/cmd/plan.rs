@@ -152,7 +152,7 @@ pub fn plan_failure(e: PlanError, graph: &Path, route_arg: &str, route: &Route) 
         PlanError::Control(c @ ControlError::TooManyStyles { .. }) => bad(format!("{route_arg}: {c}")),
         PlanError::Control(c) => Failure::NoResult(format!("{}: {c}", graph.display())),
         PlanError::NoPlan(why) => {
-            Failure::NoResult(format!("{}: no plan for route {}: {why}", graph.display(), route.spec()))
+            Failure::NoResult(format!("{}: no plan for route {}: {why}", graph.display(), super::short_spec(route)))
         }
     }
 }
