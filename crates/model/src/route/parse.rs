@@ -256,8 +256,15 @@ fn parse_points(rest: &str) -> Result<Vec<DVec2>, RouteError> {
     }
 }
 
-/// Drops repeated consecutive points and checks what is left: finite, within
-/// [`MAX_EXTENT_M`], at least two distinct points.
+/// Points of a polyline closer than this to the previous one are merged into it (the
+/// route's first and last points stay where they are): a corner drawn with an extra
+/// point a fraction of a millimetre past it left a segment too short to fillet, and the
+/// body turned 24° a frame there.
+pub const MERGE_POINT_M: f64 = 0.005;
+
+/// Merges near-repeated consecutive points ([`MERGE_POINT_M`]; the first and last stay)
+/// and checks what is left: finite, within [`MAX_EXTENT_M`], at least two distinct
+/// points.
 fn check_points(points: Vec<DVec2>) -> Result<Shape, RouteError> {
     if let Some(p) = points.iter().find(|p| !p.is_finite()) {
         return Err(invalid(format!("route point ({}, {}) is not finite", p.x, p.y)));
@@ -270,9 +277,21 @@ fn check_points(points: Vec<DVec2>) -> Result<Shape, RouteError> {
     }
     let given = points.len();
     let mut kept: Vec<DVec2> = Vec::with_capacity(given);
+    let last = points.last().copied();
     for p in points {
-        if kept.last().is_none_or(|q| q.distance(p) > SAME_POINT_M) {
+        if kept.last().is_none_or(|q| q.distance(p) > MERGE_POINT_M) {
             kept.push(p);
+        }
+    }
+    // The route ends at its last point: it replaces a kept point it was merged into
+    // (unless that is the start), or is appended if it was within 1 nm of the start.
+    if let Some(end) = last {
+        if kept.last().is_some_and(|q| q.distance(end) > SAME_POINT_M) {
+            if kept.len() > 1 {
+                *kept.last_mut().unwrap() = end;
+            } else {
+                kept.push(end);
+            }
         }
     }
     if kept.len() < 2 {

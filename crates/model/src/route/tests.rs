@@ -457,3 +457,16 @@ proptest! {
         prop_assert!((r.tangent_at(s).length() - 1.0).abs() < 1e-12);
     }
 }
+
+#[test]
+fn a_point_drawn_a_fraction_of_a_millimetre_past_a_corner_merges_into_it() {
+    let clean = route("polyline:0,0;0,3;3,3");
+    for spec in ["polyline:0,0;0,3;0.0001,3;3,3", "polyline:0,0;0,3;0.004,3;3,3", "polyline:0,0;0,3;3,3;3.003,3"] {
+        let r = route(spec);
+        assert!((r.length_m() - clean.length_m()).abs() < 0.01, "{spec}: {} m", r.length_m());
+        assert!(max_heading_step(&r, 0.01) < 0.05, "{spec}: the corner is not rounded");
+    }
+    // The route still ends at its last point, and a short route stays a route.
+    assert!(close(route("polyline:0,0;0,3;3,3;3.003,3").point_at(1e9), DVec2::new(3.003, 3.0), 1e-9));
+    assert!((route("polyline:0,0;0.003,0").length_m() - 0.003).abs() < 1e-9);
+}
