@@ -46,7 +46,7 @@ pub enum ControlError {
         known: Vec<String>,
     },
     /// A target speed the clips cannot do (no result).
-    #[error("{origin}: a mean speed of {target} m/s is outside what the {which} can do: {lo:.2} to {hi:.2} m/s (their clips' mean forward speeds)")]
+    #[error("{origin}: a mean speed of {target} m/s is outside what the {which} can do: {lo:.2} to {hi:.2} m/s (their clips' mean forward speeds, 5 % either side allowed)")]
     SpeedOutOfRange {
         /// Where it was asked for.
         origin: String,
@@ -75,8 +75,11 @@ pub enum ControlError {
     },
 }
 
-/// Relative slack of the speed range check (the paces come from f32 ground tracks).
-pub const SPEED_SLACK: f64 = 0.005;
+/// Relative slack of the speed range check: a target within 5 % of what the clips do is
+/// planned (the speed term is a cost, so the plan comes as near as the clips allow). With
+/// one clip of a style the range is a single speed, and half a percent refused a target
+/// of 0.6 m/s for a clip at 0.598 (outside probe).
+pub const SPEED_SLACK: f64 = 0.05;
 
 /// Most distinct styles one route may ask for (a bit each per vertex).
 pub const MAX_STYLES: usize = 64;
@@ -208,7 +211,8 @@ impl Control {
             if let Some(target) = speed {
                 let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                // Paces are measured from f32 tracks: half a percent of slack.
+                // [`SPEED_SLACK`]: a target near the clips' range is planned as near as
+                // they allow.
                 if !(target >= lo * (1.0 - SPEED_SLACK) && target <= hi * (1.0 + SPEED_SLACK)) {
                     let which = s.as_ref().map_or("graph's clips".to_string(), |s| format!("clips labelled {s:?}"));
                     return Err(ControlError::SpeedOutOfRange { origin: speed_origin, target, which, lo, hi });

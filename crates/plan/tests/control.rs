@@ -106,8 +106,11 @@ fn a_speed_is_met_and_one_out_of_range_names_the_range() {
     let e = run(&g, &route, &Config { speed_m_per_s: Some(5.0), ..Config::default() }).unwrap_err();
     assert_eq!(
         e.to_string(),
-        "--speed: a mean speed of 5 m/s is outside what the graph's clips can do: 0.80 to 3.00 m/s (their clips' mean forward speeds)"
+        "--speed: a mean speed of 5 m/s is outside what the graph's clips can do: 0.80 to 3.00 m/s (their clips' mean forward speeds, 5 % either side allowed)"
     );
+    // Within 5 % of the range the plan comes as near as the clips allow.
+    let near = run(&g, &route, &Config { speed_m_per_s: Some(3.1), ..Config::default() }).unwrap();
+    assert!((near.mean_speed_m_per_s().unwrap() / 3.0 - 1.0).abs() < 0.05);
     let cfg = Config { style: Some("walk".into()), speed_m_per_s: Some(2.0), ..Config::default() };
     assert!(run(&g, &route, &cfg)
         .unwrap_err()
