@@ -229,10 +229,21 @@ fn sample_sine(path: &mut PathBuilder, amplitude_m: f64, wavelength_m: f64, leng
 /// [`FILLET_SHARE`] of the shorter adjacent segment, in which case r is reduced to make t
 /// exactly that share. Straight-through vertices get no fillet.
 fn fillet_polyline(path: &mut PathBuilder, points: &[DVec2]) -> Result<(), RouteError> {
-    // A hairpin's loop turns by up to 2π in all.
-    check_vertices("polyline", points.len() as f64 * (2.0 * TAU / MAX_STEP_RAD + 5.0))?;
     let dir = |i: usize| (points[i + 1] - points[i]).normalize();
     let yaw = |d: DVec2| d.x.atan2(d.y);
+    // What the corners need at most: a hairpin's loop turns by up to 2π in all, a fillet
+    // by its turn at the largest radius it may have (a smaller one needs fewer steps).
+    let corner = |i: usize| {
+        let turn = wrap_angle(yaw(dir(i)) - yaw(dir(i - 1))).abs();
+        if turn >= HAIRPIN_RAD {
+            arc_steps(TAU, FILLET_RADIUS_M) + 5.0
+        } else if turn < STRAIGHT_RAD {
+            0.0
+        } else {
+            arc_steps(turn, FILLET_RADIUS_M * (GENTLE_TURN_RAD / turn).max(1.0)) + 1.0
+        }
+    };
+    check_vertices("polyline", 2.0 * points.len() as f64 + (1..points.len() - 1).map(corner).sum::<f64>())?;
     path.start(points[0], yaw(dir(0)));
     for i in 1..points.len() - 1 {
         let (d_in, d_out) = (dir(i - 1), dir(i));

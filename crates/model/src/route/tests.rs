@@ -470,3 +470,14 @@ fn a_point_drawn_a_fraction_of_a_millimetre_past_a_corner_merges_into_it() {
     assert!(close(route("polyline:0,0;0,3;3,3;3.003,3").point_at(1e9), DVec2::new(3.003, 3.0), 1e-9));
     assert!((route("polyline:0,0;0.003,0").length_m() - 0.003).abs() < 1e-9);
 }
+
+#[test]
+fn a_finely_sampled_straight_or_gentle_polyline_is_not_refused_as_too_finely_curved() {
+    // 20,000 points on a line, 12,000 on a 10 m arc: each corner needs a few samples at
+    // most, not the worst case of a hairpin's loop (which refused 7,500 points of any kind).
+    let line: Vec<String> = (0..20_000).map(|i| format!("0,{}", 0.1 * i as f64)).collect();
+    assert!((route(&format!("polyline:{}", line.join(";"))).length_m() - 1999.9).abs() < 1e-6);
+    let arc: Vec<String> =
+        (0..12_000).map(|i| format!("{},{}", 10.0 * (5e-4 * i as f64).cos(), 10.0 * (5e-4 * i as f64).sin())).collect();
+    assert!((route(&format!("polyline:{}", arc.join(";"))).length_m() - 59.995).abs() < 1e-3);
+}
