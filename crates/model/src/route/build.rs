@@ -10,6 +10,8 @@ use std::f64::consts::{PI, TAU};
 const MAX_STEP_RAD: f64 = PI / 32.0;
 /// Points closer than this are the same point.
 pub(super) const SAME_POINT_M: f64 = 1e-9;
+/// The shortest route built, metres.
+pub const MIN_LENGTH_M: f64 = 1e-3;
 /// A corner turning by less than this is straight through.
 const STRAIGHT_RAD: f64 = 1e-6;
 
@@ -69,8 +71,13 @@ impl Shape {
             }
             Shape::Polyline { points } => fillet_polyline(&mut path, points)?,
         }
-        if path.arc_m.len() < 2 || path.length_m() <= 0.0 {
-            return Err(RouteError::Invalid("a route needs a length > 0".into()));
+        // Shorter than a millimetre is no route to walk (a circle of radius 10⁻³⁰⁰ m was
+        // planned as a few frames of walking on the spot).
+        if path.arc_m.len() < 2 || path.length_m() < MIN_LENGTH_M {
+            return Err(RouteError::Invalid(format!(
+                "a route needs a length of at least {MIN_LENGTH_M} m, this one is {:.1e} m",
+                path.length_m()
+            )));
         }
         Ok(Route::from_vertices(self.canonical(), path.points, path.arc_m, path.heading_rad))
     }

@@ -123,7 +123,9 @@ pub(super) fn from_json_file(path: &Path) -> Result<Route, RouteError> {
     let in_file = |message: String| RouteError::File { path: path.to_path_buf(), message };
     let text = std::fs::read_to_string(path)
         .map_err(|e| in_file(format!("cannot read it ({e}); a route is a shape ({SHAPES}) or a JSON file")))?;
-    let file: RouteFile = serde_json::from_str(&text).map_err(|e| {
+    // Editors on Windows may start the file with a byte-order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let file: RouteFile = serde_json::from_str(text).map_err(|e| {
         in_file(format!("not a route file: {e} (expected {{\"points\": [[x, z], ...], \"closed\": false}})"))
     })?;
     let mut points: Vec<DVec2> = file.points.iter().map(|p| DVec2::new(p[0], p[1])).collect();

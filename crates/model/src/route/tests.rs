@@ -338,6 +338,9 @@ fn json_routes() {
     let (_d, open) = json_route(r#"{"points": [[0, 0], [0, 3]]}"#);
     let r = Route::from_json_file(&open).unwrap();
     assert!(!r.is_closed() && (r.length_m() - 3.0).abs() < 1e-12);
+    // A byte-order mark at the start is not content.
+    let (_d, bom) = json_route("\u{feff}{\"points\": [[0, 0], [0, 3]]}");
+    assert_eq!(Route::from_json_file(&bom).unwrap().spec(), r.spec());
 }
 
 #[test]
@@ -480,4 +483,12 @@ fn a_finely_sampled_straight_or_gentle_polyline_is_not_refused_as_too_finely_cur
     let arc: Vec<String> =
         (0..12_000).map(|i| format!("{},{}", 10.0 * (5e-4 * i as f64).cos(), 10.0 * (5e-4 * i as f64).sin())).collect();
     assert!((route(&format!("polyline:{}", arc.join(";"))).length_m() - 59.995).abs() < 1e-3);
+}
+
+#[test]
+fn a_route_shorter_than_a_millimetre_is_refused_by_its_length() {
+    for spec in ["line:length=1e-9", "circle:radius=1e-300", "polyline:0,0;2e-9,0"] {
+        assert!(err(spec).contains("needs a length of at least 0.001 m"), "{spec}: {}", err(spec));
+    }
+    assert!((route("polyline:0,0;0.002,0").length_m() - 0.002).abs() < 1e-12);
 }
