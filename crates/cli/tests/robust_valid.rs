@@ -161,3 +161,26 @@ fn tiny_and_huge_circles() {
         assert!(!svg.contains("NaN") && !svg.contains("inf"), "{route}: the preview has non-finite numbers");
     }
 }
+
+#[test]
+fn a_glb_far_from_the_origin_is_written_with_a_warning() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let far = ["run", &walk("walk_normal.bvh"), "--route", "polyline:300000,300000;300000,300006"];
+    let o = mps(d, &[&far[..], &["-o", "far.glb"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "warning: the motion lies up to 300006 m from the origin, where a GLB's 32-bit positions step by 31.2 mm"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    // The BVH keeps full precision; -q silences warnings; near the origin there is none.
+    for extra in [&["-o", "far.bvh"][..], &["-o", "far.glb", "-q"]] {
+        let o = mps(d, &[&far[..], extra].concat());
+        assert!(!stderr(&o).contains("warning"), "{extra:?}: {}", stderr(&o));
+    }
+    let o = mps(d, &["run", &walk("walk_normal.bvh"), "--route", "line:length=6", "-o", "near.glb"]);
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}

@@ -178,6 +178,7 @@ pub fn run(a: &AssembleArgs, out: &Output) -> Result<()> {
     let title = plan.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let bytes = render(&assembled, &graph, &kinds, &title);
     write_all(&a.output, &bytes)?;
+    out.warn_if_glb_imprecise(&assembled.clip, &kinds);
     let clip = &assembled.clip;
     let summary = json!({
         "outputs": a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),

@@ -58,6 +58,7 @@ pub fn run(a: &AssembleArgs, dir: &Path, out: &Output) -> Result<()> {
         let outputs: Vec<PathBuf> = formats.iter().map(|f| dir.join(format!("{stem}.{f}"))).collect();
         let kinds = output_kinds(&outputs)?;
         write_all(&outputs, &render(&assembled, &graph, &kinds, stem))?;
+        out.warn_if_glb_imprecise(&assembled.clip, &kinds);
         frames += assembled.clip.frames();
         written.extend(outputs.iter().map(|p| p.display().to_string()));
         mps_model::progress::Progress::advance(&bar, 1);

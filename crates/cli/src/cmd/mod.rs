@@ -46,6 +46,27 @@ impl Output {
         }
     }
 
+    /// Warns when a GLB output holds a motion far enough from the origin that its 32-bit
+    /// positions step by more than a millimetre (at 10⁵ m a GLB's foot skate read 0.11 m/s
+    /// where the BVH's, in full precision, read 0.04).
+    pub fn warn_if_glb_imprecise(&self, clip: &mps_model::Clip, kinds: &[assemble::OutKind]) {
+        if !kinds.iter().any(|k| matches!(k, assemble::OutKind::Glb | assemble::OutKind::Html)) {
+            return;
+        }
+        let far = (0..clip.frames())
+            .map(|f| clip.root_translation(f))
+            .map(|t| t.x.abs().max(t.y.abs()).max(t.z.abs()))
+            .fold(0.0, f64::max);
+        // A 32-bit float's spacing in [2ᵏ, 2ᵏ⁺¹) is 2ᵏ⁻²³.
+        let step_mm = if far >= 1.0 { 2f64.powi(far.log2().floor() as i32 - 23) * 1000.0 } else { 0.0 };
+        if step_mm > 1.0 {
+            self.warn(&format!(
+                "the motion lies up to {far:.0} m from the origin, where a GLB's 32-bit positions step by \
+                 {step_mm:.1} mm (the feet visibly slide); draw the route nearer the origin, or use the BVH output"
+            ));
+        }
+    }
+
     /// Warns when a library's skeleton has no feet (none found by name, no `--feet`): its
     /// motion is made without foot locking or contact phases.
     pub fn warn_if_footless(&self, body: &mps_model::formats::skeleton::BodyFile) {

@@ -159,6 +159,7 @@ pub fn run(a: &RunArgs, out: &Output) -> Result<()> {
     let title = a.output[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let rendered = render(&assembled, &graph, &kinds, &title);
     write_all(&a.output, &rendered)?;
+    out.warn_if_glb_imprecise(&assembled.clip, &kinds);
     let Stages { reused, rebuilt, .. } = stages;
     let summary = json!({
         "outputs": a.output.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
