@@ -165,13 +165,14 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
     let foot = tracks.feet_pos.as_ref().map(|f| measure_feet(f, work.frame_time_s, cfg, &mut notes));
     let ground: Vec<_> = tracks.root_pos.iter().map(|p| metrics::ground(*p)).collect();
     let on_route = route.map(|r| metrics::route_metrics(&ground, r, cfg.route_near_m));
-    let pelvis_on_route = route.map(|r| match tracks.pelvis_pos.as_deref() {
-        Some(pelvis) => {
+    // The pelvis' own figure only where it is not the root.
+    let pelvis_route_mean_m = match (route, tracks.pelvis_pos.as_deref()) {
+        (Some(r), Some(pelvis)) => {
             let ground: Vec<_> = pelvis.iter().map(|p| metrics::ground(*p)).collect();
-            metrics::route_metrics(&ground, r, cfg.route_near_m).mean_m
+            Some(metrics::route_metrics(&ground, r, cfg.route_near_m).mean_m)
         }
-        None => on_route.as_ref().map_or(0.0, |m| m.mean_m),
-    });
+        _ => on_route.as_ref().map(|m| m.mean_m),
+    };
     let joint_name = |j: usize| clip.skeleton.joints()[j].name.clone();
     let span_s = (work.frames() - 1) as f64 * work.frame_time_s;
     Ok(Report {
@@ -200,7 +201,7 @@ pub fn evaluate(clip: &Clip, route: Option<&Route>, cfg: &EvalConfig) -> Result<
         route: route.map(|r| r.spec().to_string()),
         route_length_m: route.map(Route::length_m),
         route_mean_m: on_route.as_ref().map(|m| m.mean_m),
-        pelvis_route_mean_m: pelvis_on_route,
+        pelvis_route_mean_m,
         route_p95_m: on_route.as_ref().map(|m| m.p95_m),
         route_max_m: on_route.as_ref().map(|m| m.max_m),
         route_end_m: on_route.as_ref().map(|m| m.end_m),

@@ -381,15 +381,14 @@ fn clip_file(
 /// The settings as `mps inspect` shows them, in the command line's words.
 fn params(cfg: &Config) -> Vec<(String, String)> {
     let kv = |k: &str, v: String| (k.to_string(), v);
-    let auto_or = |v: Option<String>| v.unwrap_or_else(|| "auto".into());
     vec![
         kv("fps", cfg.canon.fps.to_string()),
         kv(
             "scale",
-            auto_or(match cfg.canon.scale {
-                Scale::Auto => None,
-                Scale::MetresPerUnit(m) => Some(format!("{m} m per unit")),
-            }),
+            match cfg.canon.scale {
+                Scale::Auto => "auto".into(),
+                Scale::MetresPerUnit(m) => format!("{m} m per unit"),
+            },
         ),
         kv(
             "up",
@@ -400,7 +399,7 @@ fn params(cfg: &Config) -> Vec<(String, String)> {
             }
             .into(),
         ),
-        kv("skip_frames", auto_or(cfg.canon.skip_frames.map(|n| n.to_string()))),
+        kv("skip_frames", cfg.canon.skip_frames.map_or("auto".into(), |n| n.to_string())),
         kv(
             "components",
             match cfg.components {
